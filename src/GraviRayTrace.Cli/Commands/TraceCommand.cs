@@ -1,0 +1,229 @@
+using System;
+using System.Collections.Generic;
+using System.CommandLine;
+using System.Globalization;
+using System.IO;
+using GraviRayTrace.IO;
+using GraviRayTrace.Tracing;
+
+namespace GraviRayTrace.Cli.Commands;
+
+/// <summary>
+/// <c>graviray trace</c>: one ray fully specified by options, a JSON-lines batch (<c>--input</c>), or the
+/// built-in sample batch (<c>--sample</c>). The options are properties so tests can parse without running.
+/// </summary>
+public sealed class TraceCommand : Command
+{
+    /// <summary>Creates the command.</summary>
+    public TraceCommand()
+        : base("trace", "Trace photons backward from an observer to the horizon, the disc or infinity; prints JSON.")
+    {
+        Options.Add(SpinOption);
+        Options.Add(DistanceOption);
+        Options.Add(InclinationOption);
+        Options.Add(AlphaOption);
+        Options.Add(BetaOption);
+        Options.Add(DiscInnerOption);
+        Options.Add(DiscOuterOption);
+        Options.Add(ToleranceOption);
+        Options.Add(MaxStepsOption);
+        Options.Add(InputOption);
+        Options.Add(SampleOption);
+        Options.Add(PathOption);
+        Options.Add(ThreadsOption);
+        SetAction(Execute);
+    }
+
+    /// <summary>Gets --spin.</summary>
+    public Option<double> SpinOption { get; } = new("--spin")
+    {
+        Description = "Spin a of the hole in units of M, -1 < a < 1; negative means the hole turns toward -phi.",
+        DefaultValueFactory = _ => 0.9,
+    };
+
+    /// <summary>Gets --distance.</summary>
+    public Option<double> DistanceOption { get; } = new("--distance")
+    {
+        Description = "Boyer-Lindquist radius r0 of the observer, in M; must lie outside the horizon.",
+        DefaultValueFactory = _ => 1000.0,
+    };
+
+    /// <summary>Gets --inclination.</summary>
+    public Option<double> InclinationOption { get; } = new("--inclination")
+    {
+        Description = "Polar angle theta0 of the observer from the spin axis, in degrees, 0 to 180 (90 is edge-on).",
+        DefaultValueFactory = _ => 80.0,
+    };
+
+    /// <summary>Gets --alpha.</summary>
+    public Option<double?> AlphaOption { get; } = new("--alpha")
+    {
+        Description = "Bardeen image-plane x of the ray, in M, positive to the observer's right (toward +phi); lambda = -alpha sin(theta0).",
+    };
+
+    /// <summary>Gets --beta.</summary>
+    public Option<double?> BetaOption { get; } = new("--beta")
+    {
+        Description = "Bardeen image-plane y of the ray, in M, positive toward the north pole; eta = beta^2 + (alpha^2 - a^2) cos^2(theta0).",
+    };
+
+    /// <summary>Gets --disc-inner.</summary>
+    public Option<double?> DiscInnerOption { get; } = new("--disc-inner")
+    {
+        Description = "Inner radius of the thin equatorial disc, in M (default: the prograde ISCO of |a|). Alone, it makes a disc with no outer edge.",
+    };
+
+    /// <summary>Gets --disc-outer.</summary>
+    public Option<double?> DiscOuterOption { get; } = new("--disc-outer")
+    {
+        Description = "Outer radius of the thin equatorial disc, in M. Without --disc-inner or --disc-outer there is no disc.",
+    };
+
+    /// <summary>Gets --tolerance.</summary>
+    public Option<double> ToleranceOption { get; } = new("--tolerance")
+    {
+        Description = "Absolute and relative tolerance of the Cash-Karp step control, 1e-14 to 1e-2. A batch line's own tolerance wins.",
+        DefaultValueFactory = _ => TraceSettings.DefaultTolerance,
+    };
+
+    /// <summary>Gets --max-steps.</summary>
+    public Option<int> MaxStepsOption { get; } = new("--max-steps")
+    {
+        Description = "Step budget per ray; a ray that needs more ends as 'undetermined'.",
+        DefaultValueFactory = _ => TraceSettings.DefaultMaxSteps,
+    };
+
+    /// <summary>Gets --input.</summary>
+    public Option<FileInfo?> InputOption { get; } = new("--input")
+    {
+        Description = "Trace a batch: a JSON-lines file, each line {id, spin, distance, inclination, alpha, beta[, discInner, discOuter, tolerance]}. Prints one JSON line per line, in order.",
+        HelpName = "FILE.jsonl",
+    };
+
+    /// <summary>Gets --sample.</summary>
+    public Option<bool> SampleOption { get; } = new("--sample")
+    {
+        Description = "Trace the built-in sample batch (a row across the default scene and a few hard rays).",
+    };
+
+    /// <summary>Gets --path.</summary>
+    public Option<FileInfo?> PathOption { get; } = new("--path")
+    {
+        Description = "Single ray only: write the ray's points (mino, r, theta, phi, x, y, z) as CSV for plotting.",
+        HelpName = "FILE.csv",
+    };
+
+    /// <summary>Gets --threads.</summary>
+    public Option<int> ThreadsOption { get; } = new("--threads")
+    {
+        Description = "Threads for a batch (default: all cores). Results do not depend on it.",
+        DefaultValueFactory = _ => Environment.ProcessorCount,
+    };
+
+    private static string OptionName(string? field) => field switch
+    {
+        "discInner" => "--disc-inner",
+        "discOuter" => "--disc-outer",
+        null => "input",
+        _ => "--" + field,
+    };
+
+    private int Execute(ParseResult parse)
+    {
+        TextWriter output = parse.InvocationConfiguration.Output;
+        TextWriter error = parse.InvocationConfiguration.Error;
+        FileInfo? input = parse.GetValue(InputOption);
+        bool sample = parse.GetValue(SampleOption);
+        FileInfo? path = parse.GetValue(PathOption);
+        double? alpha = parse.GetValue(AlphaOption);
+        double? beta = parse.GetValue(BetaOption);
+        int threads = parse.GetValue(ThreadsOption);
+        var settings = new TraceSettings(parse.GetValue(ToleranceOption), parse.GetValue(MaxStepsOption), TraceSettings.DefaultHorizonMargin);
+
+        if (!(settings.Tolerance >= RayRequest.MinTolerance && settings.Tolerance <= RayRequest.MaxTolerance))
+        {
+            throw new UsageException(FormattableString.Invariant($"--tolerance: must be in [{RayRequest.MinTolerance:R}, {RayRequest.MaxTolerance:R}]"));
+        }
+
+        if (settings.MaxSteps < 1)
+        {
+            throw new UsageException("--max-steps: must be at least 1");
+        }
+
+        if (threads < 1)
+        {
+            throw new UsageException("--threads: must be at least 1");
+        }
+
+        int modes = (input is null ? 0 : 1) + (sample ? 1 : 0) + (alpha.HasValue || beta.HasValue ? 1 : 0);
+        if (modes != 1)
+        {
+            throw new UsageException("give either --alpha and --beta (one ray), --input FILE.jsonl (a batch), or --sample");
+        }
+
+        if (path is not null && (input is not null || sample))
+        {
+            throw new UsageException("--path: only for a single ray (--alpha, --beta)");
+        }
+
+        if (input is not null)
+        {
+            if (!input.Exists)
+            {
+                throw new UsageException($"--input: file not found: {input.FullName}");
+            }
+
+            return RunBatch(File.ReadLines(input.FullName), input.FullName, settings, threads, output, error);
+        }
+
+        if (sample)
+        {
+            return RunBatch(SampleRays.Lines(), "sample", settings, threads, output, error);
+        }
+
+        if (!alpha.HasValue || !beta.HasValue)
+        {
+            throw new UsageException(alpha.HasValue ? "--beta: required with --alpha" : "--alpha: required with --beta");
+        }
+
+        var request = new RayRequest(
+            parse.GetValue(SpinOption),
+            parse.GetValue(DistanceOption),
+            parse.GetValue(InclinationOption),
+            alpha.Value,
+            beta.Value,
+            parse.GetValue(DiscInnerOption),
+            parse.GetValue(DiscOuterOption),
+            null);
+        if (request.Validate(settings) is { } problem)
+        {
+            output.WriteLine(RayJson.FormatError("null", problem.Field, problem.Message, 0));
+            throw new UsageException($"{OptionName(problem.Field)}: {problem.Message}");
+        }
+
+        if (path is null)
+        {
+            output.WriteLine(RayJson.FormatResult("null", RayTracer.Trace(request, settings)));
+            return GravirayCli.ExitOk;
+        }
+
+        var recorder = new RayPathRecorder();
+        RayResult result = RayTracer.Trace(request, settings, ref recorder);
+        AtomicFile.WriteAllText(path.FullName, recorder.ToCsv(request.Spin));
+        output.WriteLine(RayJson.FormatResult("null", result));
+        error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"wrote {recorder.Points.Count} points to {path.FullName}"));
+        return GravirayCli.ExitOk;
+    }
+
+    private static int RunBatch(IEnumerable<string> lines, string source, in TraceSettings settings, int threads, TextWriter output, TextWriter error)
+    {
+        BatchSummary summary = RayBatch.Run(
+            lines,
+            settings,
+            threads,
+            output.WriteLine,
+            p => error.WriteLine($"{source}:{p.LineNumber}: {p.Field}: {p.Message}"));
+        error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"traced {summary.Rays} rays ({summary.Undetermined} undetermined), rejected {summary.Errors} lines"));
+        return GravirayCli.ExitOk;
+    }
+}

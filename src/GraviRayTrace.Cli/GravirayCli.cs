@@ -1,0 +1,97 @@
+using System;
+using System.Collections.Generic;
+using System.CommandLine;
+using System.IO;
+using GraviRayTrace.Cli.Commands;
+
+namespace GraviRayTrace.Cli;
+
+/// <summary>The command tree and the mapping of outcomes to exit codes.</summary>
+public static class GravirayCli
+{
+    /// <summary>Success.</summary>
+    public const int ExitOk = 0;
+
+    /// <summary>An unexpected failure (a bug or an I/O fault).</summary>
+    public const int ExitFailure = 1;
+
+    /// <summary>Bad input: options, files or values. Nothing on disk was changed.</summary>
+    public const int ExitBadInput = 2;
+
+    /// <summary>Builds the root command with every subcommand.</summary>
+    /// <returns>The root command.</returns>
+    public static RootCommand BuildRoot()
+    {
+        var root = new RootCommand("GraviRayTrace: renders what a rotating (Kerr) black hole with a thin accretion disc looks like.");
+        root.Subcommands.Add(new TraceCommand());
+        return root;
+    }
+
+    /// <summary>Parses and runs <paramref name="args"/>.</summary>
+    /// <param name="args">Arguments.</param>
+    /// <param name="output">Standard output.</param>
+    /// <param name="error">Standard error.</param>
+    /// <returns>The exit code.</returns>
+    public static int Run(IReadOnlyList<string> args, TextWriter output, TextWriter error)
+    {
+        ArgumentNullException.ThrowIfNull(output);
+        ArgumentNullException.ThrowIfNull(error);
+        RootCommand root = BuildRoot();
+        ParseResult parse = root.Parse(args);
+        if (parse.Errors.Count > 0)
+        {
+            foreach (System.CommandLine.Parsing.ParseError e in parse.Errors)
+            {
+                error.WriteLine("error: " + e.Message);
+            }
+
+            error.WriteLine("Run 'graviray --help' for usage.");
+            return ExitBadInput;
+        }
+
+        var configuration = new InvocationConfiguration { Output = output, Error = error, EnableDefaultExceptionHandler = false };
+        try
+        {
+            return parse.Invoke(configuration);
+        }
+        catch (UsageException e)
+        {
+            error.WriteLine("error: " + e.Message);
+            return ExitBadInput;
+        }
+        catch (IOException e)
+        {
+            error.WriteLine("error: " + e.Message);
+            return ExitFailure;
+        }
+        catch (UnauthorizedAccessException e)
+        {
+            error.WriteLine("error: " + e.Message);
+            return ExitFailure;
+        }
+    }
+}
+
+/// <summary>Bad input found by a command: reported with exit code 2.</summary>
+public sealed class UsageException : Exception
+{
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">What is wrong, naming the option, file and line.</param>
+    public UsageException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    public UsageException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public UsageException(string message, Exception innerException)
+        : base(message, innerException)
+    {
+    }
+}

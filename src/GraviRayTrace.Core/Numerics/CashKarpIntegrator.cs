@@ -1,0 +1,279 @@
+using System;
+
+namespace GraviRayTrace.Numerics;
+
+/// <summary>
+/// Adaptive embedded Runge-Kutta 5(4) integrator with the Cash-Karp coefficients
+/// (J. R. Cash and A. H. Karp, ACM TOMS 16 (1990) 201, Table 1; Numerical Recipes 2nd ed. eq. 16.2.6).
+/// It knows nothing of the system it integrates: the system is a struct type argument.
+/// </summary>
+/// <remarks>
+/// <para>Usage: <see cref="Reset"/> with the start state, then repeatedly <see cref="TryAdvance"/>, which
+/// finds an acceptable step and leaves its result in <see cref="Proposed"/> without committing it; the
+/// caller inspects it (events), then calls <see cref="Commit"/>, or <see cref="StepExact"/> with a
+/// shorter step (to land on an event) followed by <see cref="Commit"/>.</para>
+/// <para>Invariants: <see cref="Derivative"/> always holds f(<see cref="State"/>), so a step costs five
+/// new evaluations plus one at commit, six in all; nothing is allocated: all storage is the caller's
+/// workspace (usually stack memory).</para>
+/// </remarks>
+/// <typeparam name="TSystem">The ODE system.</typeparam>
+public ref struct CashKarpIntegrator<TSystem>
+    where TSystem : struct, IOdeSystem
+{
+    /// <summary>Workspace doubles needed per state component.</summary>
+    public const int WorkspacePerComponent = 10;
+
+    // Cash-Karp coupling coefficients. The nodes (1/5, 3/10, 3/5, 1, 7/8) are not needed: systems are autonomous.
+    private const double A21 = 1.0 / 5.0;
+    private const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
+    private const double A41 = 3.0 / 10.0, A42 = -9.0 / 10.0, A43 = 6.0 / 5.0;
+    private const double A51 = -11.0 / 54.0, A52 = 5.0 / 2.0, A53 = -70.0 / 27.0, A54 = 35.0 / 27.0;
+    private const double A61 = 1631.0 / 55296.0, A62 = 175.0 / 512.0, A63 = 575.0 / 13824.0;
+    private const double A64 = 44275.0 / 110592.0, A65 = 253.0 / 4096.0;
+
+    // Fifth-order weights (propagated) and the differences to the fourth-order weights (error estimate).
+    private const double B1 = 37.0 / 378.0, B3 = 250.0 / 621.0, B4 = 125.0 / 594.0, B6 = 512.0 / 1771.0;
+    private const double E1 = B1 - (2825.0 / 27648.0);
+    private const double E3 = B3 - (18575.0 / 48384.0);
+    private const double E4 = B4 - (13525.0 / 55296.0);
+    private const double E5 = -277.0 / 14336.0;
+    private const double E6 = B6 - 0.25;
+
+    // Not readonly on purpose: calling a method of a readonly field of an unconstrained-readonly
+    // generic struct makes a defensive copy of the system on every evaluation.
+#pragma warning disable IDE0044
+    private TSystem _system;
+#pragma warning restore IDE0044
+    private readonly int _n;
+    private readonly Span<double> _y;
+    private readonly Span<double> _dydt;
+    private readonly Span<double> _yNew;
+    private readonly Span<double> _err;
+    private readonly Span<double> _k2;
+    private readonly Span<double> _k3;
+    private readonly Span<double> _k4;
+    private readonly Span<double> _k5;
+    private readonly Span<double> _k6;
+    private readonly Span<double> _tmp;
+    private readonly StepControl _control;
+
+    /// <summary>Creates an integrator over caller-owned storage.</summary>
+    /// <param name="system">The system (copied; it is a struct).</param>
+    /// <param name="control">Tolerances and step limits.</param>
+    /// <param name="workspace">At least <see cref="WorkspacePerComponent"/> * dimension doubles.</param>
+    public CashKarpIntegrator(TSystem system, in StepControl control, Span<double> workspace)
+    {
+        _system = system;
+        _n = system.Dimension;
+        if (workspace.Length < WorkspacePerComponent * _n)
+        {
+            throw new ArgumentException($"workspace needs {WorkspacePerComponent * _n} doubles", nameof(workspace));
+        }
+
+        int n = _n;
+        _y = workspace.Slice(0, n);
+        _dydt = workspace.Slice(n, n);
+        _yNew = workspace.Slice(2 * n, n);
+        _err = workspace.Slice(3 * n, n);
+        _k2 = workspace.Slice(4 * n, n);
+        _k3 = workspace.Slice(5 * n, n);
+        _k4 = workspace.Slice(6 * n, n);
+        _k5 = workspace.Slice(7 * n, n);
+        _k6 = workspace.Slice(8 * n, n);
+        _tmp = workspace.Slice(9 * n, n);
+        _control = control;
+        Evaluations = 0;
+        AcceptedSteps = 0;
+        RejectedSteps = 0;
+    }
+
+    /// <summary>Gets the committed state.</summary>
+    public readonly ReadOnlySpan<double> State => _y;
+
+    /// <summary>Gets f(<see cref="State"/>).</summary>
+    public readonly ReadOnlySpan<double> Derivative => _dydt;
+
+    /// <summary>Gets the result of the last trial step (not yet committed).</summary>
+    public readonly ReadOnlySpan<double> Proposed => _yNew;
+
+    /// <summary>Gets the number of right-hand-side evaluations so far.</summary>
+    public long Evaluations { readonly get; private set; }
+
+    /// <summary>Gets the number of committed steps.</summary>
+    public int AcceptedSteps { readonly get; private set; }
+
+    /// <summary>Gets the number of trial steps rejected by the error test.</summary>
+    public int RejectedSteps { readonly get; private set; }
+
+    /// <summary>Gets the system, so a caller can read its constants.</summary>
+    public readonly TSystem System => _system;
+
+    /// <summary>Starts from <paramref name="y0"/>.</summary>
+    /// <param name="y0">The start state.</param>
+    public void Reset(ReadOnlySpan<double> y0)
+    {
+        y0.Slice(0, _n).CopyTo(_y);
+        _system.Evaluate(_y, _dydt);
+        Evaluations++;
+    }
+
+    /// <summary>
+    /// Replaces the committed state (for example after a reflection of coordinates at an event) and
+    /// re-evaluates the derivative so the invariant holds.
+    /// </summary>
+    /// <param name="index">The component.</param>
+    /// <param name="value">Its new value.</param>
+    public void SetComponent(int index, double value)
+    {
+        _y[index] = value;
+    }
+
+    /// <summary>Re-evaluates f at the committed state after <see cref="SetComponent"/> calls.</summary>
+    public void Refresh()
+    {
+        _system.Evaluate(_y, _dydt);
+        Evaluations++;
+    }
+
+    /// <summary>
+    /// A starting step from the usual estimate (Hairer, Norsett and Wanner, Solving ODE I, II.4),
+    /// in the same error norm as the step control. Costs one evaluation.
+    /// </summary>
+    /// <returns>The suggested first step.</returns>
+    public double InitialStep()
+    {
+        double d0 = 0, d1 = 0;
+        for (int i = 0; i < _n; i++)
+        {
+            double scale = _control.Absolute + (_control.Relative * Math.Abs(_y[i]));
+            d0 = Math.Max(d0, Math.Abs(_y[i]) / scale);
+            d1 = Math.Max(d1, Math.Abs(_dydt[i]) / scale);
+        }
+
+        double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+        h0 = Math.Min(h0, _control.MaxStep);
+        for (int i = 0; i < _n; i++)
+        {
+            _tmp[i] = _y[i] + (h0 * _dydt[i]);
+        }
+
+        _system.Evaluate(_tmp, _k2);
+        Evaluations++;
+        double d2 = 0;
+        for (int i = 0; i < _n; i++)
+        {
+            double scale = _control.Absolute + (_control.Relative * Math.Abs(_y[i]));
+            d2 = Math.Max(d2, Math.Abs(_k2[i] - _dydt[i]) / scale);
+        }
+
+        d2 /= h0;
+        double dMax = Math.Max(d1, d2);
+        double h1 = dMax <= 1e-15 ? Math.Max(1e-6, h0 * 1e-3) : Math.Pow(0.01 / dMax, 0.2);
+        double h = Math.Min(100 * h0, h1);
+        return Math.Clamp(h, _control.MinStep, _control.MaxStep);
+    }
+
+    /// <summary>
+    /// Finds an acceptable step of at most <paramref name="hMax"/>, leaving its result in
+    /// <see cref="Proposed"/>. The state is not changed.
+    /// </summary>
+    /// <param name="h">In: the step to try. Out: the step to try next.</param>
+    /// <param name="hMax">The most this step may be (for example a cap from the caller's geometry).</param>
+    /// <param name="hTaken">The accepted step.</param>
+    /// <returns>False when the step would have to be smaller than <see cref="StepControl.MinStep"/>.</returns>
+    public bool TryAdvance(ref double h, double hMax, out double hTaken)
+    {
+        double limit = Math.Min(hMax, _control.MaxStep);
+        double hTry = Math.Min(h, limit);
+        while (true)
+        {
+            double err = StepExact(hTry);
+            if (err <= 1.0)
+            {
+                hTaken = hTry;
+                double growth = err == 0 ? StepControl.MaxGrowth : StepControl.Safety * Math.Pow(err, -0.2);
+                h = hTry * Math.Min(StepControl.MaxGrowth, Math.Max(1.0, growth));
+                return true;
+            }
+
+            RejectedSteps++;
+
+            // NaN or infinite error (a stage left the domain): shrink as hard as allowed.
+            double shrink = double.IsFinite(err) ? StepControl.Safety * Math.Pow(err, -0.25) : StepControl.MaxShrink;
+            hTry *= Math.Max(StepControl.MaxShrink, shrink);
+            if (hTry < _control.MinStep)
+            {
+                hTaken = 0;
+                h = hTry;
+                return false;
+            }
+        }
+    }
+
+    /// <summary>
+    /// One Cash-Karp step of exactly <paramref name="h"/> from the committed state into
+    /// <see cref="Proposed"/>. Costs five evaluations.
+    /// </summary>
+    /// <param name="h">The step.</param>
+    /// <returns>The error norm of the step (NaN-safe: a non-finite estimate is returned as infinity).</returns>
+    public double StepExact(double h)
+    {
+        int n = _n;
+        Span<double> y = _y, k1 = _dydt, tmp = _tmp;
+        Span<double> k2 = _k2, k3 = _k3, k4 = _k4, k5 = _k5, k6 = _k6;
+
+        for (int i = 0; i < n; i++)
+        {
+            tmp[i] = y[i] + (h * A21 * k1[i]);
+        }
+
+        _system.Evaluate(tmp, k2);
+        for (int i = 0; i < n; i++)
+        {
+            tmp[i] = y[i] + (h * ((A31 * k1[i]) + (A32 * k2[i])));
+        }
+
+        _system.Evaluate(tmp, k3);
+        for (int i = 0; i < n; i++)
+        {
+            tmp[i] = y[i] + (h * ((A41 * k1[i]) + (A42 * k2[i]) + (A43 * k3[i])));
+        }
+
+        _system.Evaluate(tmp, k4);
+        for (int i = 0; i < n; i++)
+        {
+            tmp[i] = y[i] + (h * ((A51 * k1[i]) + (A52 * k2[i]) + (A53 * k3[i]) + (A54 * k4[i])));
+        }
+
+        _system.Evaluate(tmp, k5);
+        for (int i = 0; i < n; i++)
+        {
+            tmp[i] = y[i] + (h * ((A61 * k1[i]) + (A62 * k2[i]) + (A63 * k3[i]) + (A64 * k4[i]) + (A65 * k5[i])));
+        }
+
+        _system.Evaluate(tmp, k6);
+        Evaluations += 5;
+
+        double norm = 0;
+        Span<double> yNew = _yNew, err = _err;
+        for (int i = 0; i < n; i++)
+        {
+            yNew[i] = y[i] + (h * ((B1 * k1[i]) + (B3 * k3[i]) + (B4 * k4[i]) + (B6 * k6[i])));
+            err[i] = h * ((E1 * k1[i]) + (E3 * k3[i]) + (E4 * k4[i]) + (E5 * k5[i]) + (E6 * k6[i]));
+            double scale = _control.Absolute + (_control.Relative * Math.Max(Math.Abs(y[i]), Math.Abs(yNew[i])));
+            norm = Math.Max(norm, Math.Abs(err[i]) / scale);
+        }
+
+        // Math.Max propagates NaN; make it an unambiguous rejection.
+        return double.IsNaN(norm) ? double.PositiveInfinity : norm;
+    }
+
+    /// <summary>Makes <see cref="Proposed"/> the committed state. Costs one evaluation.</summary>
+    public void Commit()
+    {
+        _yNew.CopyTo(_y);
+        _system.Evaluate(_y, _dydt);
+        Evaluations++;
+        AcceptedSteps++;
+    }
+}

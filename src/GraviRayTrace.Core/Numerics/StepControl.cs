@@ -1,0 +1,63 @@
+using System;
+
+namespace GraviRayTrace.Numerics;
+
+/// <summary>
+/// Settings of the adaptive step-size controller.
+/// </summary>
+/// <remarks>
+/// Error norm: the maximum over components i of |e_i| / (Absolute + Relative * max(|y_i|, |y_new,i|)),
+/// where e is the Cash-Karp embedded error estimate (fifth minus fourth order solution). A step is
+/// accepted when the norm is at most 1. The fifth-order solution is propagated (local extrapolation).
+/// </remarks>
+public readonly record struct StepControl
+{
+    /// <summary>Creates step control settings.</summary>
+    /// <param name="absolute">Absolute tolerance, &gt; 0.</param>
+    /// <param name="relative">Relative tolerance, &gt;= 0.</param>
+    /// <param name="minStep">Smallest step size; a step that would need less fails.</param>
+    /// <param name="maxStep">Largest step size.</param>
+    public StepControl(double absolute, double relative, double minStep, double maxStep)
+    {
+        if (!(absolute > 0) || !double.IsFinite(absolute))
+        {
+            throw new ArgumentOutOfRangeException(nameof(absolute), absolute, "must be a finite number > 0");
+        }
+
+        if (!(relative >= 0) || !double.IsFinite(relative))
+        {
+            throw new ArgumentOutOfRangeException(nameof(relative), relative, "must be a finite number >= 0");
+        }
+
+        if (!(minStep > 0) || !(maxStep >= minStep))
+        {
+            throw new ArgumentOutOfRangeException(nameof(minStep), minStep, "need 0 < minStep <= maxStep");
+        }
+
+        Absolute = absolute;
+        Relative = relative;
+        MinStep = minStep;
+        MaxStep = maxStep;
+    }
+
+    /// <summary>Gets the absolute tolerance.</summary>
+    public double Absolute { get; }
+
+    /// <summary>Gets the relative tolerance.</summary>
+    public double Relative { get; }
+
+    /// <summary>Gets the smallest allowed step.</summary>
+    public double MinStep { get; }
+
+    /// <summary>Gets the largest allowed step.</summary>
+    public double MaxStep { get; }
+
+    /// <summary>Safety factor applied to the optimal step estimate.</summary>
+    public const double Safety = 0.9;
+
+    /// <summary>The most a step may grow from one accepted step to the next.</summary>
+    public const double MaxGrowth = 5.0;
+
+    /// <summary>The most a rejected step shrinks in one retry.</summary>
+    public const double MaxShrink = 0.1;
+}

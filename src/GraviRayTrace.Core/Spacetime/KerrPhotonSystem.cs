@@ -1,0 +1,98 @@
+using System;
+using System.Runtime.CompilerServices;
+using GraviRayTrace.Numerics;
+
+namespace GraviRayTrace.Spacetime;
+
+/// <summary>
+/// The Kerr photon geodesic equations in Mino time (d lambda_M = d tau / Sigma, Mino 2003, PRD 67, 084027),
+/// in second-order form so that radial and polar turning points pass without square roots:
+/// <code>
+///   du/dλ = p_u,        dp_u/dλ = U'(u)/2 = (a² - η - λ²) u + 3 [η + (λ - a)²] u² - 2 a² η u³
+///   dχ/dλ = p_χ,        dp_χ/dλ = Θ'(χ)/2 = -a² sin χ cos χ + λ² cos χ / sin³ χ
+///   dφ/dλ = a u (2 - a λ u) / (1 - 2u + a² u²) + λ / sin² χ
+/// </code>
+/// Here u = 1/r (it reaches 0, infinity, in finite Mino time, and R(r) = r^4 U(u) makes the radial
+/// motion a quartic polynomial: no loss of precision however far the observer is), and χ is the polar
+/// angle measured from the nearer pole (χ = θ in the northern hemisphere, π - θ in the southern),
+/// so that angles next to either pole keep full relative precision. The equations are invariant under
+/// θ → π - θ, so the tracer mirrors χ at each equator crossing and the same system serves both hemispheres.
+/// The φ equation is a/Δ (r² + a² - aλ) + λ/sin²θ - a rewritten with Δ = r² (1 - 2u + a² u²).
+/// First integrals: p_u² = U(u) and p_χ² = Θ(χ), which together are the null condition with Carter's constant.
+/// </summary>
+/// <remarks>State layout: [u, p_u, χ, p_χ, φ]. One sin/cos pair per evaluation; no allocation.</remarks>
+public readonly struct KerrPhotonSystem : IOdeSystem
+{
+    /// <summary>Index of u = 1/r.</summary>
+    public const int U = 0;
+
+    /// <summary>Index of p_u = du/dλ.</summary>
+    public const int PU = 1;
+
+    /// <summary>Index of χ, the polar angle from the nearer pole.</summary>
+    public const int Chi = 2;
+
+    /// <summary>Index of p_χ = dχ/dλ.</summary>
+    public const int PChi = 3;
+
+    /// <summary>Index of φ.</summary>
+    public const int Phi = 4;
+
+    /// <summary>The state dimension.</summary>
+    public const int StateSize = 5;
+
+    private readonly double _a;
+    private readonly double _a2;
+    private readonly double _lambda;
+    private readonly double _lambda2;
+    private readonly double _aLambda;
+    private readonly double _c1;
+    private readonly double _c2;
+    private readonly double _c3;
+
+    /// <summary>Creates the system for one photon.</summary>
+    /// <param name="constants">The photon's constants of motion.</param>
+    public KerrPhotonSystem(in PhotonConstants constants)
+    {
+        Constants = constants;
+        _a = constants.Spin;
+        _a2 = _a * _a;
+        _lambda = constants.Lambda;
+        _lambda2 = _lambda * _lambda;
+        _aLambda = _a * _lambda;
+
+        // U'(u)/2 = c1 u + c2 u^2 + c3 u^3 with U = 1 + U2 u^2 + U3 u^3 + U4 u^4.
+        _c1 = constants.U2;
+        _c2 = 1.5 * constants.U3;
+        _c3 = 2 * constants.U4;
+    }
+
+    /// <summary>Gets the constants of motion.</summary>
+    public PhotonConstants Constants { get; }
+
+    /// <inheritdoc />
+    public int Dimension => StateSize;
+
+    /// <inheritdoc />
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public void Evaluate(ReadOnlySpan<double> y, Span<double> dydt)
+    {
+        double u = y[U];
+        double chi = y[Chi];
+        (double sin, double cos) = DetMath.SinCos(chi);
+        double inverseSin2 = 1.0 / (sin * sin);
+
+        // Delta / r^2: zero on the horizons; the tracer stops before the outer one.
+        double deltaOverR2 = 1 - (2 * u) + (_a2 * u * u);
+
+        dydt[U] = y[PU];
+        dydt[PU] = u * (_c1 + (u * (_c2 + (u * _c3))));
+        dydt[Chi] = y[PChi];
+
+        // lambda = 0 rays pass through the pole; keep their polar force finite there (0 * inf would be NaN).
+        double lambdaForce = _lambda2 == 0 ? 0 : _lambda2 * cos * inverseSin2 / sin;
+        dydt[PChi] = (-_a2 * sin * cos) + lambdaForce;
+        double lambdaTwist = _lambda == 0 ? 0 : _lambda * inverseSin2;
+        dydt[Phi] = (_a * u * (2 - (_aLambda * u)) / deltaOverR2) + lambdaTwist;
+    }
+}
