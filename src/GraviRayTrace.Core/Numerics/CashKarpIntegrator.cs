@@ -12,6 +12,8 @@ namespace GraviRayTrace.Numerics;
 /// finds an acceptable step and leaves its result in <see cref="Proposed"/> without committing it; the
 /// caller inspects it (events), then calls <see cref="Commit"/>, or <see cref="StepExact"/> with a
 /// shorter step (to land on an event) followed by <see cref="Commit"/>.</para>
+/// <para>Committed states are projected onto the system's invariants (<see cref="IOdeSystem.Project"/>);
+/// trial states are not, so the error estimate is the method's own.</para>
 /// <para>Invariants: <see cref="Derivative"/> always holds f(<see cref="State"/>), so a step costs five
 /// new evaluations plus one at commit, six in all; nothing is allocated: all storage is the caller's
 /// workspace (usually stack memory).</para>
@@ -83,6 +85,7 @@ public ref struct CashKarpIntegrator<TSystem>
         _tmp = workspace.Slice(9 * n, n);
         _control = control;
         Evaluations = 0;
+        MaxProjection = 0;
         AcceptedSteps = 0;
         RejectedSteps = 0;
     }
@@ -104,6 +107,9 @@ public ref struct CashKarpIntegrator<TSystem>
 
     /// <summary>Gets the number of trial steps rejected by the error test.</summary>
     public int RejectedSteps { readonly get; private set; }
+
+    /// <summary>Gets the largest invariant violation corrected at any commit (see <see cref="IOdeSystem.Project"/>).</summary>
+    public double MaxProjection { readonly get; private set; }
 
     /// <summary>Gets the system, so a caller can read its constants.</summary>
     public readonly TSystem System => _system;
@@ -168,7 +174,7 @@ public ref struct CashKarpIntegrator<TSystem>
 
         d2 /= h0;
         double dMax = Math.Max(d1, d2);
-        double h1 = dMax <= 1e-15 ? Math.Max(1e-6, h0 * 1e-3) : Math.Pow(0.01 / dMax, 0.2);
+        double h1 = dMax <= 1e-15 ? Math.Max(1e-6, h0 * 1e-3) : 1.0 / DetMath.InverseFifthRoot(0.01 / dMax);
         double h = Math.Min(100 * h0, h1);
         return Math.Clamp(h, _control.MinStep, _control.MaxStep);
     }
@@ -191,7 +197,8 @@ public ref struct CashKarpIntegrator<TSystem>
             if (err <= 1.0)
             {
                 hTaken = hTry;
-                double growth = err == 0 ? StepControl.MaxGrowth : StepControl.Safety * Math.Pow(err, -0.2);
+                // err^(-1/5) and err^(-1/4) from basic operations only, so step sequences are the same on every machine.
+                double growth = err == 0 ? StepControl.MaxGrowth : StepControl.Safety * DetMath.InverseFifthRoot(err);
                 h = hTry * Math.Min(StepControl.MaxGrowth, Math.Max(1.0, growth));
                 return true;
             }
@@ -199,7 +206,7 @@ public ref struct CashKarpIntegrator<TSystem>
             RejectedSteps++;
 
             // NaN or infinite error (a stage left the domain): shrink as hard as allowed.
-            double shrink = double.IsFinite(err) ? StepControl.Safety * Math.Pow(err, -0.25) : StepControl.MaxShrink;
+            double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
             hTry *= Math.Max(StepControl.MaxShrink, shrink);
             if (hTry < _control.MinStep)
             {
@@ -268,9 +275,13 @@ public ref struct CashKarpIntegrator<TSystem>
         return double.IsNaN(norm) ? double.PositiveInfinity : norm;
     }
 
-    /// <summary>Makes <see cref="Proposed"/> the committed state. Costs one evaluation.</summary>
+    /// <summary>
+    /// Makes <see cref="Proposed"/> the committed state, after the system's projection onto its invariants.
+    /// Costs one evaluation.
+    /// </summary>
     public void Commit()
     {
+        MaxProjection = Math.Max(MaxProjection, _system.Project(_yNew));
         _yNew.CopyTo(_y);
         _system.Evaluate(_y, _dydt);
         Evaluations++;

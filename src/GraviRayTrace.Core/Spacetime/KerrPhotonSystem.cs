@@ -20,7 +20,14 @@ namespace GraviRayTrace.Spacetime;
 /// The φ equation is a/Δ (r² + a² - aλ) + λ/sin²θ - a rewritten with Δ = r² (1 - 2u + a² u²).
 /// First integrals: p_u² = U(u) and p_χ² = Θ(χ), which together are the null condition with Carter's constant.
 /// </summary>
-/// <remarks>State layout: [u, p_u, χ, p_χ, φ]. One sin/cos pair per evaluation; no allocation.</remarks>
+/// <remarks>
+/// <para>State layout: [u, p_u, χ, p_χ, φ]. One sin/cos pair per evaluation; no allocation.</para>
+/// <para>Why <see cref="Project"/> matters: near the photon shell a ray's fate and winding depend on its
+/// constants through ln(1/ε), ε its distance from the critical curve, so an error δ in the first integral
+/// p_u² = U(u) acts like an error δ in the constants and is amplified by about 1/ε (measured: direction
+/// error ≈ tolerance / ε without projection). The constants are exact parameters here, so restoring both
+/// first integrals after every step leaves only a phase error along the true orbit, which is not amplified.</para>
+/// </remarks>
 public readonly struct KerrPhotonSystem : IOdeSystem
 {
     /// <summary>Index of u = 1/r.</summary>
@@ -94,5 +101,44 @@ public readonly struct KerrPhotonSystem : IOdeSystem
         dydt[PChi] = (-_a2 * sin * cos) + lambdaForce;
         double lambdaTwist = _lambda == 0 ? 0 : _lambda * inverseSin2;
         dydt[Phi] = (_a * u * (2 - (_aLambda * u)) / deltaOverR2) + lambdaTwist;
+    }
+
+    /// <summary>
+    /// Restores p_u² = U(u) and p_χ² = Θ(χ) by one Gauss-Newton step each along the gradient of the
+    /// constraint g: (x, p) -= g ∇g / |∇g|², with ∇g = (-U'(u), 2 p_u) and (-Θ'(χ), 2 p_χ). The step is of
+    /// the size of the local error, so it keeps the integrator's order; it reduces g to O(g²).
+    /// </summary>
+    /// <param name="y">The state.</param>
+    /// <returns>max(|p_u² - U(u)|, |p_χ² - Θ(χ)|) before the correction.</returns>
+    public double Project(Span<double> y)
+    {
+        double u = y[U], pu = y[PU];
+        double g = (pu * pu) - Constants.RadialPotential(u);
+        double dU = Constants.RadialPotentialDerivative(u);
+        double norm2 = (dU * dU) + (4 * pu * pu);
+        if (norm2 > 0 && double.IsFinite(g))
+        {
+            double k = g / norm2;
+            y[U] = u + (k * dU);
+            y[PU] = pu - (2 * k * pu);
+        }
+
+        double chi = y[Chi], pChi = y[PChi];
+        (double sin, double cos) = DetMath.SinCos(chi);
+        double inverseSin2 = 1.0 / (sin * sin);
+        double c2 = cos * cos;
+        double lambdaTerm = _lambda2 == 0 ? 0 : _lambda2 * c2 * inverseSin2;
+        double theta = Constants.Eta + (_a2 * c2) - lambdaTerm;
+        double dTheta = 2 * ((-_a2 * sin * cos) + (_lambda2 == 0 ? 0 : _lambda2 * cos * inverseSin2 / sin));
+        double gPolar = (pChi * pChi) - theta;
+        double normPolar2 = (dTheta * dTheta) + (4 * pChi * pChi);
+        if (normPolar2 > 0 && double.IsFinite(gPolar) && double.IsFinite(normPolar2))
+        {
+            double k = gPolar / normPolar2;
+            y[Chi] = chi + (k * dTheta);
+            y[PChi] = pChi - (2 * k * pChi);
+        }
+
+        return Math.Max(Math.Abs(g), Math.Abs(gPolar));
     }
 }

@@ -19,7 +19,7 @@ public readonly record struct RayLine(string IdJson, RayRequest Request, string?
 /// <summary>
 /// The JSON side of the <c>trace</c> contract: input keys id, spin, distance, inclination, alpha, beta,
 /// optional discInner, discOuter, tolerance (unknown keys are ignored); output keys id, outcome, theta,
-/// phi, r, crossings, steps, rhsEvaluations, radialDrift, polarDrift, and for errors message and field.
+/// phi, r, crossings, steps, rhsEvaluations, drift, and for errors message and field.
 /// </summary>
 public static class RayJson
 {
@@ -89,8 +89,7 @@ public static class RayJson
             writer.WriteNumber("crossings", result.Crossings);
             writer.WriteNumber("steps", result.Steps);
             writer.WriteNumber("rhsEvaluations", result.RhsEvaluations);
-            writer.WriteNumber("radialDrift", result.RadialDrift);
-            writer.WriteNumber("polarDrift", result.PolarDrift);
+            writer.WriteNumber("drift", result.Drift);
             if (result.Outcome == RayOutcome.Undetermined)
             {
                 writer.WriteString("reason", result.Reason == UndeterminedReason.StepBudget ? "step budget exhausted" : "step size underflow");

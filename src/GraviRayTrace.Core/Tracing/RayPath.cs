@@ -2,6 +2,7 @@ using System;
 using System.Collections.Generic;
 using System.Globalization;
 using System.Text;
+using GraviRayTrace.Numerics;
 
 namespace GraviRayTrace.Tracing;
 
@@ -48,9 +49,11 @@ public struct RayPathRecorder : IRayObserver
             }
 
             double rho = Math.Sqrt((p.R * p.R) + (spin * spin));
-            double x = rho * Math.Sin(p.Theta) * Math.Cos(p.Phi);
-            double y = rho * Math.Sin(p.Theta) * Math.Sin(p.Phi);
-            double z = p.R * Math.Cos(p.Theta);
+            (double sinTheta, double cosTheta) = DetMath.SinCos(p.Theta);
+            (double sinPhi, double cosPhi) = DetMath.SinCos(p.Phi);
+            double x = rho * sinTheta * cosPhi;
+            double y = rho * sinTheta * sinPhi;
+            double z = p.R * cosTheta;
             text.Append(CultureInfo.InvariantCulture, $"{p.MinoTime:R},{p.R:R},{p.Theta:R},{p.Phi:R},{x:R},{y:R},{z:R}\n");
         }
 

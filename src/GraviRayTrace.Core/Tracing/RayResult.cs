@@ -38,8 +38,11 @@ public enum UndeterminedReason
 /// <param name="Steps">Accepted integration steps (including the short steps that land on events).</param>
 /// <param name="RejectedSteps">Trial steps rejected by the error test or the domain check.</param>
 /// <param name="RhsEvaluations">Right-hand-side evaluations.</param>
-/// <param name="RadialDrift">|p_u^2 - U(u)| at the end: the radial first integral's error.</param>
-/// <param name="PolarDrift">|p_theta^2 - Theta(theta)| at the end: the error of Carter's constant.</param>
+/// <param name="Drift">
+/// The largest violation of the separated first integrals, p_u^2 = U(u) (the null condition) and
+/// p_theta^2 = Theta(theta) (Carter's constant), that any step made before the tracer restored them.
+/// L and Q are exact parameters of the equations, so this is the whole of the conserved-quantity error.
+/// </param>
 /// <param name="MinoTime">Mino time elapsed.</param>
 /// <param name="Reason">Why the ray is undetermined, if it is.</param>
 public readonly record struct RayResult(
@@ -51,7 +54,6 @@ public readonly record struct RayResult(
     int Steps,
     int RejectedSteps,
     long RhsEvaluations,
-    double RadialDrift,
-    double PolarDrift,
+    double Drift,
     double MinoTime,
     UndeterminedReason Reason);

@@ -289,12 +289,6 @@ public static class RayTracer
 
     private static RayResult Finish(ref CashKarpIntegrator<KerrPhotonSystem> integrator, RayOutcome outcome, double theta, double phi, double r, int crossings, int extraRejections, double mino, UndeterminedReason reason)
     {
-        ReadOnlySpan<double> y = integrator.State;
-        PhotonConstants constants = integrator.System.Constants;
-        double pu = y[KerrPhotonSystem.PU], pChi = y[KerrPhotonSystem.PChi];
-        (double sin, double cos) = DetMath.SinCos(y[KerrPhotonSystem.Chi]);
-        double radialDrift = Math.Abs((pu * pu) - constants.RadialPotential(y[KerrPhotonSystem.U]));
-        double polarDrift = Math.Abs((pChi * pChi) - constants.PolarPotential(sin, cos));
         return new RayResult(
             outcome,
             theta,
@@ -304,8 +298,7 @@ public static class RayTracer
             integrator.AcceptedSteps,
             integrator.RejectedSteps + extraRejections,
             integrator.Evaluations,
-            radialDrift,
-            polarDrift,
+            integrator.MaxProjection,
             mino,
             reason);
     }

@@ -1,0 +1,97 @@
+using System;
+using GraviRayTrace.Numerics;
+using Xunit;
+
+namespace GraviRayTrace.Tests.Numerics;
+
+public class DetMathTests
+{
+    private static double Ulps(double x, double reference)
+    {
+        double ulp = Math.Max(Math.BitIncrement(Math.Abs(reference)) - Math.Abs(reference), double.Epsilon);
+        return Math.Abs(x - reference) / ulp;
+    }
+
+    [Fact]
+    public void SinCosAgreeWithTheRuntimeWithinOneUlp()
+    {
+        var random = new Random(20261213);
+        for (int i = 0; i < 200_000; i++)
+        {
+            // Mostly the tracer's range (near [0, pi/2]), plus wide arguments for the reduction.
+            double x = i % 4 == 0 ? (random.NextDouble() - 0.5) * 2e5 : (random.NextDouble() * 2.2) - 0.3;
+            (double s, double c) = DetMath.SinCos(x);
+            Assert.True(Ulps(s, Math.Sin(x)) <= 1 || Math.Abs(s - Math.Sin(x)) < 1e-300, $"sin({x:R}) = {s:R}, runtime {Math.Sin(x):R}");
+            Assert.True(Ulps(c, Math.Cos(x)) <= 1 || Math.Abs(c - Math.Cos(x)) < 1e-300, $"cos({x:R}) = {c:R}, runtime {Math.Cos(x):R}");
+        }
+    }
+
+    [Theory]
+    [InlineData(0.0)]
+    [InlineData(1e-20)]
+    [InlineData(Math.PI / 2)]
+    [InlineData(Math.PI)]
+    [InlineData(-Math.PI / 4)]
+    [InlineData(1e5)]
+    public void SinCosAtSpecialArguments(double x)
+    {
+        (double s, double c) = DetMath.SinCos(x);
+        Assert.True(Ulps(s, Math.Sin(x)) <= 1);
+        Assert.True(Ulps(c, Math.Cos(x)) <= 1);
+    }
+
+    [Fact]
+    public void SinCosOutsideTheReducibleRangeIsNaN()
+    {
+        Assert.True(double.IsNaN(DetMath.SinCos(1e7).Sin));
+        Assert.True(double.IsNaN(DetMath.SinCos(double.PositiveInfinity).Cos));
+    }
+
+    [Theory]
+    [InlineData(0.0, 0.0, 1.0)]
+    [InlineData(0.5, 1.0, 0.0)]
+    [InlineData(1.0, 0.0, -1.0)]
+    [InlineData(1.5, -1.0, 0.0)]
+    [InlineData(-0.5, -1.0, 0.0)]
+    public void SinCosPiIsExactAtHalfTurns(double x, double sin, double cos)
+    {
+        (double s, double c) = DetMath.SinCosPi(x);
+        Assert.Equal(sin, s);
+        Assert.Equal(cos, c);
+    }
+
+    [Fact]
+    public void SinCosPiMatchesTheRuntime()
+    {
+        for (double x = -3; x < 3; x += 0.0137)
+        {
+            (double s, double c) = DetMath.SinCosPi(x);
+            // The runtime's SinCosPi reduces exactly too; both round to within an ulp or two.
+            (double sinPi, double cosPi) = double.SinCosPi(x);
+            Assert.Equal(sinPi, s, 4e-16);
+            Assert.Equal(cosPi, c, 4e-16);
+        }
+    }
+
+    [Theory]
+    [InlineData(27.0)]
+    [InlineData(2.0)]
+    [InlineData(1e-30)]
+    [InlineData(3.5e200)]
+    [InlineData(-8.0)]
+    public void CubeRootIsAccurate(double x)
+    {
+        Assert.True(Ulps(DetMath.Cbrt(x), Math.Cbrt(x)) <= 1);
+    }
+
+    [Theory]
+    [InlineData(1.0)]
+    [InlineData(32.0)]
+    [InlineData(1e-12)]
+    [InlineData(7.3e9)]
+    public void InverseFifthRootIsAccurate(double x)
+    {
+        // A step-size factor needs a few ulps, not correct rounding: root then reciprocal, two roundings.
+        Assert.True(Ulps(DetMath.InverseFifthRoot(x), Math.Pow(x, -0.2)) <= 4);
+    }
+}
