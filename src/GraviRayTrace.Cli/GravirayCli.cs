@@ -24,6 +24,8 @@ public static class GravirayCli
     {
         var root = new RootCommand("GraviRayTrace: renders what a rotating (Kerr) black hole with a thin accretion disc looks like.");
         root.Subcommands.Add(new TraceCommand());
+        root.Subcommands.Add(new StillCommand());
+        root.Subcommands.Add(new TextureCommand());
         return root;
     }
 

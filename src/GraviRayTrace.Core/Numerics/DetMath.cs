@@ -12,7 +12,7 @@ namespace GraviRayTrace.Numerics;
 /// Sine and cosine are FreeBSD's msun (fdlibm) kernels k_sin.c and k_cos.c with the medium-range
 /// Cody-Waite reduction of e_rem_pio2.c: error below 1 ulp for |x| &lt; 2^19 * pi/2. Arguments beyond
 /// that range, which only arise in trial stages of a step that will be rejected, give NaN, which
-/// the step control treats as a rejection.
+/// the step control treats as a rejection. Exp and Log are fdlibm's e_exp.c and e_log.c (below 1 ulp).
 /// </remarks>
 public static class DetMath
 {
@@ -101,6 +101,146 @@ public static class DetMath
             _ => (-c, s),
         };
     }
+
+    private const double Ln2Hi = 6.93147180369123816490e-01;
+    private const double Ln2Lo = 1.90821492927058770002e-10;
+    private const double InvLn2 = 1.44269504088896338700e+00;
+    private const double P1 = 1.66666666666666019037e-01;
+    private const double P2 = -2.77777777770155933842e-03;
+    private const double P3 = 6.61375632143793436117e-05;
+    private const double P4 = -1.65339022054652515390e-06;
+    private const double P5 = 4.13813679705723846039e-08;
+    private const double Lg1 = 6.666666666666735130e-01;
+    private const double Lg2 = 3.999999999940941908e-01;
+    private const double Lg3 = 2.857142874366239149e-01;
+    private const double Lg4 = 2.222219843214978396e-01;
+    private const double Lg5 = 1.818357216161805012e-01;
+    private const double Lg6 = 1.531383769920937332e-01;
+    private const double Lg7 = 1.479819860511658591e-01;
+
+    /// <summary>e^x (fdlibm e_exp.c).</summary>
+    /// <param name="x">The exponent.</param>
+    /// <returns>e^x.</returns>
+    public static double Exp(double x)
+    {
+        if (double.IsNaN(x))
+        {
+            return x;
+        }
+
+        if (x > 7.09782712893383973096e+02)
+        {
+            return double.PositiveInfinity;
+        }
+
+        if (x < -7.45133219101941108420e+02)
+        {
+            return 0;
+        }
+
+        double hi = 0, lo = 0;
+        int k = 0;
+        double ax = Math.Abs(x);
+        if (ax > 0.5 * 0.6931471805599453)
+        {
+            // x = k ln2 + r with |r| <= ln2/2, r kept as hi - lo.
+            k = ax < 1.5 * 0.6931471805599453 ? (x < 0 ? -1 : 1) : (int)Math.Round(x * InvLn2, MidpointRounding.ToEven);
+            hi = x - (k * Ln2Hi);
+            lo = k * Ln2Lo;
+            x = hi - lo;
+        }
+        else if (ax < 3.725290298461914e-9)
+        {
+            return 1 + x;
+        }
+
+        double t = x * x;
+        double c = x - (t * (P1 + (t * (P2 + (t * (P3 + (t * (P4 + (t * P5)))))))));
+        if (k == 0)
+        {
+            return 1 - (((x * c) / (c - 2.0)) - x);
+        }
+
+        double y = 1 - ((lo - ((x * c) / (2.0 - c))) - hi);
+        return Math.ScaleB(y, k);
+    }
+
+    /// <summary>The natural logarithm (fdlibm e_log.c).</summary>
+    /// <param name="x">A number.</param>
+    /// <returns>ln x (NaN below 0, -infinity at 0).</returns>
+    public static double Log(double x)
+    {
+        if (double.IsNaN(x) || x < 0)
+        {
+            return double.NaN;
+        }
+
+        if (x == 0)
+        {
+            return double.NegativeInfinity;
+        }
+
+        if (double.IsPositiveInfinity(x))
+        {
+            return x;
+        }
+
+        int k = 0;
+        long bits = BitConverter.DoubleToInt64Bits(x);
+        int hx = (int)(bits >> 32);
+        if (hx < 0x00100000)
+        {
+            // Subnormal: scale up by 2^54.
+            k -= 54;
+            x *= 1.80143985094819840000e+16;
+            bits = BitConverter.DoubleToInt64Bits(x);
+            hx = (int)(bits >> 32);
+        }
+
+        k += (hx >> 20) - 1023;
+        hx &= 0x000fffff;
+        int i = (hx + 0x95f64) & 0x100000;
+
+        // Normalise x or x/2 into [sqrt(2)/2, sqrt(2)).
+        long low = bits & 0xffffffffL;
+        x = BitConverter.Int64BitsToDouble(((long)(hx | (i ^ 0x3ff00000)) << 32) | low);
+        k += i >> 20;
+        double f = x - 1.0;
+        double dk = k;
+        if ((0x000fffff & (2 + hx)) < 3)
+        {
+            if (f == 0)
+            {
+                return (dk * Ln2Hi) + (dk * Ln2Lo);
+            }
+
+            double rr = f * f * (0.5 - (0.33333333333333333 * f));
+            return k == 0 ? f - rr : (dk * Ln2Hi) - ((rr - (dk * Ln2Lo)) - f);
+        }
+
+        double s = f / (2.0 + f);
+        double z = s * s;
+        int ii = hx - 0x6147a;
+        double w = z * z;
+        int j = 0x6b851 - hx;
+        double t1 = w * (Lg2 + (w * (Lg4 + (w * Lg6))));
+        double t2 = z * (Lg1 + (w * (Lg3 + (w * (Lg5 + (w * Lg7))))));
+        ii |= j;
+        double r = t2 + t1;
+        if (ii > 0)
+        {
+            double hfsq = 0.5 * f * f;
+            return k == 0 ? f - (hfsq - (s * (hfsq + r))) : (dk * Ln2Hi) - ((hfsq - ((s * (hfsq + r)) + (dk * Ln2Lo))) - f);
+        }
+
+        return k == 0 ? f - (s * (f - r)) : (dk * Ln2Hi) - (((s * (f - r)) - (dk * Ln2Lo)) - f);
+    }
+
+    /// <summary>x^y for x &gt; 0 as exp(y ln x): a few ulps, the same bits everywhere.</summary>
+    /// <param name="x">A positive base.</param>
+    /// <param name="y">The exponent.</param>
+    /// <returns>x^y.</returns>
+    public static double Pow(double x, double y) => x == 0 ? (y > 0 ? 0 : double.PositiveInfinity) : Exp(y * Log(x));
 
     /// <summary>x^(-1/5) for x &gt; 0, by Newton's method (a step-size heuristic needs this often).</summary>
     /// <param name="x">A positive finite number.</param>

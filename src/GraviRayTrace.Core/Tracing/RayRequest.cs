@@ -40,6 +40,30 @@ public readonly record struct RayRequest(
     /// <summary>Gets the disc's outer radius (default: infinity).</summary>
     public double EffectiveDiscOuter => DiscOuter ?? double.PositiveInfinity;
 
+    /// <summary>The <c>graviray trace</c> command that traces exactly this ray (numbers round-trip).</summary>
+    /// <returns>The command line.</returns>
+    public string ToCommandLine()
+    {
+        var text = new System.Text.StringBuilder(FormattableString.Invariant(
+            $"graviray trace --spin {Spin:R} --distance {Distance:R} --inclination {InclinationDegrees:R} --alpha {Alpha:R} --beta {Beta:R}"));
+        if (DiscInner is double inner)
+        {
+            text.Append(FormattableString.Invariant($" --disc-inner {inner:R}"));
+        }
+
+        if (DiscOuter is double outer)
+        {
+            text.Append(FormattableString.Invariant($" --disc-outer {outer:R}"));
+        }
+
+        if (Tolerance is double tolerance)
+        {
+            text.Append(FormattableString.Invariant($" --tolerance {tolerance:R}"));
+        }
+
+        return text.ToString();
+    }
+
     /// <summary>
     /// Checks the request. The first problem found is returned with the name of the field at fault.
     /// </summary>

@@ -94,4 +94,36 @@ public class DetMathTests
         // A step-size factor needs a few ulps, not correct rounding: root then reciprocal, two roundings.
         Assert.True(Ulps(DetMath.InverseFifthRoot(x), Math.Pow(x, -0.2)) <= 4);
     }
+
+    [Fact]
+    public void ExpAndLogAgreeWithTheRuntimeWithinOneUlp()
+    {
+        var random = new Random(7);
+        for (int i = 0; i < 100_000; i++)
+        {
+            double x = (random.NextDouble() - 0.5) * 1400;
+            Assert.True(Ulps(DetMath.Exp(x), Math.Exp(x)) <= 1, $"exp({x:R})");
+            double y = Math.Exp((random.NextDouble() - 0.5) * 1400);
+            Assert.True(Ulps(DetMath.Log(y), Math.Log(y)) <= 1, $"log({y:R})");
+        }
+
+        Assert.Equal(1.0, DetMath.Exp(0));
+        Assert.Equal(0.0, DetMath.Log(1));
+        Assert.Equal(Math.E, DetMath.Exp(1), 1e-15);
+        Assert.True(Ulps(DetMath.Log(5e-324), Math.Log(5e-324)) <= 1);
+        Assert.True(double.IsNaN(DetMath.Log(-1)));
+        Assert.Equal(double.PositiveInfinity, DetMath.Exp(710));
+    }
+
+    [Fact]
+    public void PowIsCloseToTheRuntime()
+    {
+        foreach (double x in new[] { 0.001, 0.5, 2.0, 1234.5 })
+        {
+            foreach (double y in new[] { -2.4, 0.25, 1 / 2.4, 3.0 })
+            {
+                Assert.Equal(Math.Pow(x, y), DetMath.Pow(x, y), Math.Pow(x, y) * 1e-14);
+            }
+        }
+    }
 }

@@ -1,0 +1,113 @@
+using System;
+using GraviRayTrace.Numerics;
+using GraviRayTrace.Scenes;
+using GraviRayTrace.Tracing;
+
+namespace GraviRayTrace.Rendering;
+
+/// <summary>One pixel's ray: the <c>trace</c> request and the photon's conserved energy and angular momentum.</summary>
+/// <param name="Request">The ray in the trace contract (so <c>graviray trace</c> reproduces it).</param>
+/// <param name="Energy">Conserved E of the photon, in units where its energy in the camera's frame is 1.</param>
+/// <param name="AngularMomentum">Conserved L, same units.</param>
+public readonly record struct PixelRay(RayRequest Request, double Energy, double AngularMomentum);
+
+/// <summary>
+/// A pinhole camera in the frame of the zero-angular-momentum observer (ZAMO; Bardeen, Press and Teukolsky 1972,
+/// eq. 3.2), which exists everywhere outside the horizon (a static observer does not inside the ergosphere).
+/// </summary>
+/// <remarks>
+/// <para>Frame: forward = -e_r (toward the hole), up = -e_theta (north), right = +e_phi, rolled by CameraTilt.
+/// A pixel at normalised screen position (X, Y) (X in [-1, 1] across the width, Y up, square pixels, X shifted
+/// by 2 CameraYaw) looks along d = forward + tan(h)(X right + Y up), h the horizontal half field of view.</para>
+/// <para>The photon seen there arrives along n = -d. With Sigma = r^2 + a^2 cos^2, Delta = r^2 - 2r + a^2,
+/// A = (r^2 + a^2)^2 - a^2 Delta sin^2 and the ZAMO's omega = 2ar/A, its conserved quantities (local energy 1) are
+/// L = sqrt(A/Sigma) sin(theta) n_phi and E = sqrt(Sigma Delta / A) + omega L, and Theta(theta0) = Sigma n_theta^2 / E^2.
+/// So lambda = L/E gives alpha = -lambda / sin(theta0) and beta = sqrt(Sigma) d_up / E: the trace contract's ray
+/// with the same constants and start direction.</para>
+/// <para>The trace contract integrates d phi / d lambda_M = Phi(r, theta) with the photon's own constants (as the
+/// shared reference does) while r and theta run backward; the photon's true past path has the same r and theta and
+/// azimuth -phi. Sky and disc are therefore looked up at ViewAngle - phi.</para>
+/// </remarks>
+public sealed class Camera
+{
+    /// <summary>The closest a camera gets to the axis, degrees: the ZAMO's e_phi is undefined on it.</summary>
+    public const double MinimumPolarAngle = 1e-5;
+
+    private readonly SceneDescription _scene;
+    private readonly int _width;
+    private readonly int _height;
+    private readonly double _inclination;
+    private readonly double _sin;
+    private readonly double _sqrtSigma;
+    private readonly double _lFactor;
+    private readonly double _eRedshift;
+    private readonly double _omega;
+    private readonly double _tanHalf;
+    private readonly double _tiltSin;
+    private readonly double _tiltCos;
+
+    /// <summary>Creates the camera of a scene for an image size.</summary>
+    /// <param name="scene">The scene (validated).</param>
+    /// <param name="width">Image width in pixels.</param>
+    /// <param name="height">Image height in pixels.</param>
+    public Camera(SceneDescription scene, int width, int height)
+    {
+        ArgumentNullException.ThrowIfNull(scene);
+        _scene = scene;
+        _width = width;
+        _height = height;
+        _inclination = Math.Clamp(scene.ViewInclination, MinimumPolarAngle, 180 - MinimumPolarAngle);
+        (double s, double c) = DetMath.SinCosPi(_inclination / 180);
+        double a = scene.Spin, r = scene.ViewDistance;
+        double sigma = (r * r) + (a * a * c * c);
+        double delta = (r * r) - (2 * r) + (a * a);
+        double big = ((r * r) + (a * a)) * ((r * r) + (a * a));
+        double bigA = big - (a * a * delta * s * s);
+        _sin = s;
+        _sqrtSigma = Math.Sqrt(sigma);
+        _lFactor = Math.Sqrt(bigA / sigma) * s;
+        _eRedshift = Math.Sqrt(sigma * delta / bigA);
+        _omega = 2 * a * r / bigA;
+        (double halfSin, double halfCos) = DetMath.SinCos(scene.HalfFieldOfView);
+        _tanHalf = halfSin / halfCos;
+        (_tiltSin, _tiltCos) = DetMath.SinCosPi(scene.CameraTilt / 180);
+    }
+
+    /// <summary>Gets the camera's azimuth in radians (ViewAngle).</summary>
+    public double Azimuth => _scene.ViewAngle * (Math.PI / 180);
+
+    /// <summary>The ray through a point of the image, in pixel units from the top-left corner.</summary>
+    /// <param name="x">Horizontal position, 0 to width (pixel centres at i + 0.5).</param>
+    /// <param name="y">Vertical position, 0 to height, downward.</param>
+    /// <returns>The ray.</returns>
+    public PixelRay RayThrough(double x, double y)
+    {
+        double sx = ((2 * x / _width) - 1) + (2 * _scene.CameraYaw);
+        double sy = (1 - (2 * y / _height)) * _height / _width;
+        double rx = (_tiltCos * sx) - (_tiltSin * sy);
+        double ry = (_tiltSin * sx) + (_tiltCos * sy);
+        double right = rx * _tanHalf, up = ry * _tanHalf;
+        // The field of view is below 180 degrees, so d always points toward the hole: every ray starts inward,
+        // as the trace contract assumes.
+        double norm = Math.Sqrt(1 + (right * right) + (up * up));
+        right /= norm;
+        up /= norm;
+
+        // Arriving direction n = -d: n_phi = -right.
+        double angularMomentum = _lFactor * -right;
+        double energy = _eRedshift + (_omega * angularMomentum);
+        double lambda = angularMomentum / energy;
+        double alpha = -lambda / _sin;
+        double beta = _sqrtSigma * up / energy;
+        var request = new RayRequest(
+            _scene.Spin,
+            _scene.ViewDistance,
+            _inclination,
+            alpha,
+            beta,
+            (_scene.Effects & Effects.Disc) != 0 ? _scene.EffectiveDiscInner : null,
+            (_scene.Effects & Effects.Disc) != 0 ? _scene.DiscOuter : null,
+            _scene.Tolerance);
+        return new PixelRay(request, energy, angularMomentum);
+    }
+}

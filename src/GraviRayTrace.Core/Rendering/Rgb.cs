@@ -1,0 +1,64 @@
+using System;
+using System.Runtime.CompilerServices;
+
+namespace GraviRayTrace.Rendering;
+
+/// <summary>A linear-light RGB colour (sRGB primaries), components usually in [0, 1].</summary>
+/// <param name="R">Red.</param>
+/// <param name="G">Green.</param>
+/// <param name="B">Blue.</param>
+public readonly record struct Rgb(double R, double G, double B)
+{
+    /// <summary>Gets black.</summary>
+    public static Rgb Black => default;
+
+    /// <summary>The documented colour of a pixel whose ray could not be determined (magenta).</summary>
+    public static Rgb Undetermined => new(1, 0, 1);
+
+    /// <summary>Adds two colours.</summary>
+    /// <param name="x">One.</param>
+    /// <param name="y">The other.</param>
+    /// <returns>The sum.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Rgb operator +(Rgb x, Rgb y) => new(x.R + y.R, x.G + y.G, x.B + y.B);
+
+    /// <summary>Scales a colour.</summary>
+    /// <param name="x">The colour.</param>
+    /// <param name="k">The factor.</param>
+    /// <returns>The product.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Rgb operator *(Rgb x, double k) => new(x.R * k, x.G * k, x.B * k);
+
+    /// <summary>Multiplies channel by channel.</summary>
+    /// <param name="x">One.</param>
+    /// <param name="y">The other.</param>
+    /// <returns>The product.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Rgb operator *(Rgb x, Rgb y) => new(x.R * y.R, x.G * y.G, x.B * y.B);
+
+    /// <summary>Adds two colours.</summary>
+    /// <param name="x">One.</param>
+    /// <param name="y">The other.</param>
+    /// <returns>The sum.</returns>
+    public static Rgb Add(Rgb x, Rgb y) => x + y;
+
+    /// <summary>Scales a colour.</summary>
+    /// <param name="x">The colour.</param>
+    /// <param name="k">The factor.</param>
+    /// <returns>The product.</returns>
+    public static Rgb Multiply(Rgb x, double k) => x * k;
+
+    /// <summary>Multiplies channel by channel.</summary>
+    /// <param name="x">One.</param>
+    /// <param name="y">The other.</param>
+    /// <returns>The product.</returns>
+    public static Rgb Multiply(Rgb x, Rgb y) => x * y;
+
+    /// <summary>The largest channel difference, the quality modes' measure of "differs".</summary>
+    /// <param name="other">The other colour.</param>
+    /// <returns>max(|dR|, |dG|, |dB|).</returns>
+    public double MaxDifference(Rgb other) => Math.Max(Math.Abs(R - other.R), Math.Max(Math.Abs(G - other.G), Math.Abs(B - other.B)));
+
+    /// <summary>Gets a value indicating whether every channel is a finite number.</summary>
+    public bool IsFinite => double.IsFinite(R) && double.IsFinite(G) && double.IsFinite(B);
+}

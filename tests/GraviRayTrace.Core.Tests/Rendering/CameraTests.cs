@@ -1,0 +1,66 @@
+using System;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+using GraviRayTrace.Tracing;
+using Xunit;
+
+namespace GraviRayTrace.Tests.Rendering;
+
+public class CameraTests
+{
+    [Fact]
+    public void AFarCameraSeesBardeensImagePlane()
+    {
+        // Far from the hole the ZAMO frame is flat: a pixel at angle psi right of centre has alpha = r0 sin(psi),
+        // and one above has beta = r0 sin(psi) (Bardeen's definition of the image plane).
+        double r0 = 1e7;
+        var scene = new SceneDescription { Spin = 0.9, ViewDistance = r0, ViewInclination = 60, FieldOfView = 2e-4 };
+        var camera = new Camera(scene, 100, 100);
+        double tanHalf = Math.Tan(scene.HalfFieldOfView);
+        PixelRay right = camera.RayThrough(100, 50);
+        PixelRay up = camera.RayThrough(50, 0);
+        double psi = Math.Atan(tanHalf);
+        Assert.Equal(r0 * Math.Sin(psi), right.Request.Alpha, 1e-5 * r0 * psi);
+        Assert.Equal(0, right.Request.Beta, 1e-9);
+        Assert.Equal(r0 * Math.Sin(psi), up.Request.Beta, 1e-5 * r0 * psi);
+        Assert.Equal(0, up.Request.Alpha, 1e-9);
+        Assert.Equal(1, right.Energy, 1e-6);
+    }
+
+    [Fact]
+    public void EveryPixelIsATraceableRay()
+    {
+        var scene = new SceneDescription();
+        var camera = new Camera(scene, 32, 24);
+        for (int y = 0; y < 24; y += 3)
+        {
+            for (int x = 0; x < 32; x += 3)
+            {
+                PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
+                Assert.Null(ray.Request.Validate(TraceSettings.Default));
+
+                // Its photon satisfies the null condition at the camera: R(r0) >= 0 (else Validate fails) and
+                // Theta(theta0) = beta^2, with E > 0.
+                Assert.True(ray.Energy > 0);
+            }
+        }
+    }
+
+    [Fact]
+    public void TiltRollsTheImage()
+    {
+        var level = new Camera(new SceneDescription(), 40, 40);
+        var rolled = new Camera(new SceneDescription { CameraTilt = 90 }, 40, 40);
+        PixelRay a = level.RayThrough(30, 20);
+        PixelRay b = rolled.RayThrough(20, 30); // rolled 90 degrees: what was right of centre is now below it
+        Assert.Equal(a.Request.Alpha, b.Request.Alpha, 1e-9);
+        Assert.Equal(a.Request.Beta, b.Request.Beta, 1e-9);
+    }
+
+    [Fact]
+    public void ApertureGivesTheTwentyFifteenFraming()
+    {
+        var scene = new SceneDescription { FieldOfView = null, ViewDistance = 40, CameraAperture = 2 };
+        Assert.Equal(0.02 * 40 / 2, scene.HalfFieldOfView, 1e-15);
+    }
+}

@@ -1,0 +1,165 @@
+using System;
+using System.Linq;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+using Xunit;
+
+namespace GraviRayTrace.Tests.Rendering;
+
+public class FrameRendererTests
+{
+    private static readonly Texture s_disc = TextureGenerators.Disc(64, 16);
+
+    /// <summary>A small sky with structure everywhere (so lensing shows), deterministic.</summary>
+    private static readonly Texture s_sky = Checkerboard(64, 32);
+
+    internal static Texture Checkerboard(int w, int h)
+    {
+        var texels = new Rgb[w * h];
+        for (int y = 0; y < h; y++)
+        {
+            for (int x = 0; x < w; x++)
+            {
+                bool odd = ((x / 4) + (y / 4)) % 2 == 1;
+                texels[(y * w) + x] = odd ? new Rgb(0.1, 0.2, 0.6) : new Rgb(0.7, 0.6, 0.2);
+            }
+        }
+
+        return Texture.FromLinear(w, h, texels);
+    }
+
+    internal static Frame Render(SceneDescription scene, int w, int h, QualityMode quality, int threads = 0, int maxSteps = 20_000) =>
+        new FrameRenderer(scene, new RenderSettings(w, h, quality, Threads: threads, MaxSteps: maxSteps), s_sky, s_disc).Render();
+
+    private static void AssertMirrored(Frame a, Frame b, double tolerance)
+    {
+        for (int y = 0; y < a.Height; y++)
+        {
+            for (int x = 0; x < a.Width; x++)
+            {
+                Rgb left = a.Pixels[(y * a.Width) + x];
+                Rgb right = b.Pixels[(y * b.Width) + (b.Width - 1 - x)];
+                Assert.True(left.MaxDifference(right) <= tolerance, $"pixel ({x}, {y}): {left} vs {right}");
+            }
+        }
+    }
+
+    [Fact]
+    public void ANonRotatingHoleGivesAMirrorSymmetricImage()
+    {
+        // a = 0 with a disc whose colour depends on r only: left and right are mirror images.
+        // UltraHigh's 4 x 4 sub-pixel grid is itself mirror-symmetric (Medium's blocks are anchored at the left edge).
+        var scene = new SceneDescription { Spin = 0, Effects = Effects.Disc | Effects.Blackbody };
+        Frame frame = Render(scene, 40, 30, QualityMode.UltraHigh);
+        AssertMirrored(frame, frame, 1e-9);
+        Assert.Contains(frame.Pixels, p => p.R > 0.05);
+    }
+
+    [Fact]
+    public void ReversingTheSpinMirrorsTheImage()
+    {
+        // (a, phi) -> (-a, -phi) is a symmetry; with redshift and beaming the Doppler-bright side swaps too.
+        var scene = new SceneDescription { Spin = 0.9, Effects = Effects.Disc | Effects.Blackbody | Effects.Redshift | Effects.Beaming };
+        Frame plus = Render(scene, 40, 30, QualityMode.UltraHigh);
+        Frame minus = Render(scene with { Spin = -0.9 }, 40, 30, QualityMode.UltraHigh);
+        AssertMirrored(plus, minus, 1e-9);
+
+        // And the image is not symmetric by itself: the approaching side (left, for a > 0 seen with north up) is brighter.
+        double left = 0, right = 0;
+        for (int y = 0; y < 30; y++)
+        {
+            for (int x = 0; x < 20; x++)
+            {
+                left += plus.Pixels[(y * 40) + x].G;
+                right += plus.Pixels[(y * 40) + 39 - x].G;
+            }
+        }
+
+        Assert.True(left > 1.5 * right, $"left {left}, right {right}");
+    }
+
+    [Fact]
+    public void WithoutTheDiscOnlyTheShadowAndTheLensedSkyRemain()
+    {
+        var withDisc = new SceneDescription { Effects = Effects.Sky | Effects.Disc };
+        var skyOnly = withDisc with { Effects = Effects.Sky };
+        Frame a = Render(withDisc, 40, 30, QualityMode.Low);
+        Frame b = Render(skyOnly, 40, 30, QualityMode.Low);
+
+        // Every pixel of the sky-only image is sky or shadow; the disc image differs exactly where a disc was hit.
+        Assert.All(b.Pixels, p => Assert.True(p.MaxDifference(Rgb.Black) < 1e-12 || p.B > 0.01));
+        Assert.True(Enumerable.Range(0, a.Pixels.Length).Count(i => a.Pixels[i] != b.Pixels[i]) > 100);
+        Assert.Contains(b.Pixels, p => p == Rgb.Black);
+    }
+
+    [Fact]
+    public void TheImageIsIdenticalForAnyThreadCount()
+    {
+        var scene = new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift | Effects.Beaming };
+        Frame one = Render(scene, 36, 28, QualityMode.High, threads: 1);
+        Frame two = Render(scene, 36, 28, QualityMode.High, threads: 2);
+        Assert.Equal(one.Pixels, two.Pixels);
+        Assert.Equal(one.Report.Rays, two.Report.Rays);
+    }
+
+    [Fact]
+    public void QualityModesSpendTheRaysTheyPromise()
+    {
+        var scene = new SceneDescription();
+        int w = 42, h = 30;
+        int nodes = ((w + 3) / 4) * ((h + 3) / 4);
+        Frame low = Render(scene, w, h, QualityMode.Low);
+        Frame medium = Render(scene, w, h, QualityMode.Medium);
+        Frame high = Render(scene, w, h, QualityMode.High);
+        Frame ultra = Render(scene, w, h, QualityMode.UltraHigh);
+        Assert.Equal(nodes, low.Report.Rays);
+        Assert.Equal(16L * w * h, ultra.Report.Rays);
+        Assert.InRange(medium.Report.Rays, nodes + 1, (long)w * h);
+        Assert.True(high.Report.Rays > medium.Report.Rays);
+
+        // Low fills each 4 x 4 block with its corner's colour.
+        Assert.Equal(low.Pixels[0], low.Pixels[(3 * w) + 3]);
+    }
+
+    [Fact]
+    public void MediumTracesOnlyWhereBlocksDisagree()
+    {
+        // A black scene (no sky, no disc): every block agrees, so Medium traces the corners plus the last block
+        // column and row per pixel, and nothing else.
+        var scene = new SceneDescription { Effects = Effects.None };
+        int w = 42, h = 30;
+        int nx = (w + 3) / 4, ny = (h + 3) / 4;
+        int lastColumnWidth = w - (4 * (nx - 1)), lastRowHeight = h - (4 * (ny - 1));
+        long perPixel = ((long)lastColumnWidth * h) + ((long)lastRowHeight * w) - ((long)lastColumnWidth * lastRowHeight);
+        long cornersReused = nx + ny - 1;
+        Frame medium = Render(scene, w, h, QualityMode.Medium);
+        Assert.Equal((nx * ny) + perPixel - cornersReused, medium.Report.Rays);
+    }
+
+    [Fact]
+    public void SupersamplesAreDistinctRays()
+    {
+        // The 2015 program cast sub-pixel offsets to int, so its 16 "samples" were one ray 16 times. Against a white
+        // sky every ray is 0 (shadow) or 1: an UltraHigh pixel on the shadow's edge must be k/16 with 0 < k < 16.
+        var scene = new SceneDescription { Effects = Effects.Sky };
+        var white = Texture.FromLinear(4, 2, Enumerable.Repeat(new Rgb(1, 1, 1), 8).ToArray());
+        Frame ultra = new FrameRenderer(scene, new RenderSettings(40, 30, QualityMode.UltraHigh), white, null).Render();
+        Frame low = new FrameRenderer(scene, new RenderSettings(40, 30, QualityMode.Low), white, null).Render();
+        Assert.All(low.Pixels, p => Assert.True(p.R is 0 or 1));
+        Rgb[] blends = ultra.Pixels.Where(p => p.R > 0 && p.R < 1).ToArray();
+        Assert.True(blends.Length > 10, $"{blends.Length} edge pixels"); // the shadow is ~8 px across here: ~25 px of edge
+        Assert.All(blends, p => Assert.Equal(Math.Round(p.R * 16), p.R * 16, 1e-9));
+    }
+
+    [Fact]
+    public void UndeterminedRaysAreMagentaCountedAndReportedWithACommand()
+    {
+        var scene = new SceneDescription();
+        Frame frame = Render(scene, 8, 8, QualityMode.Low, maxSteps: 3);
+        Assert.Equal(frame.Report.Rays, frame.Report.Undetermined);
+        Assert.All(frame.Pixels, p => Assert.Equal(Rgb.Undetermined, p));
+        BadPixel first = frame.Report.BadPixels[0];
+        Assert.Equal((0, 0), (first.X, first.Y));
+        Assert.StartsWith("graviray trace --spin 0.9 --distance 30 --inclination 80 --alpha ", first.Request.ToCommandLine());
+    }
+}
