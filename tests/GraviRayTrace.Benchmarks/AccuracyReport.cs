@@ -138,7 +138,8 @@ public static class AccuracyReport
         }
 
         double centre = points.Average(p => p.Alpha);
-        return points.Select(p => new RayRequest(a, 1000, 80, centre + ((1 + epsilon) * (p.Alpha - centre)), (1 + epsilon) * p.Beta, 0, 20)).ToArray();
+        // No disc: these rays are here for their escape direction after winding round the photon shell.
+        return points.Select(p => new RayRequest(a, 1000, 80, centre + ((1 + epsilon) * (p.Alpha - centre)), (1 + epsilon) * p.Beta)).ToArray();
     }
 
     private static RayRequest[] Polar()

@@ -48,7 +48,7 @@ public sealed class StillCommand : Command
     public Option<QualityMode> QualityOption { get; } = new("--quality") { Description = "Low (1 ray per 4x4 block), Medium (per pixel where blocks differ), High (Medium plus 2x2 supersampling of edges), UltraHigh (16 rays per pixel).", DefaultValueFactory = _ => QualityMode.High };
 
     /// <summary>Gets --threshold.</summary>
-    public Option<double> ThresholdOption { get; } = new("--threshold") { Description = "Largest colour difference (linear light, 0..1, per channel) that Medium and High treat as the same colour.", DefaultValueFactory = _ => RenderSettings.DefaultThreshold };
+    public Option<double> ThresholdOption { get; } = new("--threshold") { Description = "Largest per-channel difference of sqrt(linear light), 0..1 (close to perceptual sRGB steps), that Medium and High treat as the same colour.", DefaultValueFactory = _ => RenderSettings.DefaultThreshold };
 
     /// <summary>Gets --threads.</summary>
     public Option<int> ThreadsOption { get; } = new("--threads") { Description = "Threads (0: all cores). The image does not depend on it.", DefaultValueFactory = _ => 0 };

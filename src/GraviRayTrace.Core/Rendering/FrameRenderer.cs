@@ -14,12 +14,12 @@ namespace GraviRayTrace.Rendering;
 /// <param name="Width">Pixels across.</param>
 /// <param name="Height">Pixels down.</param>
 /// <param name="Quality">The quality mode.</param>
-/// <param name="Threshold">Largest channel difference (linear light, 0..1) that counts as "the same colour".</param>
+/// <param name="Threshold">Largest channel difference of sqrt(linear light), 0..1, that counts as "the same colour".</param>
 /// <param name="Threads">Threads to use, 0 for all cores. The image does not depend on it.</param>
 /// <param name="MaxSteps">Step budget per ray.</param>
 public sealed record RenderSettings(int Width, int Height, QualityMode Quality, double Threshold = RenderSettings.DefaultThreshold, int Threads = 0, int MaxSteps = TraceSettings.DefaultMaxSteps)
 {
-    /// <summary>The default threshold: about 10 of 255 levels in linear light.</summary>
+    /// <summary>The default threshold: about 10 of 255 levels on a perceptual (sqrt of linear) scale.</summary>
     public const double DefaultThreshold = 0.04;
 
     /// <summary>The most pixels a frame may have.</summary>
@@ -221,8 +221,8 @@ public sealed class FrameRenderer
                 {
                     Rgb c10 = nodes[(bj * nx) + bi + 1], c01 = nodes[((bj + 1) * nx) + bi], c11 = nodes[((bj + 1) * nx) + bi + 1];
                     double spread = Math.Max(
-                        Math.Max(c00.MaxDifference(c10), c00.MaxDifference(c01)),
-                        Math.Max(Math.Max(c00.MaxDifference(c11), c10.MaxDifference(c01)), Math.Max(c10.MaxDifference(c11), c01.MaxDifference(c11))));
+                        Math.Max(c00.PerceptualDifference(c10), c00.PerceptualDifference(c01)),
+                        Math.Max(Math.Max(c00.PerceptualDifference(c11), c10.PerceptualDifference(c01)), Math.Max(c10.PerceptualDifference(c11), c01.PerceptualDifference(c11))));
                     if (spread <= threshold)
                     {
                         FillBlock(pixels, bi, bj, (u, v) => (((c00 * (1 - u)) + (c10 * u)) * (1 - v)) + (((c01 * (1 - u)) + (c11 * u)) * v));
@@ -266,12 +266,12 @@ public sealed class FrameRenderer
             for (int x = 0; x < w; x++)
             {
                 Rgb c = pixels[(y * w) + x];
-                if (x + 1 < w && c.MaxDifference(pixels[(y * w) + x + 1]) > threshold)
+                if (x + 1 < w && c.PerceptualDifference(pixels[(y * w) + x + 1]) > threshold)
                 {
                     marked[(y * w) + x] = marked[(y * w) + x + 1] = true;
                 }
 
-                if (y + 1 < h && c.MaxDifference(pixels[((y + 1) * w) + x]) > threshold)
+                if (y + 1 < h && c.PerceptualDifference(pixels[((y + 1) * w) + x]) > threshold)
                 {
                     marked[(y * w) + x] = marked[((y + 1) * w) + x] = true;
                 }

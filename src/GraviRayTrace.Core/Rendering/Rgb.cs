@@ -54,10 +54,22 @@ public readonly record struct Rgb(double R, double G, double B)
     /// <returns>The product.</returns>
     public static Rgb Multiply(Rgb x, Rgb y) => x * y;
 
-    /// <summary>The largest channel difference, the quality modes' measure of "differs".</summary>
+    /// <summary>The largest channel difference in linear light.</summary>
     /// <param name="other">The other colour.</param>
     /// <returns>max(|dR|, |dG|, |dB|).</returns>
     public double MaxDifference(Rgb other) => Math.Max(Math.Abs(R - other.R), Math.Max(Math.Abs(G - other.G), Math.Abs(B - other.B)));
+
+    /// <summary>
+    /// The quality modes' measure of "differs": the largest channel difference of sqrt(linear), close to sRGB's
+    /// perceptual steps, so that edges between dim colours (faint stars, the disc's cool rim) count as much as bright ones.
+    /// </summary>
+    /// <param name="other">The other colour.</param>
+    /// <returns>max over channels of |sqrt(c1) - sqrt(c2)| (negative channels count as 0).</returns>
+    public double PerceptualDifference(Rgb other) => Math.Max(
+        Math.Abs(Root(R) - Root(other.R)),
+        Math.Max(Math.Abs(Root(G) - Root(other.G)), Math.Abs(Root(B) - Root(other.B))));
+
+    private static double Root(double c) => c > 0 ? Math.Sqrt(c) : 0;
 
     /// <summary>Gets a value indicating whether every channel is a finite number.</summary>
     public bool IsFinite => double.IsFinite(R) && double.IsFinite(G) && double.IsFinite(B);

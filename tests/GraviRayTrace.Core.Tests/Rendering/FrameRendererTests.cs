@@ -134,6 +134,35 @@ public class FrameRendererTests
         long cornersReused = nx + ny - 1;
         Frame medium = Render(scene, w, h, QualityMode.Medium);
         Assert.Equal((nx * ny) + perPixel - cornersReused, medium.Report.Rays);
+
+        // High supersamples only pixels that differ from a neighbour: none here.
+        Assert.Equal(medium.Report.Rays, Render(scene, w, h, QualityMode.High).Report.Rays);
+    }
+
+    [Fact]
+    public void HighSupersamplesExactlyThePixelsOnColourEdges()
+    {
+        // Sky only: High adds 4 rays for each pixel that differs from its right or lower neighbour in the Medium image.
+        var scene = new SceneDescription { Effects = Effects.Sky };
+        int w = 40, h = 30;
+        Frame medium = Render(scene, w, h, QualityMode.Medium);
+        Frame high = Render(scene, w, h, QualityMode.High);
+        int edges = 0;
+        for (int y = 0; y < h; y++)
+        {
+            for (int x = 0; x < w; x++)
+            {
+                Rgb c = medium.Pixels[(y * w) + x];
+                bool edge = (x + 1 < w && c.PerceptualDifference(medium.Pixels[(y * w) + x + 1]) > RenderSettings.DefaultThreshold)
+                    || (y + 1 < h && c.PerceptualDifference(medium.Pixels[((y + 1) * w) + x]) > RenderSettings.DefaultThreshold)
+                    || (x > 0 && c.PerceptualDifference(medium.Pixels[(y * w) + x - 1]) > RenderSettings.DefaultThreshold)
+                    || (y > 0 && c.PerceptualDifference(medium.Pixels[((y - 1) * w) + x]) > RenderSettings.DefaultThreshold);
+                edges += edge ? 1 : 0;
+            }
+        }
+
+        Assert.True(edges > 50);
+        Assert.Equal(medium.Report.Rays + (4L * edges), high.Report.Rays);
     }
 
     [Fact]
