@@ -18,6 +18,9 @@ public static class GravirayCli
     /// <summary>Bad input: options, files or values. Nothing on disk was changed.</summary>
     public const int ExitBadInput = 2;
 
+    /// <summary>Gets or sets a value indicating whether output goes to a terminal (live progress) rather than a log.</summary>
+    public static bool Interactive { get; set; }
+
     /// <summary>Builds the root command with every subcommand.</summary>
     /// <returns>The root command.</returns>
     public static RootCommand BuildRoot()
@@ -26,6 +29,8 @@ public static class GravirayCli
         root.Subcommands.Add(new TraceCommand());
         root.Subcommands.Add(new StillCommand());
         root.Subcommands.Add(new TextureCommand());
+        root.Subcommands.Add(new RenderCommand());
+        root.Subcommands.Add(new ControlCommand());
         return root;
     }
 
@@ -60,6 +65,11 @@ public static class GravirayCli
         {
             error.WriteLine("error: " + e.Message);
             return ExitBadInput;
+        }
+        catch (GraviRayTrace.Queue.ControlLockTimeoutException e)
+        {
+            error.WriteLine("error: " + e.Message);
+            return ExitFailure;
         }
         catch (IOException e)
         {

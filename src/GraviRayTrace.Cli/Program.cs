@@ -14,6 +14,7 @@ public static class Program
     {
         // Console.Out flushes on every line; a batch prints one line per ray, so buffer and flush at the end.
         using var output = new StreamWriter(Console.OpenStandardOutput(), new UTF8Encoding(false), 1 << 16) { AutoFlush = false };
+        GravirayCli.Interactive = !Console.IsOutputRedirected && !Console.IsErrorRedirected;
         try
         {
             return GravirayCli.Run(args, output, Console.Error);

@@ -224,10 +224,7 @@ public sealed class StillCommand : Command
     {
         try
         {
-            Texture? sky = (scene.Effects & Effects.Sky) != 0 ? Texture.Load(scene.SkyTexture ?? DefaultTextures.Sky) : null;
-            bool texturedDisc = (scene.Effects & Effects.Disc) != 0 && (scene.Effects & Effects.Blackbody) == 0;
-            Texture? disc = texturedDisc ? Texture.Load(scene.DiscTexture ?? DefaultTextures.Disc) : null;
-            return (sky, disc);
+            return Textures.For(scene);
         }
         catch (TextureException e)
         {

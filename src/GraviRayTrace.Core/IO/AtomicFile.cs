@@ -25,10 +25,12 @@ public static class AtomicFile
         {
             using (var stream = new FileStream(temp, FileMode.CreateNew, FileAccess.Write, FileShare.None, 1 << 16))
             {
+                FaultInjection.ThrowIfDiskFull(full);
                 write(stream);
                 stream.Flush(flushToDisk: true);
             }
 
+            FaultInjection.Point("temp-written");
             File.Move(temp, full, overwrite: true);
         }
         catch

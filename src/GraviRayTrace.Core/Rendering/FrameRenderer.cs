@@ -86,6 +86,7 @@ public sealed class FrameRenderer
     private readonly Shader _shader;
     private readonly TraceSettings _trace;
     private readonly ConcurrentBag<BadPixel> _bad = new();
+    private CancellationToken _cancel;
     private long _rays;
     private long _undetermined;
 
@@ -110,8 +111,14 @@ public sealed class FrameRenderer
 
     /// <summary>Renders the frame.</summary>
     /// <returns>The frame.</returns>
-    public Frame Render()
+    public Frame Render() => Render(CancellationToken.None);
+
+    /// <summary>Renders the frame, stopping between tiles when cancelled.</summary>
+    /// <param name="cancel">Cancels the render (OperationCanceledException).</param>
+    /// <returns>The frame.</returns>
+    public Frame Render(CancellationToken cancel)
     {
+        _cancel = cancel;
         var watch = Stopwatch.StartNew();
         int w = _settings.Width, h = _settings.Height;
         var pixels = new Rgb[w * h];
@@ -164,7 +171,7 @@ public sealed class FrameRenderer
     private void ForRows(int rows, Action<int> row)
     {
         int tiles = (rows + TileRows - 1) / TileRows;
-        var options = new ParallelOptions { MaxDegreeOfParallelism = _settings.Threads > 0 ? _settings.Threads : Environment.ProcessorCount };
+        var options = new ParallelOptions { MaxDegreeOfParallelism = _settings.Threads > 0 ? _settings.Threads : Environment.ProcessorCount, CancellationToken = _cancel };
         Parallel.For(0, tiles, options, tile =>
         {
             int end = Math.Min(rows, (tile + 1) * TileRows);

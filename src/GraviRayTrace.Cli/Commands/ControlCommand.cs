@@ -1,0 +1,242 @@
+using System;
+using System.Collections.Generic;
+using System.CommandLine;
+using System.Globalization;
+using System.IO;
+using System.Linq;
+using GraviRayTrace.Queue;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+
+namespace GraviRayTrace.Cli.Commands;
+
+/// <summary><c>graviray control init|status|reset</c>: make, inspect and repair control files.</summary>
+public sealed class ControlCommand : Command
+{
+    /// <summary>Creates the command.</summary>
+    public ControlCommand()
+        : base("control", "Make, inspect and repair control files of the frame queue.")
+    {
+        Subcommands.Add(Init());
+        Subcommands.Add(Status());
+        Subcommands.Add(Reset());
+    }
+
+    private static Argument<FileInfo> ControlArgument() => new("CONTROL_FILE") { Description = "The control file." };
+
+    private static Command Init()
+    {
+        Argument<FileInfo> control = ControlArgument();
+        var generator = new Option<string>("--generator") { Description = "Scene generator (short name, type name or the 2015 assembly-qualified name).", DefaultValueFactory = _ => "DefaultPath" };
+        var output = new Option<string>("--output") { Description = "Output folder for the PNG frames, relative to the control file's folder.", DefaultValueFactory = _ => "frames" };
+        var width = new Option<int>("--width") { Description = "Frame width.", DefaultValueFactory = _ => 1600 };
+        var height = new Option<int>("--height") { Description = "Frame height.", DefaultValueFactory = _ => 1200 };
+        var fps = new Option<double>("--fps") { Description = "Frames per second of the camera path.", DefaultValueFactory = _ => 25.0 };
+        var quality = new Option<QualityMode>("--quality") { Description = "Low, Medium, High or UltraHigh.", DefaultValueFactory = _ => QualityMode.High };
+        var frames = new Option<string?>("--frames") { Description = "Frames to render, e.g. 0-99 or 0-5681:57 (default: the whole path).", HelpName = "LIST" };
+        var set = new Option<string[]>("--set") { Description = "Scene settings key=value (" + string.Join(", ", ControlFile.SettingKeys) + "); repeatable.", AllowMultipleArgumentsPerToken = true };
+        var command = new Command("init", "Write a new control file (never overwrites one).") { control, generator, output, width, height, fps, quality, frames, set };
+        command.SetAction(parse =>
+        {
+            FileInfo file = parse.GetValue(control)!;
+            string name = parse.GetValue(generator)!;
+            ISceneGenerator scene = SceneGenerators.Find(name) ?? throw new UsageException($"--generator: unknown scene generator '{name}'");
+            double rate = parse.GetValue(fps);
+            if (!(rate > 0))
+            {
+                throw new UsageException("--fps: must be > 0");
+            }
+
+            SortedSet<int> list;
+            string? text = parse.GetValue(frames);
+            if (text is null)
+            {
+                list = [.. Enumerable.Range(0, scene.FrameCount(rate))];
+            }
+            else if (!FrameList.TryParse(text, out list, out string? error))
+            {
+                throw new UsageException("--frames: " + error);
+            }
+
+            var settings = new List<KeyValuePair<string, string>>();
+            foreach (string pair in parse.GetValue(set) ?? [])
+            {
+                int equals = pair.IndexOf('=', StringComparison.Ordinal);
+                if (equals <= 0)
+                {
+                    throw new UsageException($"--set: expected key=value, not '{pair}'");
+                }
+
+                settings.Add(new(pair[..equals], pair[(equals + 1)..]));
+            }
+
+            var content = new ControlFile
+            {
+                Generator = name,
+                OutputFolder = parse.GetValue(output)!,
+                Width = parse.GetValue(width),
+                Height = parse.GetValue(height),
+                Fps = rate,
+                Quality = parse.GetValue(quality),
+                Settings = settings,
+                Frames = new SortedDictionary<int, FrameEntry>(list.ToDictionary(f => f, _ => FrameEntry.Pending)),
+            };
+            ControlFile checkedContent;
+            try
+            {
+                // The file must read back as written: every setting and the size are validated by the parser.
+                checkedContent = ControlFile.Parse(content.Format(), file.FullName);
+                var store = new ControlStore(file.FullName);
+                foreach (int f in new[] { list.Min, list.Max })
+                {
+                    WorkerFrameCheck(store, checkedContent, f);
+                }
+            }
+            catch (ControlFileException e)
+            {
+                throw new UsageException(e.Message, e);
+            }
+
+            if (file.Exists)
+            {
+                throw new UsageException($"{file.FullName} exists already; remove it or choose another name");
+            }
+
+            if (file.Directory is { Exists: false } folder)
+            {
+                throw new UsageException($"folder does not exist: {folder.FullName}");
+            }
+
+            new ControlStore(file.FullName).Create(checkedContent);
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {checkedContent.Width}x{checkedContent.Height} {checkedContent.Quality}"));
+            return GravirayCli.ExitOk;
+        });
+        return command;
+    }
+
+    private static void WorkerFrameCheck(ControlStore store, ControlFile file, int frame)
+    {
+        (SceneDescription scene, RenderSettings settings) = FrameWorker.FrameScene(store, file, frame, 0);
+        if (scene.Validate() is { } problem)
+        {
+            throw new UsageException($"frame {frame}: {problem.Field}: {problem.Message}");
+        }
+
+        if (settings.Validate() is { } settingsProblem)
+        {
+            throw new UsageException($"{settingsProblem.Field}: {settingsProblem.Message}");
+        }
+    }
+
+    private static Command Status()
+    {
+        Argument<FileInfo> control = ControlArgument();
+        var command = new Command("status", "Show pending, processing (with holder and lease), finished and stale frames, and an ETA.") { control };
+        command.SetAction(parse =>
+        {
+            TextWriter output = parse.InvocationConfiguration.Output;
+            var store = new ControlStore(parse.GetValue(control)!.FullName);
+            ControlFile file = Read(store);
+            DateTimeOffset now = DateTimeOffset.UtcNow;
+            int pending = file.Frames.Count(f => f.Value.Status == FrameStatus.Pending);
+            int finished = file.Frames.Count(f => f.Value.Status == FrameStatus.Finished);
+            var processing = file.Frames.Where(f => f.Value.Status == FrameStatus.Processing).ToList();
+            int stale = processing.Count(f => f.Value.IsStale(now));
+            output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{store.Path}: {file.Frames.Count} frames: {pending} pending, {processing.Count} processing ({stale} stale), {finished} finished"));
+            foreach ((int frame, FrameEntry entry) in processing)
+            {
+                string lease = entry.LeaseExpiry is DateTimeOffset expiry
+                    ? (expiry <= now ? $"lease lapsed {(now - expiry).TotalSeconds:F0} s ago (stale)" : $"lease until {expiry.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}")
+                    : "no lease (a 2015 claim: reset it by hand)";
+                output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"  frame {frame}: {entry.Holder ?? "unknown worker"}, {lease}"));
+            }
+
+            output.WriteLine("ETA: " + Eta(store, file, finished, pending + processing.Count));
+            return GravirayCli.ExitOk;
+        });
+        return command;
+    }
+
+    /// <summary>From the finished frames' PNG times: the rate at which frames appeared, over what is left.</summary>
+    private static string Eta(ControlStore store, ControlFile file, int finished, int left)
+    {
+        if (left == 0)
+        {
+            return "done";
+        }
+
+        string folder = FrameWorker.OutputFolder(store, file);
+        DateTime[] times = file.Frames.Where(f => f.Value.Status == FrameStatus.Finished)
+            .Select(f => FrameWorker.FramePath(folder, f.Key))
+            .Where(File.Exists)
+            .Select(File.GetLastWriteTimeUtc)
+            .Order()
+            .ToArray();
+        if (finished < 2 || times.Length < 2 || times[^1] <= times[0])
+        {
+            return "unknown until two frames are finished";
+        }
+
+        double perFrame = (times[^1] - times[0]).TotalSeconds / (times.Length - 1);
+        TimeSpan eta = TimeSpan.FromSeconds(perFrame * left);
+        return string.Create(CultureInfo.InvariantCulture, $"{eta:d\\.hh\\:mm\\:ss} at the recent rate of one frame every {perFrame:F1} s");
+    }
+
+    private static Command Reset()
+    {
+        Argument<FileInfo> control = ControlArgument();
+        var frames = new Option<string?>("--frames") { Description = "Return these frames to pending (any state), e.g. 10-20.", HelpName = "LIST" };
+        var stale = new Option<bool>("--stale") { Description = "Return every processing frame whose lease has lapsed to pending." };
+        var command = new Command("reset", "Return chosen or stale frames to pending.") { control, frames, stale };
+        command.SetAction(parse =>
+        {
+            string? list = parse.GetValue(frames);
+            bool staleOnly = parse.GetValue(stale);
+            if ((list is null) == !staleOnly)
+            {
+                throw new UsageException("give --frames LIST or --stale");
+            }
+
+            SortedSet<int>? chosen = null;
+            if (list is not null && !FrameList.TryParse(list, out chosen, out string? error))
+            {
+                throw new UsageException("--frames: " + error);
+            }
+
+            var store = new ControlStore(parse.GetValue(control)!.FullName);
+            Read(store);
+            DateTimeOffset now = DateTimeOffset.UtcNow;
+            int count = store.Update(file =>
+            {
+                ControlFile next = file;
+                int changed = 0;
+                foreach ((int frame, FrameEntry entry) in file.Frames)
+                {
+                    bool pick = chosen is not null ? chosen.Contains(frame) : entry.IsStale(now);
+                    if (pick && entry.Status != FrameStatus.Pending)
+                    {
+                        next = next.With(frame, FrameEntry.Pending);
+                        changed++;
+                    }
+                }
+
+                return (changed > 0 ? next : null, changed);
+            });
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{count} frames returned to pending"));
+            return GravirayCli.ExitOk;
+        });
+        return command;
+    }
+
+    private static ControlFile Read(ControlStore store)
+    {
+        try
+        {
+            return store.Read();
+        }
+        catch (ControlFileException e)
+        {
+            throw new UsageException(e.Message, e);
+        }
+    }
+}

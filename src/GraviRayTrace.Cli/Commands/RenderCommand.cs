@@ -1,0 +1,236 @@
+using System;
+using System.Collections.Generic;
+using System.CommandLine;
+using System.Globalization;
+using System.IO;
+using System.Linq;
+using System.Runtime.InteropServices;
+using System.Threading;
+using GraviRayTrace.Queue;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+using Spectre.Console;
+
+namespace GraviRayTrace.Cli.Commands;
+
+/// <summary>
+/// <c>graviray render CONTROL</c>: a worker of the frame queue. Start it on every machine against one control
+/// file on a shared folder; each claims pending frames, renders them along the scene generator's path and writes
+/// PNG frames until the animation is done.
+/// </summary>
+public sealed class RenderCommand : Command
+{
+    /// <summary>Exit code of a worker stopped by Ctrl+C or SIGTERM (its frame handed back).</summary>
+    public const int ExitCancelled = 130;
+
+    /// <summary>Creates the command.</summary>
+    public RenderCommand()
+        : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
+    {
+        Arguments.Add(ControlArgument);
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption })
+        {
+            Options.Add(option);
+        }
+
+        SetAction(Execute);
+    }
+
+    /// <summary>Gets the control file argument.</summary>
+    public Argument<FileInfo> ControlArgument { get; } = new("CONTROL_FILE") { Description = "The control file (on a shared folder for a LAN)." };
+
+    /// <summary>Gets --worker.</summary>
+    public Option<string> WorkerOption { get; } = new("--worker") { Description = "This worker's name in processing lines (default host:pid).", DefaultValueFactory = _ => WorkerOptions.DefaultName() };
+
+    /// <summary>Gets --lease.</summary>
+    public Option<double> LeaseOption { get; } = new("--lease") { Description = "Seconds a claim lasts unless renewed; renewed every third of it while rendering. A crashed worker's frame returns to the pool when it lapses.", DefaultValueFactory = _ => WorkerOptions.DefaultLease.TotalSeconds };
+
+    /// <summary>Gets --wait.</summary>
+    public Option<bool> WaitOption { get; } = new("--wait") { Description = "Keep polling while other workers hold frames (their leases may lapse) instead of exiting." };
+
+    /// <summary>Gets --frames.</summary>
+    public Option<string?> FramesOption { get; } = new("--frames") { Description = "Render only these frames, e.g. 1-100:2,150 (through the same claim protocol).", HelpName = "LIST" };
+
+    /// <summary>Gets --frame-index-env.</summary>
+    public Option<string?> FrameIndexEnvOption { get; } = new("--frame-index-env") { Description = "Render the one frame named by this environment variable (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX, ...).", HelpName = "NAME" };
+
+    /// <summary>Gets --threads.</summary>
+    public Option<int> ThreadsOption { get; } = new("--threads") { Description = "Render threads (0: all cores).", DefaultValueFactory = _ => 0 };
+
+    /// <summary>Gets --lock-timeout.</summary>
+    public Option<double> LockTimeoutOption { get; } = new("--lock-timeout") { Description = "Seconds to keep trying for the control file's lock before giving up.", DefaultValueFactory = _ => 60.0 };
+
+    private int Execute(ParseResult parse)
+    {
+        TextWriter output = parse.InvocationConfiguration.Output;
+        FileInfo control = parse.GetValue(ControlArgument)!;
+        string worker = parse.GetValue(WorkerOption)!;
+        double lease = parse.GetValue(LeaseOption);
+        if (!(lease >= 1) || !double.IsFinite(lease))
+        {
+            throw new UsageException("--lease: must be at least 1 second");
+        }
+
+        if (worker.Length == 0 || worker.Any(char.IsWhiteSpace))
+        {
+            throw new UsageException("--worker: a name without spaces");
+        }
+
+        IReadOnlySet<int>? frames = Frames(parse);
+        var store = new ControlStore(control.FullName) { LockTimeout = TimeSpan.FromSeconds(parse.GetValue(LockTimeoutOption)) };
+        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), parse.GetValue(WaitOption), frames, parse.GetValue(ThreadsOption));
+
+        using var cancel = new CancellationTokenSource();
+        using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);
+        using PosixSignalRegistration terminate = PosixSignalRegistration.Create(PosixSignal.SIGTERM, Stop);
+        void Stop(PosixSignalContext context)
+        {
+            context.Cancel = true; // hand the frame back before exiting, not die mid-write
+            cancel.Cancel();
+        }
+
+        try
+        {
+            if (GravirayCli.Interactive)
+            {
+                IReadOnlyList<int> done = [];
+                AnsiConsole.Progress()
+                    .AutoClear(false)
+                    .Columns(new TaskDescriptionColumn(), new ProgressBarColumn(), new PercentageColumn(), new RemainingTimeColumn(), new SpinnerColumn())
+                    .Start(context =>
+                    {
+                        var log = new ProgressLog(context.AddTask("frames"));
+                        done = new FrameWorker(store, options, log).Run(Textures.For, cancel.Token);
+                    });
+                AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {done.Count} frames"));
+            }
+            else
+            {
+                var log = new LineLog(output, worker);
+                IReadOnlyList<int> done = new FrameWorker(store, options, log).Run(Textures.For, cancel.Token);
+                log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {done.Count} frames"));
+            }
+
+            return GravirayCli.ExitOk;
+        }
+        catch (OperationCanceledException)
+        {
+            return ExitCancelled;
+        }
+        catch (ControlFileException e)
+        {
+            throw new UsageException(e.Message, e);
+        }
+        catch (TextureException e)
+        {
+            throw new UsageException(e.Message, e);
+        }
+        catch (OutputFolderException e)
+        {
+            throw new UsageException(e.Message, e);
+        }
+    }
+
+    private SortedSet<int>? Frames(ParseResult parse)
+    {
+        string? list = parse.GetValue(FramesOption);
+        string? variable = parse.GetValue(FrameIndexEnvOption);
+        if (list is not null && variable is not null)
+        {
+            throw new UsageException("--frames and --frame-index-env: give one of them");
+        }
+
+        if (variable is not null)
+        {
+            string? value = Environment.GetEnvironmentVariable(variable);
+            if (!int.TryParse(value, NumberStyles.None, CultureInfo.InvariantCulture, out int frame))
+            {
+                throw new UsageException($"--frame-index-env: environment variable {variable} holds '{value}', not a frame number");
+            }
+
+            return new SortedSet<int> { frame };
+        }
+
+        if (list is null)
+        {
+            return null;
+        }
+
+        return FrameList.TryParse(list, out SortedSet<int> frames, out string? error) ? frames : throw new UsageException("--frames: " + error);
+    }
+
+    /// <summary>Plain, timestamped lines: for logs and redirected output.</summary>
+    private sealed class LineLog(TextWriter output, string worker) : IWorkerLog
+    {
+        private readonly DateTimeOffset _start = DateTimeOffset.UtcNow;
+        private int _finished;
+
+        public void Claimed(int frame, int remaining, int total) =>
+            Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: claimed ({remaining} of {total} frames left)"));
+
+        public void Finished(FinishedFrame frame)
+        {
+            _finished++;
+            RenderReport r = frame.Report;
+            Line(string.Create(CultureInfo.InvariantCulture,
+                $"frame {frame.Frame}: done in {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays ({r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s), {r.Undetermined} undetermined -> {frame.Path}"));
+        }
+
+        public void Info(string message) => Line(message);
+
+        private void Line(string message)
+        {
+            output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{DateTimeOffset.UtcNow:yyyy-MM-dd'T'HH:mm:ss.fff'Z'} {worker} {message}"));
+            output.Flush();
+        }
+    }
+
+    /// <summary>A live progress bar (frame, percentage, ETA) with a summary line per frame above it.</summary>
+    private sealed class ProgressLog(ProgressTask task) : IWorkerLog
+    {
+        public void Claimed(int frame, int remaining, int total)
+        {
+            task.MaxValue = total;
+            task.Value = total - remaining;
+            task.Description = string.Create(CultureInfo.InvariantCulture, $"frame {frame}");
+        }
+
+        public void Finished(FinishedFrame frame)
+        {
+            task.Increment(1);
+            RenderReport r = frame.Report;
+            AnsiConsole.MarkupLine(Markup.Escape(string.Create(CultureInfo.InvariantCulture,
+                $"frame {frame.Frame}: {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays, {r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s")));
+        }
+
+        public void Info(string message) => AnsiConsole.MarkupLine(Markup.Escape(message));
+    }
+}
+
+/// <summary>Loads (and caches per path) the textures a scene needs.</summary>
+internal static class Textures
+{
+    private static readonly Dictionary<string, Texture> s_cache = new(StringComparer.Ordinal);
+
+    public static (Texture? Sky, Texture? Disc) For(SceneDescription scene)
+    {
+        Texture? sky = (scene.Effects & Effects.Sky) != 0 ? Load(scene.SkyTexture ?? DefaultTextures.Sky) : null;
+        bool texturedDisc = (scene.Effects & Effects.Disc) != 0 && (scene.Effects & Effects.Blackbody) == 0;
+        Texture? disc = texturedDisc ? Load(scene.DiscTexture ?? DefaultTextures.Disc) : null;
+        return (sky, disc);
+    }
+
+    private static Texture Load(string path)
+    {
+        lock (s_cache)
+        {
+            if (!s_cache.TryGetValue(path, out Texture? texture))
+            {
+                texture = Texture.Load(path);
+                s_cache[path] = texture;
+            }
+
+            return texture;
+        }
+    }
+}

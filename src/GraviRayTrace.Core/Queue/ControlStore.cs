@@ -1,0 +1,144 @@
+using System;
+using System.Diagnostics;
+using System.IO;
+using System.Text;
+using System.Threading;
+using GraviRayTrace.IO;
+
+namespace GraviRayTrace.Queue;
+
+/// <summary>The control file's lock could not be taken in time.</summary>
+public sealed class ControlLockTimeoutException : Exception
+{
+    /// <summary>Creates the exception.</summary>
+    public ControlLockTimeoutException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    public ControlLockTimeoutException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public ControlLockTimeoutException(string message, Exception innerException)
+        : base(message, innerException)
+    {
+    }
+}
+
+/// <summary>
+/// Reads and changes a control file shared by many machines.
+/// </summary>
+/// <remarks>
+/// <para>Mutual exclusion: a sidecar lock file <c>CONTROL.lock</c>, opened with FileShare.None and never replaced or
+/// deleted. On Linux .NET maps FileShare.None to an advisory flock, which NFS turns into a byte-range lock other
+/// clients see, and which CIFS (kernel 5.5+) turns into a mandatory byte-range lock that makes every other I/O on
+/// that file fail; on Windows it is a share-mode lock at open. Locking a sidecar file and never the control file
+/// itself keeps all of these working: readers of the control file are never blocked or failed.</para>
+/// <para>Updates: under the lock, the control file is read, changed, written to a temporary file in the same folder,
+/// flushed and renamed over it (<see cref="AtomicFile"/>), so a reader sees the old file or the new one, never half,
+/// and a worker killed at any point leaves a file that parses.</para>
+/// <para>Retries: an exponential backoff from 10 ms doubling to 1 s with ±50 % jitter (the 2015 program retried
+/// every second), until <see cref="LockTimeout"/>.</para>
+/// </remarks>
+public sealed class ControlStore
+{
+    private readonly string _lockPath;
+
+    /// <summary>Creates a store for a control file.</summary>
+    /// <param name="path">The control file.</param>
+    public ControlStore(string path)
+    {
+        Path = System.IO.Path.GetFullPath(path);
+        _lockPath = Path + ".lock";
+    }
+
+    /// <summary>Gets the control file's full path.</summary>
+    public string Path { get; }
+
+    /// <summary>Gets the folder relative output paths start from.</summary>
+    public string Folder => System.IO.Path.GetDirectoryName(Path)!;
+
+    /// <summary>Gets or sets how long to try for the lock before giving up.</summary>
+    public TimeSpan LockTimeout { get; set; } = TimeSpan.FromSeconds(60);
+
+    /// <summary>Reads the control file (no lock needed: it is only ever replaced whole).</summary>
+    /// <returns>The parsed file.</returns>
+    public ControlFile Read()
+    {
+        if (!File.Exists(Path))
+        {
+            throw new ControlFileException($"{Path}: control file not found");
+        }
+
+        return ControlFile.Parse(File.ReadAllText(Path, Encoding.UTF8), Path);
+    }
+
+    /// <summary>
+    /// Changes the control file under the lock. <paramref name="change"/> gets the current file and returns the new
+    /// one, or null to leave it untouched; the result of the change is returned.
+    /// </summary>
+    /// <typeparam name="T">What the change reports.</typeparam>
+    /// <param name="change">The change.</param>
+    /// <returns>What the change reported.</returns>
+    public T Update<T>(Func<ControlFile, (ControlFile? NewFile, T Result)> change)
+    {
+        ArgumentNullException.ThrowIfNull(change);
+        using FileStream lockHandle = AcquireLock();
+        FaultInjection.Point("locked");
+        ControlFile current = Read();
+        FaultInjection.Point("read");
+        (ControlFile? next, T result) = change(current);
+        if (next is not null)
+        {
+            AtomicFile.WriteAllText(Path, next.Format());
+            FaultInjection.Point("written");
+        }
+
+        return result;
+    }
+
+    /// <summary>Writes a new control file (for <c>control init</c>); fails if one exists.</summary>
+    /// <param name="file">The content.</param>
+    public void Create(ControlFile file)
+    {
+        ArgumentNullException.ThrowIfNull(file);
+        using FileStream lockHandle = AcquireLock();
+        if (File.Exists(Path))
+        {
+            throw new IOException($"{Path} exists already");
+        }
+
+        AtomicFile.WriteAllText(Path, file.Format());
+    }
+
+    private FileStream AcquireLock()
+    {
+        var watch = Stopwatch.StartNew();
+        TimeSpan delay = TimeSpan.FromMilliseconds(10);
+        while (true)
+        {
+            try
+            {
+                return new FileStream(_lockPath, FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+            }
+            catch (IOException) when (watch.Elapsed < LockTimeout)
+            {
+                // Held by another worker: back off with jitter so that workers do not retry in step.
+                double jitter = 0.5 + Random.Shared.NextDouble();
+                Thread.Sleep(TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * jitter, LockTimeout.TotalMilliseconds)));
+                delay = TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * 2, 1000));
+            }
+            catch (IOException e)
+            {
+                throw new ControlLockTimeoutException(
+                    $"could not lock {Path} within {LockTimeout.TotalSeconds:F0} s: {_lockPath} is held by another process (a worker stuck holding it? the lock is the file's open handle, so it is released when that process ends)", e);
+            }
+        }
+    }
+}

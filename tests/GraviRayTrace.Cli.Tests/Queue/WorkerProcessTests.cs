@@ -1,0 +1,214 @@
+using System;
+using System.Collections.Generic;
+using System.IO;
+using System.Linq;
+using System.Text.RegularExpressions;
+using GraviRayTrace.Queue;
+using SixLabors.ImageSharp;
+using Xunit;
+
+namespace GraviRayTrace.Cli.Tests.Queue;
+
+/// <summary>The frame queue with real processes and real files in a temporary folder.</summary>
+[Collection("worker processes")]
+public sealed partial class WorkerProcessTests : IDisposable
+{
+    private readonly string _folder = Directory.CreateTempSubdirectory("graviray-queue-").FullName;
+
+    public void Dispose() => Directory.Delete(_folder, recursive: true);
+
+    private string Control => Path.Combine(_folder, "film.control");
+
+    private string FramePng(int frame) => FrameWorker.FramePath(Path.Combine(_folder, "frames"), frame);
+
+    private void Init(string size, string quality, string frames)
+    {
+        string[] wh = size.Split('x');
+        (int code, string output) = Worker.Run(null, "control", "init", Control, "--width", wh[0], "--height", wh[1], "--quality", quality, "--frames", frames);
+        Assert.True(code == 0, output);
+    }
+
+    private ControlFile Read() => ControlFile.Parse(File.ReadAllText(Control), Control);
+
+    private byte[] Still(int frame, string size, string quality)
+    {
+        string[] wh = size.Split('x');
+        string path = Path.Combine(_folder, $"still{frame}.png");
+        (int code, string output) = Worker.Run(null, "still", "--scene", "DefaultPath", "--frame", frame.ToString(System.Globalization.CultureInfo.InvariantCulture), "--fps", "25", "--width", wh[0], "--height", wh[1], "--quality", quality, "--output", path);
+        Assert.True(code == 0, output);
+        return File.ReadAllBytes(path);
+    }
+
+    [GeneratedRegex(@"frame (\d+): done")]
+    private static partial Regex DoneLine();
+
+    [Fact]
+    public void ThreeWorkersFinishEveryFrameExactlyOnceAndMatchStill()
+    {
+        Init("96x72", "Medium", "0-5681:473");
+        int[] frames = Read().Frames.Keys.ToArray();
+        using Worker a = Worker.Start(null, "render", Control, "--worker", "a");
+        using Worker b = Worker.Start(null, "render", Control, "--worker", "b");
+        using Worker c = Worker.Start(null, "render", Control, "--worker", "c");
+        Assert.Equal(0, a.Wait(TimeSpan.FromMinutes(2)));
+        Assert.Equal(0, b.Wait(TimeSpan.FromMinutes(2)));
+        Assert.Equal(0, c.Wait(TimeSpan.FromMinutes(2)));
+
+        int[] rendered = new[] { a, b, c }.SelectMany(w => DoneLine().Matches(w.Output).Select(m => int.Parse(m.Groups[1].Value, System.Globalization.CultureInfo.InvariantCulture))).Order().ToArray();
+        Assert.Equal(frames, rendered);
+        Assert.All(Read().Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
+        foreach (int frame in new[] { frames[0], frames[5], frames[^1] })
+        {
+            Assert.Equal(Still(frame, "96x72", "Medium"), File.ReadAllBytes(FramePng(frame)));
+        }
+    }
+
+    [Fact]
+    public void AKilledWorkersFrameIsFinishedByAnotherAfterItsLeaseLapses()
+    {
+        Init("128x96", "UltraHigh", "5000");
+        using Worker doomed = Worker.Start(null, "render", Control, "--worker", "doomed", "--lease", "2", "--threads", "1");
+        Worker.WaitUntil(() => File.ReadAllText(Control).Contains("5000 2 doomed", StringComparison.Ordinal), TimeSpan.FromSeconds(30), "the claim");
+        doomed.Kill(); // SIGKILL mid-frame: no chance to hand the frame back
+        doomed.Wait(TimeSpan.FromSeconds(10));
+        Assert.Equal(FrameStatus.Processing, Read().Frames[5000].Status);
+        Assert.False(File.Exists(FramePng(5000)));
+
+        (int code, string output) = Worker.Run(null, "render", Control, "--worker", "rescuer", "--lease", "2", "--wait");
+        Assert.True(code == 0, output);
+        Assert.Contains("frame 5000: done", output);
+        Assert.Equal(FrameStatus.Finished, Read().Frames[5000].Status);
+        Assert.Equal(Still(5000, "128x96", "UltraHigh"), File.ReadAllBytes(FramePng(5000)));
+    }
+
+    [Fact]
+    public void SigtermHandsTheFrameBackAtOnce()
+    {
+        Init("128x96", "UltraHigh", "5000");
+        using Worker worker = Worker.Start(null, "render", Control, "--worker", "polite", "--threads", "1");
+        Worker.WaitUntil(() => File.ReadAllText(Control).Contains("5000 2 polite", StringComparison.Ordinal), TimeSpan.FromSeconds(30), "the claim");
+        worker.Terminate();
+        Assert.Equal(130, worker.Wait(TimeSpan.FromSeconds(30)));
+        Assert.Equal(FrameEntry.Pending, Read().Frames[5000]);
+        Assert.Contains("handed back", worker.Output);
+    }
+
+    [Fact]
+    public void KillingWorkersAtEveryStepLosesAndCorruptsNothing()
+    {
+        // A worker dies (as by SIGKILL) at the k-th time it reaches each step of the claim and update protocol.
+        // After every death the control file parses, every finished frame keeps its PNG, none is finished without
+        // one; a last worker then finishes everything, bit-identical to a still.
+        Init("48x36", "Low", "0-5681:2000");
+        var finishedSoFar = new HashSet<int>();
+        string[] steps = ["locked", "read", "temp-written", "written", "claimed", "rendered", "png-written", "finished"];
+        int deaths = 0;
+        foreach (string step in steps)
+        {
+            foreach (int k in new[] { 1, 2, 3 })
+            {
+                // --wait: the previous victim's frame is held until its 1 s lease lapses; take it over then.
+                (int code, string output) = Worker.Run(new Dictionary<string, string> { ["GRAVIRAY_FAULT"] = $"{step}:{k}" }, "render", Control, "--lease", "1", "--wait");
+                deaths += code != 0 ? 1 : 0;
+                ControlFile file = Read();
+                int[] finished = file.Frames.Where(f => f.Value.Status == FrameStatus.Finished).Select(f => f.Key).ToArray();
+                Assert.True(finishedSoFar.IsSubsetOf(finished), $"{step}:{k} lost a finished frame");
+                finishedSoFar.UnionWith(finished);
+                foreach (int frame in finished)
+                {
+                    using Image image = Image.Load(FramePng(frame));
+                    Assert.Equal(48, image.Width);
+                }
+
+                if (file.Frames.Values.All(e => e.Status == FrameStatus.Finished))
+                {
+                    // Start over, so every step is tried with work left to do.
+                    Worker.Run(null, "control", "reset", Control, "--frames", "0-5681");
+                    finishedSoFar.Clear();
+                }
+            }
+        }
+
+        Assert.True(deaths >= 20, $"only {deaths} of 24 workers died: the fault points were not reached");
+        (int last, string lastOutput) = Worker.Run(null, "render", Control, "--lease", "1", "--wait");
+        Assert.True(last == 0, lastOutput);
+        ControlFile done = Read();
+        Assert.All(done.Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
+        Assert.Equal(Still(4000, "48x36", "Low"), File.ReadAllBytes(FramePng(4000)));
+    }
+
+    [Fact]
+    public void SchedulersChooseTheirFrames()
+    {
+        Init("48x36", "Low", "0-10");
+        (int code, string output) = Worker.Run(null, "render", Control, "--frames", "1-9:4,10");
+        Assert.True(code == 0, output);
+        (int envCode, string envOutput) = Worker.Run(new Dictionary<string, string> { ["SLURM_ARRAY_TASK_ID"] = "7" }, "render", Control, "--frame-index-env", "SLURM_ARRAY_TASK_ID");
+        Assert.True(envCode == 0, envOutput);
+        int[] finished = Read().Frames.Where(f => f.Value.Status == FrameStatus.Finished).Select(f => f.Key).ToArray();
+        Assert.Equal(new[] { 1, 5, 7, 9, 10 }, finished);
+    }
+
+    [Fact]
+    public void BadControlFilesAreNamedByLineAndNeverModified()
+    {
+        string text = "DefaultPath\nframes\n160 120\n25\nLow\n0 1\n1 7\n";
+        File.WriteAllText(Control, text);
+        (int code, string output) = Worker.Run(null, "render", Control);
+        Assert.Equal(2, code);
+        Assert.Contains("film.control:7:", output);
+        Assert.Equal(text, File.ReadAllText(Control));
+    }
+
+    [Fact]
+    public void AnUnwritableOutputFolderIsAClearErrorAndChangesNothing()
+    {
+        Init("48x36", "Low", "0-2");
+        File.WriteAllText(Path.Combine(_folder, "blocked"), "a file where the output folder should be");
+        string text = File.ReadAllText(Control).Replace("\nframes\n", "\nblocked\n", StringComparison.Ordinal);
+        File.WriteAllText(Control, text);
+        (int code, string output) = Worker.Run(null, "render", Control);
+        Assert.Equal(2, code);
+        Assert.Contains("not writable", output);
+        Assert.Equal(text, File.ReadAllText(Control));
+    }
+
+    [Fact]
+    public void AFullDiskIsAClearErrorAndLeavesTheFileAsItWas()
+    {
+        Init("48x36", "Low", "0-2");
+        string text = File.ReadAllText(Control);
+        (int code, string output) = Worker.Run(new Dictionary<string, string> { ["GRAVIRAY_FAULT"] = "disk-full" }, "render", Control);
+        Assert.Equal(1, code);
+        Assert.Contains("No space left on device", output);
+        Assert.Equal(text, File.ReadAllText(Control));
+    }
+
+    [Fact]
+    public void ALockThatIsNeverReleasedIsAClearErrorAndLeavesTheFileAsItWas()
+    {
+        Init("48x36", "Low", "0-2");
+        string text = File.ReadAllText(Control);
+        using var held = new FileStream(Control + ".lock", FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+        (int code, string output) = Worker.Run(null, "render", Control, "--lock-timeout", "1");
+        Assert.Equal(1, code);
+        Assert.Contains("could not lock", output);
+        Assert.Equal(text, File.ReadAllText(Control));
+    }
+
+    [Fact]
+    public void StatusAndResetReportAndRepair()
+    {
+        Init("48x36", "Low", "0-3");
+        string text = File.ReadAllText(Control).Replace("\n2 1\n", "\n2 2 ghost 2000-01-01T00:00:00.000Z\n", StringComparison.Ordinal);
+        File.WriteAllText(Control, text);
+        (int code, string status) = Worker.Run(null, "control", "status", Control);
+        Assert.Equal(0, code);
+        Assert.Contains("3 pending, 1 processing (1 stale), 0 finished", status);
+        Assert.Contains("frame 2: ghost, lease lapsed", status);
+        (int resetCode, string reset) = Worker.Run(null, "control", "reset", Control, "--stale");
+        Assert.Equal(0, resetCode);
+        Assert.Contains("1 frames returned to pending", reset);
+        Assert.Equal(FrameEntry.Pending, Read().Frames[2]);
+    }
+}

@@ -1,0 +1,105 @@
+using System;
+using System.IO;
+using System.Linq;
+using GraviRayTrace.Queue;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+using Xunit;
+
+namespace GraviRayTrace.Tests.Queue;
+
+public sealed class ControlFileTests : IDisposable
+{
+    private const string File2015 = "\uFEFFGraviRayTraceSharp.Scene.DefaultPathSceneGenerator, GraviRayTraceSharp\r\nC:\\\\render\\\\out\r\n1600 1200\r\n25\r\nHigh\r\n0 3\r\n1 2\r\n2 1\r\n";
+
+    private readonly string _folder = Directory.CreateTempSubdirectory("graviray-control-").FullName;
+
+    public void Dispose() => Directory.Delete(_folder, recursive: true);
+
+    [Fact]
+    public void The2015FormatReadsAsItIs()
+    {
+        ControlFile file = ControlFile.Parse(File2015, "film.control");
+        Assert.Equal("GraviRayTraceSharp.Scene.DefaultPathSceneGenerator, GraviRayTraceSharp", file.Generator);
+        Assert.IsType<DefaultPathSceneGenerator>(file.FindGenerator("film.control"));
+        Assert.Equal((1600, 1200, 25.0, QualityMode.High), (file.Width, file.Height, file.Fps, file.Quality));
+        Assert.Equal(FrameStatus.Finished, file.Frames[0].Status);
+        Assert.Equal(new FrameEntry(FrameStatus.Processing), file.Frames[1]);
+        Assert.Equal(FrameStatus.Pending, file.Frames[2].Status);
+        Assert.False(file.Frames[1].IsStale(DateTimeOffset.MaxValue)); // a 2015 claim has no lease
+    }
+
+    [Fact]
+    public void ExtensionsRoundTrip()
+    {
+        string text = "DefaultPath\nframes\n160 120\n25\nLow\nspin=-0.5\neffects=sky,disc,redshift\n0 2 host-a:17 2026-12-13T06:00:00.000Z\n1 1\n";
+        ControlFile file = ControlFile.Parse(text, "c");
+        Assert.Equal(text, file.Format());
+        FrameEntry claim = file.Frames[0];
+        Assert.Equal("host-a:17", claim.Holder);
+        Assert.Equal(new DateTimeOffset(2026, 12, 13, 6, 0, 0, TimeSpan.Zero), claim.LeaseExpiry);
+        Assert.True(claim.IsStale(claim.LeaseExpiry!.Value));
+        Assert.False(claim.IsStale(claim.LeaseExpiry!.Value.AddSeconds(-1)));
+        SceneDescription scene = file.BaseScene("c");
+        Assert.Equal(-0.5, scene.Spin);
+        Assert.Equal(Effects.Sky | Effects.Disc | Effects.Redshift, scene.Effects);
+    }
+
+    [Theory]
+    [InlineData("DefaultPath\nframes\n160\n25\nLow\n0 1\n", 3, "width height")]
+    [InlineData("DefaultPath\nframes\n160 120\nfast\nLow\n0 1\n", 4, "frames per second")]
+    [InlineData("DefaultPath\nframes\n160 120\n25\nBest\n0 1\n", 5, "quality")]
+    [InlineData("DefaultPath\nframes\n160 120\n25\nLow\n0 1\n1 4\n", 7, "frame line")]
+    [InlineData("DefaultPath\nframes\n160 120\n25\nLow\n0 1\n0 3\n", 7, "twice")]
+    [InlineData("DefaultPath\nframes\n160 120\n25\nLow\nspin=2\n0 1\n", 6, "spin")]
+    [InlineData("DefaultPath\nframes\n160 120\n25\nLow\ncolour=red\n0 1\n", 6, "unknown setting")]
+    [InlineData("DefaultPath\nframes\n160 120\n25\nLow\n0 2 host yesterday\n", 6, "lease expiry")]
+    [InlineData("DefaultPath\nframes\n", 3, "5 header lines")] // the first missing line
+    public void MalformedFilesNameTheLineAndWhatWasExpected(string text, int line, string expected)
+    {
+        ControlFileException e = Assert.Throws<ControlFileException>(() => ControlFile.Parse(text, "x.control"));
+        Assert.StartsWith($"x.control:{line}:", e.Message);
+        Assert.Contains(expected, e.Message);
+    }
+
+    [Fact]
+    public void FrameListsExpandRangesAndSteps()
+    {
+        Assert.True(FrameList.TryParse("1-9:4,150,3", out var frames, out _));
+        Assert.Equal(new[] { 1, 3, 5, 9, 150 }, frames.ToArray());
+        Assert.False(FrameList.TryParse("9-1", out _, out string? error));
+        Assert.Contains("9-1", error);
+        Assert.False(FrameList.TryParse("1-5:0", out _, out _));
+        Assert.False(FrameList.TryParse("", out _, out _));
+    }
+
+    [Fact]
+    public void AnUpdateReplacesTheFileWhole()
+    {
+        string path = Path.Combine(_folder, "a.control");
+        File.WriteAllText(path, "DefaultPath\nframes\n160 120\n25\nLow\n0 1\n1 1\n");
+        var store = new ControlStore(path);
+        bool done = store.Update(f => (f.With(1, new FrameEntry(FrameStatus.Finished)), true));
+        Assert.True(done);
+        Assert.Equal("DefaultPath\nframes\n160 120\n25\nLow\n0 1\n1 3\n", File.ReadAllText(path));
+        Assert.Equal(new[] { "a.control", "a.control.lock" }, Directory.GetFiles(_folder).Select(Path.GetFileName).Order().ToArray());
+
+        // A change that returns null writes nothing.
+        DateTime before = File.GetLastWriteTimeUtc(path);
+        store.Update(f => ((ControlFile?)null, 0));
+        Assert.Equal(before, File.GetLastWriteTimeUtc(path));
+    }
+
+    [Fact]
+    public void ALockThatIsNeverReleasedIsAClearErrorAndChangesNothing()
+    {
+        string path = Path.Combine(_folder, "b.control");
+        string text = "DefaultPath\nframes\n160 120\n25\nLow\n0 1\n";
+        File.WriteAllText(path, text);
+        using var held = new FileStream(path + ".lock", FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+        var store = new ControlStore(path) { LockTimeout = TimeSpan.FromMilliseconds(300) };
+        ControlLockTimeoutException e = Assert.Throws<ControlLockTimeoutException>(() => store.Update(f => (f.With(0, new FrameEntry(FrameStatus.Finished)), 0)));
+        Assert.Contains("could not lock", e.Message);
+        Assert.Equal(text, File.ReadAllText(path));
+    }
+}
