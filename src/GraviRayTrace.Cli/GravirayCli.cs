@@ -31,6 +31,8 @@ public static class GravirayCli
         root.Subcommands.Add(new TextureCommand());
         root.Subcommands.Add(new RenderCommand());
         root.Subcommands.Add(new ControlCommand());
+        root.Subcommands.Add(new BenchCommand());
+        root.Subcommands.Add(new PlotRaysCommand());
         return root;
     }
 

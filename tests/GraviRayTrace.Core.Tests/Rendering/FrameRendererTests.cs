@@ -191,4 +191,33 @@ public class FrameRendererTests
         Assert.Equal((0, 0), (first.X, first.Y));
         Assert.StartsWith("graviray trace --spin 0.9 --distance 30 --inclination 80 --alpha ", first.Request.ToCommandLine());
     }
+
+    [Fact]
+    public void ThePerPixelPathAllocatesNothing()
+    {
+        // Camera ray, trace and shade: what the renderer does for every pixel (the frame's buffers aside).
+        var scene = new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift | Effects.Beaming };
+        var camera = new Camera(scene, 64, 48);
+        var shader = new Shader(scene, camera, s_sky, s_disc);
+        double Tile()
+        {
+            double sum = 0;
+            for (int y = 0; y < 48; y += 2)
+            {
+                for (int x = 0; x < 64; x += 2)
+                {
+                    PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
+                    sum += shader.Shade(ray, GraviRayTrace.Tracing.RayTracer.Trace(ray.Request, GraviRayTrace.Tracing.TraceSettings.Default)).R;
+                }
+            }
+
+            return sum;
+        }
+
+        Tile();
+        long before = GC.GetAllocatedBytesForCurrentThread();
+        double total = Tile();
+        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+        Assert.True(total > 0);
+    }
 }

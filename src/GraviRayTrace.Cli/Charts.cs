@@ -1,0 +1,157 @@
+using System;
+using System.Collections.Generic;
+using System.Linq;
+using GraviRayTrace.IO;
+using GraviRayTrace.Reports;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Spacetime;
+using GraviRayTrace.Tracing;
+using ScottPlot;
+
+namespace GraviRayTrace.Cli;
+
+/// <summary>The report's charts and the ray diagrams, drawn by ScottPlot 5 and written atomically.</summary>
+internal static class Charts
+{
+    private static readonly Color[] s_palette = [Colors.C0, Colors.C1, Colors.C2, Colors.C3, Colors.C4, Colors.C5];
+
+    /// <summary>Error against time, log-log, one curve per ray class.</summary>
+    public static void RayErrorAgainstTime(AccuracyReport report, string path)
+    {
+        var plot = new Plot();
+        int i = 0;
+        foreach (IGrouping<string, RayRow> group in report.Rays.GroupBy(r => r.RayClass))
+        {
+            RayRow[] rows = group.Where(r => r.DirectionMedian > 0).ToArray();
+            var scatter = plot.Add.Scatter(rows.Select(r => Math.Log10(r.SecondsPerRay * 1e6)).ToArray(), rows.Select(r => Math.Log10(r.DirectionMedian)).ToArray(), s_palette[i++ % s_palette.Length]);
+            scatter.LegendText = group.Key;
+        }
+
+        LogAxes(plot, "time per ray (us)", "median escape-direction error (rad)");
+        plot.Title("Rays: error against time (tolerance 1e-3 to 1e-12)");
+        Save(plot, path);
+    }
+
+    /// <summary>Frame error against frame time, log-log, one curve per quality mode.</summary>
+    public static void FrameErrorAgainstTime(AccuracyReport report, string path)
+    {
+        var plot = new Plot();
+        int i = 0;
+        foreach (IGrouping<QualityMode, ImageRow> group in report.Images.GroupBy(r => r.Quality))
+        {
+            ImageRow[] rows = group.Where(r => r.MeanColourDifference > 0).ToArray();
+            var scatter = plot.Add.Scatter(rows.Select(r => Math.Log10(r.Seconds)).ToArray(), rows.Select(r => Math.Log10(r.MeanColourDifference)).ToArray(), s_palette[i++ % s_palette.Length]);
+            scatter.LegendText = group.Key.ToString();
+        }
+
+        LogAxes(plot, "time per frame (s)", "mean colour difference from the reference");
+        plot.Title("Frames: error against time, one curve per quality mode");
+        Save(plot, path);
+    }
+
+    /// <summary>Time per frame per quality mode, at the tolerance nearest the default.</summary>
+    public static void TimePerQuality(AccuracyReport report, string path)
+    {
+        var plot = new Plot();
+        double tolerance = report.Images.Select(r => r.Tolerance).MinBy(t => Math.Abs(Math.Log10(t) - Math.Log10(TraceSettings.DefaultTolerance)));
+        ImageRow[] rows = report.Images.Where(r => r.Tolerance == tolerance).OrderBy(r => r.Quality).ToArray();
+        var bars = plot.Add.Bars(rows.Select(r => r.Seconds).ToArray());
+        bars.Color = Colors.C0;
+        plot.Axes.Bottom.SetTicks(Enumerable.Range(0, rows.Length).Select(i => (double)i).ToArray(), rows.Select(r => r.Quality.ToString()).ToArray());
+        plot.Axes.Margins(bottom: 0);
+        plot.YLabel("seconds per frame");
+        plot.Title(FormattableString.Invariant($"Time per frame ({report.ImageSize.Width} x {report.ImageSize.Height}, tolerance {tolerance:0e0})"));
+        Save(plot, path);
+    }
+
+    /// <summary>The ray diagram: the fan in x-z with horizon, ergosphere, photon orbits and disc.</summary>
+    public static void RayFanDiagram(RayFanSettings settings, IReadOnlyList<FanRay> rays, double extent, string path)
+    {
+        var plot = new Plot();
+        double a = settings.Spin;
+        AddCurve(plot, RayFan.Curve(a, _ => Kerr.OuterHorizon(a)), Colors.Black, 2, "horizon", filled: true);
+        AddCurve(plot, RayFan.Curve(a, theta => Kerr.Ergosphere(a, theta)), Colors.Purple, 1.5f, "ergosphere");
+        (double inner, double outer) = RayFan.PhotonShell(a);
+        AddCurve(plot, RayFan.Curve(a, _ => inner), Colors.Orange, 1, "photon orbits (pro/retrograde)", dashed: true);
+        AddCurve(plot, RayFan.Curve(a, _ => outer), Colors.Orange, 1, null, dashed: true);
+        if (settings.DiscOuter is double rout)
+        {
+            double rin = settings.DiscInner ?? Kerr.Isco(a, true);
+            foreach (double side in new[] { 1.0, -1.0 })
+            {
+                double x0 = side * Math.Sqrt((rin * rin) + (a * a)), x1 = side * Math.Sqrt((rout * rout) + (a * a));
+                var disc = plot.Add.Line(x0, 0, x1, 0);
+                disc.Color = Colors.DarkGoldenRod;
+                disc.LineWidth = 4;
+                disc.LegendText = side > 0 ? "disc" : string.Empty;
+            }
+        }
+
+        bool[] labelled = new bool[4];
+        foreach (FanRay ray in rays)
+        {
+            (Color colour, int index, string label) = ray.Result.Outcome switch
+            {
+                RayOutcome.Escaped => (Colors.SteelBlue, 0, "escapes"),
+                RayOutcome.Horizon => (Colors.DimGray, 1, "falls in"),
+                RayOutcome.Disc => (Colors.OrangeRed, 2, "hits the disc"),
+                _ => (Colors.Magenta, 3, "undetermined"),
+            };
+            var line = plot.Add.ScatterLine(ray.Points.Select(p => p.X).ToArray(), ray.Points.Select(p => p.Z).ToArray(), colour);
+            line.LineWidth = 1;
+            if (!labelled[index])
+            {
+                line.LegendText = label;
+                labelled[index] = true;
+            }
+        }
+
+        plot.Axes.SetLimits(-extent, extent, -extent * 0.75, extent * 0.75);
+        plot.Axes.SquareUnits();
+        plot.XLabel("x = sqrt(r^2 + a^2) sin(theta) cos(phi)  (M)");
+        plot.YLabel("z = r cos(theta)  (M)");
+        plot.Title(FormattableString.Invariant($"Rays from a camera at r = {settings.Distance}, inclination {settings.Inclination} deg, a = {a}"));
+        plot.ShowLegend(Alignment.UpperRight);
+        Save(plot, path, 900, 700);
+    }
+
+    private static void AddCurve(Plot plot, IReadOnlyList<(double X, double Z)> points, Color colour, float width, string? label, bool dashed = false, bool filled = false)
+    {
+        if (filled)
+        {
+            var polygon = plot.Add.Polygon(points.Select(p => new Coordinates(p.X, p.Z)).ToArray());
+            polygon.FillColor = colour;
+            polygon.LineColor = colour;
+            polygon.LegendText = label ?? string.Empty;
+            return;
+        }
+
+        var line = plot.Add.ScatterLine(points.Select(p => p.X).ToArray(), points.Select(p => p.Z).ToArray(), colour);
+        line.LineWidth = width;
+        line.LinePattern = dashed ? LinePattern.Dashed : LinePattern.Solid;
+        line.LegendText = label ?? string.Empty;
+    }
+
+    private static void LogAxes(Plot plot, string x, string y)
+    {
+        foreach (IAxis axis in new IAxis[] { plot.Axes.Bottom, plot.Axes.Left })
+        {
+            axis.TickGenerator = new ScottPlot.TickGenerators.NumericAutomatic
+            {
+                MinorTickGenerator = new ScottPlot.TickGenerators.LogMinorTickGenerator(),
+                IntegerTicksOnly = true,
+                LabelFormatter = v => FormattableString.Invariant($"1e{v:0}"),
+            };
+        }
+
+        plot.XLabel(x);
+        plot.YLabel(y);
+        plot.ShowLegend();
+    }
+
+    private static void Save(Plot plot, string path, int width = 800, int height = 560)
+    {
+        byte[] png = plot.GetImageBytes(width, height, ImageFormat.Png);
+        AtomicFile.Write(path, s => s.Write(png));
+    }
+}

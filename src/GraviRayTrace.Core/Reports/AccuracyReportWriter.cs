@@ -1,0 +1,70 @@
+using System;
+using System.Globalization;
+using System.Text;
+using GraviRayTrace.Scenes;
+
+namespace GraviRayTrace.Reports;
+
+/// <summary>The accuracy report as Markdown and CSV.</summary>
+public static class AccuracyReportWriter
+{
+    /// <summary>Markdown tables: rays, frames, effects.</summary>
+    /// <param name="report">The report.</param>
+    /// <returns>The text.</returns>
+    public static string ToMarkdown(AccuracyReport report)
+    {
+        ArgumentNullException.ThrowIfNull(report);
+        var text = new StringBuilder();
+        text.Append(CultureInfo.InvariantCulture, $"Rays, each judged against its own solution at tolerance {report.RayReferenceTolerance:0e0} (median of {report.Runs} timed runs):\n\n");
+        text.Append("| rays | tolerance | us per ray | steps | RHS | direction error median / max (rad) | disc r error median / max | outcome or crossings changed |\n");
+        text.Append("|---|---|---|---|---|---|---|---|\n");
+        foreach (RayRow r in report.Rays)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"| {r.RayClass} ({r.Rays}) | {r.Tolerance:0e0} | {r.SecondsPerRay * 1e6:F1} | {r.StepsPerRay:F0} | {r.RhsPerRay:F0} | {E(r.DirectionMedian)} / {E(r.DirectionMax)} | {E(r.RadiusMedian)} / {E(r.RadiusMax)} | {r.OutcomesChanged} |\n");
+        }
+
+        (int w, int h) = report.ImageSize;
+        text.Append(CultureInfo.InvariantCulture, $"\nFrames of the default scene at {w} x {h}, against {report.ImageReference.Quality} at tolerance {report.ImageReference.Tolerance:0e0}:\n\n");
+        text.Append("| quality | tolerance | seconds | rays per pixel | pixels whose outcome changes | colour difference mean / max (of 1) |\n");
+        text.Append("|---|---|---|---|---|---|\n");
+        foreach (ImageRow r in report.Images)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"| {r.Quality} | {r.Tolerance:0e0} | {r.Seconds:F3} | {r.RaysPerPixel:F2} | {r.OutcomeChangedFraction:P2} | {r.MeanColourDifference:F4} / {r.MaxColourDifference:F3} |\n");
+        }
+
+        text.Append(CultureInfo.InvariantCulture, $"\nEach effect alone (High, {w} x {h}):\n\n| effects | seconds | rays |\n|---|---|---|\n");
+        foreach (EffectRow r in report.Effects)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"| {EffectNames.Format(r.Effects)} | {r.Seconds:F3} | {r.Rays} |\n");
+        }
+
+        return text.ToString();
+    }
+
+    /// <summary>One CSV of every row, with a kind column.</summary>
+    /// <param name="report">The report.</param>
+    /// <returns>The text.</returns>
+    public static string ToCsv(AccuracyReport report)
+    {
+        ArgumentNullException.ThrowIfNull(report);
+        var text = new StringBuilder("kind,name,tolerance,reference_tolerance,seconds,steps_per_ray,rhs_per_ray,rays_per_pixel,error_median,error_max,radius_error_median,radius_error_max,changed\n");
+        foreach (RayRow r in report.Rays)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"ray,{r.RayClass},{r.Tolerance:R},{report.RayReferenceTolerance:R},{r.SecondsPerRay:R},{r.StepsPerRay:R},{r.RhsPerRay:R},,{r.DirectionMedian:R},{r.DirectionMax:R},{r.RadiusMedian:R},{r.RadiusMax:R},{r.OutcomesChanged}\n");
+        }
+
+        foreach (ImageRow r in report.Images)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"frame,{r.Quality},{r.Tolerance:R},{report.ImageReference.Tolerance:R},{r.Seconds:R},,,{r.RaysPerPixel:R},{r.MeanColourDifference:R},{r.MaxColourDifference:R},,,{r.OutcomeChangedFraction:R}\n");
+        }
+
+        foreach (EffectRow r in report.Effects)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"effect,{EffectNames.Format(r.Effects).Replace(',', '+')},,,{r.Seconds:R},,,,,,,,\n");
+        }
+
+        return text.ToString();
+    }
+
+    private static string E(double value) => double.IsNaN(value) ? "-" : value.ToString("0.0e0", CultureInfo.InvariantCulture);
+}

@@ -1,0 +1,83 @@
+using System;
+using System.Globalization;
+using System.IO;
+using System.Linq;
+using SixLabors.ImageSharp;
+using Xunit;
+
+namespace GraviRayTrace.Cli.Tests.Commands;
+
+[Collection("worker processes")] // heavy: not beside the process tests, so timings stay meaningful
+public sealed class BenchAndPlotCommandTests : IDisposable
+{
+    private readonly string _folder = Directory.CreateTempSubdirectory("graviray-bench-").FullName;
+
+    public void Dispose() => Directory.Delete(_folder, recursive: true);
+
+    [Fact]
+    public void TheQuickAccuracyBenchWritesItsFilesAndItsNumbersMakeSense()
+    {
+        CliRun run = CliRunner.Run("bench", "accuracy", "--quick", "--runs", "1", "--output", _folder);
+        Assert.True(run.ExitCode == 0, run.Error);
+        foreach (string name in new[] { "accuracy.md", "accuracy.csv", "rays-error-vs-time.png", "frames-error-vs-time.png", "time-per-quality.png" })
+        {
+            Assert.True(new FileInfo(Path.Combine(_folder, name)).Length > 100, name);
+        }
+
+        using (Image chart = Image.Load(Path.Combine(_folder, "rays-error-vs-time.png")))
+        {
+            Assert.Equal(800, chart.Width);
+        }
+
+        string[][] rows = File.ReadAllLines(Path.Combine(_folder, "accuracy.csv")).Skip(1).Select(l => l.Split(',')).ToArray();
+        double D(string s) => double.Parse(s, CultureInfo.InvariantCulture);
+
+        // The reference is tighter than every setting it judges.
+        Assert.All(rows.Where(r => r[0] is "ray" or "frame"), r => Assert.True(D(r[3]) < D(r[2]), $"{r[1]}: reference {r[3]} vs setting {r[2]}"));
+
+        // The error falls as the tolerance tightens, for every ray class, and costs more steps.
+        foreach (var group in rows.Where(r => r[0] == "ray").GroupBy(r => r[1]))
+        {
+            string[][] ordered = group.OrderByDescending(r => D(r[2])).ToArray();
+            Assert.True(D(ordered[^1][8]) < D(ordered[0][8]) * 1e-4, $"{group.Key}: error {ordered[0][8]} at the loosest, {ordered[^1][8]} at the tightest");
+            for (int i = 1; i < ordered.Length; i++)
+            {
+                Assert.True(D(ordered[i][8]) < D(ordered[i - 1][8]), $"{group.Key}: error must fall from {ordered[i - 1][2]} to {ordered[i][2]}");
+                Assert.True(D(ordered[i][5]) > D(ordered[i - 1][5]), $"{group.Key}: steps must grow");
+            }
+        }
+
+        // UltraHigh is the closest to the reference, Low the farthest.
+        double Mean(string quality) => rows.Where(r => r[0] == "frame" && r[1] == quality).Average(r => D(r[8]));
+        Assert.True(Mean("UltraHigh") < Mean("High") && Mean("High") < Mean("Medium") && Mean("Medium") < Mean("Low"));
+        Assert.Contains("| generic (576) |", run.Output);
+    }
+
+    [Fact]
+    public void PlotRaysDrawsTheFanAndWritesItsPoints()
+    {
+        string png = Path.Combine(_folder, "fan.png");
+        CliRun run = CliRunner.Run("plot-rays", "--spin", "0.7", "--distance", "25", "--inclination", "75", "--rays", "21", "--output", png);
+        Assert.True(run.ExitCode == 0, run.Error);
+        using (Image image = Image.Load(png))
+        {
+            Assert.Equal(900, image.Width);
+        }
+
+        string[] lines = File.ReadAllLines(Path.ChangeExtension(png, ".csv"));
+        Assert.Equal("ray,beta,outcome,mino,r,theta,phi,x,z", lines[0]);
+        string[] outcomes = lines.Skip(1).Select(l => l.Split(',')[2]).Distinct().Order().ToArray();
+        Assert.Equal(new[] { "disc", "escaped", "horizon" }, outcomes);
+
+        // Every ray starts at the camera: r = 25.
+        Assert.All(lines.Skip(1).Where(l => l.Split(',')[3] == "0"), l => Assert.Equal(25, double.Parse(l.Split(',')[4], CultureInfo.InvariantCulture)));
+    }
+
+    [Fact]
+    public void PlotRaysRejectsBadInput()
+    {
+        Assert.Equal(2, CliRunner.Run("plot-rays", "--spin", "1.2", "--output", Path.Combine(_folder, "x.png")).ExitCode);
+        Assert.Equal(2, CliRunner.Run("plot-rays", "--distance", "1", "--output", Path.Combine(_folder, "x.png")).ExitCode);
+        Assert.Empty(Directory.GetFiles(_folder));
+    }
+}
