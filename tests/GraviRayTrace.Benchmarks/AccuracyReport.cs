@@ -3,8 +3,7 @@ using System.Collections.Generic;
 using System.Diagnostics;
 using System.Globalization;
 using System.Linq;
-using System.Threading.Tasks;
-using GraviRayTrace.Spacetime;
+using GraviRayTrace.Reports;
 using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Benchmarks;
@@ -23,9 +22,9 @@ public static class AccuracyReport
         var classes = new (string Name, RayRequest[] Rays)[]
         {
             ("ordinary (grid of the throughput scene)", Scenes.Batch(40)),
-            ("1e-3 outside Bardeen's curve", NearCritical(1e-3)),
-            ("1e-5 outside Bardeen's curve", NearCritical(1e-5)),
-            ("1e-7 outside Bardeen's curve", NearCritical(1e-7)),
+            ("1e-3 outside Bardeen's curve", AccuracyBench.NearCritical(1e-3, int.MaxValue)),
+            ("1e-5 outside Bardeen's curve", AccuracyBench.NearCritical(1e-5, int.MaxValue)),
+            ("1e-7 outside Bardeen's curve", AccuracyBench.NearCritical(1e-7, int.MaxValue)),
             ("polar: inclination 0, 1e-4, 180; alpha = 0", Polar()),
             ("far observers r0 = 1e4, 1e6", Far()),
         };
@@ -35,10 +34,10 @@ public static class AccuracyReport
         Console.WriteLine("|---|---|---|---|---|---|---|");
         foreach ((string name, RayRequest[] rays) in classes)
         {
-            RayResult[] reference = TraceAll(rays, ReferenceTolerance);
+            RayResult[] reference = AccuracyBench.TraceAll(rays, ReferenceTolerance);
             foreach (double tolerance in tolerances)
             {
-                RayResult[] results = TraceAll(rays, tolerance);
+                RayResult[] results = AccuracyBench.TraceAll(rays, tolerance);
                 var direction = new List<double>();
                 var radius = new List<double>();
                 int wrong = 0;
@@ -52,7 +51,7 @@ public static class AccuracyReport
 
                     if (reference[i].Outcome == RayOutcome.Escaped)
                     {
-                        direction.Add(Angle(results[i], reference[i]));
+                        direction.Add(AccuracyBench.Angle(results[i], reference[i]));
                     }
                     else if (reference[i].Outcome == RayOutcome.Disc)
                     {
@@ -81,7 +80,7 @@ public static class AccuracyReport
                 for (int run = 0; run < 6; run++)
                 {
                     var watch = Stopwatch.StartNew();
-                    TraceAll(batch, tolerance, threads);
+                    AccuracyBench.TraceAll(batch, tolerance, threads);
                     times.Add(watch.Elapsed.TotalSeconds);
                 }
 
@@ -101,45 +100,6 @@ public static class AccuracyReport
 
         errors.Sort();
         return string.Create(CultureInfo.InvariantCulture, $"{errors[errors.Count / 2]:0.0e0} / {errors[^1]:0.0e0}");
-    }
-
-    private static RayResult[] TraceAll(RayRequest[] rays, double tolerance, int threads = 0)
-    {
-        TraceSettings settings = TraceSettings.Default with { Tolerance = tolerance };
-        var results = new RayResult[rays.Length];
-        var options = new ParallelOptions { MaxDegreeOfParallelism = threads > 0 ? threads : Environment.ProcessorCount };
-        Parallel.For(0, rays.Length, options, i => results[i] = RayTracer.Trace(rays[i], settings));
-        return results;
-    }
-
-    private static double Angle(in RayResult a, in RayResult b)
-    {
-        double ax = Math.Sin(a.Theta) * Math.Cos(a.Phi), ay = Math.Sin(a.Theta) * Math.Sin(a.Phi), az = Math.Cos(a.Theta);
-        double bx = Math.Sin(b.Theta) * Math.Cos(b.Phi), by = Math.Sin(b.Theta) * Math.Sin(b.Phi), bz = Math.Cos(b.Theta);
-        double d = Math.Sqrt(((ax - bx) * (ax - bx)) + ((ay - by) * (ay - by)) + ((az - bz) * (az - bz)));
-        return 2 * Math.Asin(Math.Min(1, d / 2));
-    }
-
-    /// <summary>Points (1 + epsilon) outside Bardeen's curve for a = 0.9, inclination 80, around the whole shadow.</summary>
-    private static RayRequest[] NearCritical(double epsilon)
-    {
-        double a = 0.9, theta0 = 80 * Math.PI / 180, s = Math.Sin(theta0), c = Math.Cos(theta0);
-        double rMin = Kerr.EquatorialPhotonOrbit(a, true), rMax = Kerr.EquatorialPhotonOrbit(a, false);
-        var points = new List<(double Alpha, double Beta)>();
-        for (int i = 0; i <= 200; i++)
-        {
-            (double lambda, double eta) = Kerr.CriticalConstants(a, rMin + ((rMax - rMin) * i / 200));
-            double beta2 = eta + (a * a * c * c) - (lambda * lambda * c * c / (s * s));
-            if (beta2 > 0)
-            {
-                points.Add((-lambda / s, Math.Sqrt(beta2)));
-                points.Add((-lambda / s, -Math.Sqrt(beta2)));
-            }
-        }
-
-        double centre = points.Average(p => p.Alpha);
-        // No disc: these rays are here for their escape direction after winding round the photon shell.
-        return points.Select(p => new RayRequest(a, 1000, 80, centre + ((1 + epsilon) * (p.Alpha - centre)), (1 + epsilon) * p.Beta)).ToArray();
     }
 
     private static RayRequest[] Polar()

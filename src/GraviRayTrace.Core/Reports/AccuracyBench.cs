@@ -214,7 +214,11 @@ public static class AccuracyBench
         return values[values.Count / 2];
     }
 
-    private static double Angle(in RayResult a, in RayResult b)
+    /// <summary>The angle between two rays' asymptotic directions, radians (stable for tiny angles).</summary>
+    /// <param name="a">One ray.</param>
+    /// <param name="b">The other.</param>
+    /// <returns>The angle.</returns>
+    public static double Angle(in RayResult a, in RayResult b)
     {
         double ax = Math.Sin(a.Theta) * Math.Cos(a.Phi), ay = Math.Sin(a.Theta) * Math.Sin(a.Phi), az = Math.Cos(a.Theta);
         double bx = Math.Sin(b.Theta) * Math.Cos(b.Phi), by = Math.Sin(b.Theta) * Math.Sin(b.Phi), bz = Math.Cos(b.Theta);
@@ -237,11 +241,18 @@ public static class AccuracyBench
         return (result, times[times.Count / 2]);
     }
 
-    private static RayResult[] TraceAll(RayRequest[] rays, double tolerance)
+    /// <summary>Traces rays in parallel at a tolerance.</summary>
+    /// <param name="rays">The rays.</param>
+    /// <param name="tolerance">The tolerance.</param>
+    /// <param name="threads">Threads, 0 for all cores.</param>
+    /// <returns>The results, in order.</returns>
+    public static RayResult[] TraceAll(RayRequest[] rays, double tolerance, int threads = 0)
     {
+        ArgumentNullException.ThrowIfNull(rays);
         TraceSettings settings = TraceSettings.Default with { Tolerance = tolerance };
         var results = new RayResult[rays.Length];
-        Parallel.For(0, rays.Length, i => results[i] = RayTracer.Trace(rays[i], settings));
+        var options = new ParallelOptions { MaxDegreeOfParallelism = threads > 0 ? threads : Environment.ProcessorCount };
+        Parallel.For(0, rays.Length, options, i => results[i] = RayTracer.Trace(rays[i], settings));
         return results;
     }
 
@@ -262,9 +273,11 @@ public static class AccuracyBench
         return rays;
     }
 
-    /// <summary>The near-critical class: 120 points 1e-5 outside Bardeen's curve (a = 0.9, inclination 80), no disc.</summary>
+    /// <summary>Points (1 + epsilon) outside Bardeen's curve (a = 0.9, inclination 80) around the shadow, no disc.</summary>
+    /// <param name="epsilon">Relative distance outside the curve (the class uses 1e-5).</param>
+    /// <param name="count">How many points (at most the 162 samples of the visible photon shell).</param>
     /// <returns>The rays.</returns>
-    public static RayRequest[] NearCritical()
+    public static RayRequest[] NearCritical(double epsilon = 1e-5, int count = 120)
     {
         double a = 0.9, theta0 = 80 * Math.PI / 180, s = Math.Sin(theta0), c = Math.Cos(theta0);
         double rMin = Kerr.EquatorialPhotonOrbit(a, true), rMax = Kerr.EquatorialPhotonOrbit(a, false);
@@ -281,7 +294,7 @@ public static class AccuracyBench
         }
 
         double centre = points.Average(p => p.Alpha);
-        return points.Take(120).Select(p => new RayRequest(a, 1000, 80, centre + ((1 + 1e-5) * (p.Alpha - centre)), (1 + 1e-5) * p.Beta)).ToArray();
+        return points.Take(count).Select(p => new RayRequest(a, 1000, 80, centre + ((1 + epsilon) * (p.Alpha - centre)), (1 + epsilon) * p.Beta)).ToArray();
     }
 
     /// <summary>The polar class: on-axis and near-axis observers, and rays over the pole.</summary>
