@@ -19,14 +19,33 @@ public sealed class TraceCommandTests : IDisposable
     {
         RootCommand root = GravirayCli.BuildRoot();
         Assert.NotEmpty(root.Subcommands);
-        foreach (Command command in root.Subcommands)
+        int options = 0;
+        void Check(Command command, string path)
         {
-            Assert.False(string.IsNullOrWhiteSpace(command.Description), command.Name);
+            Assert.False(string.IsNullOrWhiteSpace(command.Description), path);
             foreach (Option option in command.Options.Where(o => o.Name is not "--help" and not "-h" and not "-?"))
             {
-                Assert.False(string.IsNullOrWhiteSpace(option.Description), $"{command.Name} {option.Name}");
+                Assert.False(string.IsNullOrWhiteSpace(option.Description), $"{path} {option.Name}");
+                options++;
+            }
+
+            foreach (Argument argument in command.Arguments)
+            {
+                Assert.False(string.IsNullOrWhiteSpace(argument.Description), $"{path} {argument.Name}");
+            }
+
+            foreach (Command sub in command.Subcommands)
+            {
+                Check(sub, path + " " + sub.Name);
             }
         }
+
+        foreach (Command command in root.Subcommands)
+        {
+            Check(command, command.Name);
+        }
+
+        Assert.True(options > 60, $"{options} options checked");
     }
 
     [Fact]
