@@ -11,21 +11,7 @@ public static class Scenes
     /// The throughput scene: spin 0.9, r0 = 1000, inclination 80, disc 0..20, a 100 x 100 grid of
     /// pixel centres over +-12 M.
     /// </summary>
-    public static RayRequest[] Batch(int n = 100)
-    {
-        var requests = new RayRequest[n * n];
-        for (int i = 0; i < n; i++)
-        {
-            for (int j = 0; j < n; j++)
-            {
-                double alpha = -12 + (24 * (i + 0.5) / n);
-                double beta = -12 + (24 * (j + 0.5) / n);
-                requests[(j * n) + i] = new RayRequest(0.9, 1000, 80, alpha, beta, 0, 20);
-            }
-        }
-
-        return requests;
-    }
+    public static RayRequest[] Batch(int n = 100) => Reports.AccuracyBench.Generic(n);
 
     /// <summary>An ordinary ray: lensed once, then to infinity.</summary>
     public static RayRequest Generic => new(0.9, 1000, 80, 8, 3, 0, 20);

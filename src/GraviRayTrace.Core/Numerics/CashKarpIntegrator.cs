@@ -124,8 +124,8 @@ public ref struct CashKarpIntegrator<TSystem>
     }
 
     /// <summary>
-    /// Replaces the committed state (for example after a reflection of coordinates at an event) and
-    /// re-evaluates the derivative so the invariant holds.
+    /// Replaces one component of the committed state (for example a reflection of coordinates at an event).
+    /// The derivative is stale until <see cref="Refresh"/> is called.
     /// </summary>
     /// <param name="index">The component.</param>
     /// <param name="value">Its new value.</param>

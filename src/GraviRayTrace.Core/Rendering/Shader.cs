@@ -74,7 +74,6 @@ public sealed class Shader
 
     private Rgb ShadeDisc(in PixelRay ray, in RayResult result)
     {
-        double phi = _azimuth - result.Phi;
         bool shifted = (_effects & (Effects.Redshift | Effects.Beaming)) != 0;
         double g = shifted ? _physics!.Shift(result.R, ray.Energy, ray.AngularMomentum) : 1;
         bool redshift = (_effects & Effects.Redshift) != 0;
@@ -93,7 +92,7 @@ public sealed class Shader
             return _blackbody.Colour(t) * intensity;
         }
 
-        Rgb colour = _disc!.Disc(result.R, phi, _inner, _outer);
+        Rgb colour = _disc!.Disc(result.R, _azimuth - result.Phi, _inner, _outer);
         if (redshift)
         {
             Rgb tint = _blackbody.Colour(g * WhitePoint);

@@ -256,11 +256,14 @@ public static class AccuracyBench
         return results;
     }
 
-    /// <summary>The generic class: a 24 x 24 grid of the throughput scene.</summary>
+    /// <summary>
+    /// The generic class: an n x n grid of pixel centres of the throughput scene (spin 0.9, r0 = 1000, inclination 80,
+    /// disc 0..20, +-12 M), row by row in beta; the class uses n = 24.
+    /// </summary>
+    /// <param name="n">Rays across.</param>
     /// <returns>The rays.</returns>
-    public static RayRequest[] Generic()
+    public static RayRequest[] Generic(int n = 24)
     {
-        const int n = 24;
         var rays = new RayRequest[n * n];
         for (int j = 0; j < n; j++)
         {
