@@ -2,7 +2,7 @@ using System;
 using System.Collections.Generic;
 using System.Linq;
 using GraviRayTrace.IO;
-using GraviRayTrace.Reports;
+using GraviRayTrace.Cli.Reports;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;

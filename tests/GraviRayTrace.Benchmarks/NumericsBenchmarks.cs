@@ -9,9 +9,8 @@ namespace GraviRayTrace.Benchmarks;
 [MemoryDiagnoser]
 public class NumericsBenchmarks
 {
-    private readonly double[] _state = [0.05, 0.7, 1.1, -4.0, 0.3];
-    private readonly double[] _derivative = new double[5];
-    private readonly double[] _workspace = new double[CashKarpIntegrator<KerrPhotonSystem>.WorkspacePerComponent * 5];
+    private KerrState _state;
+    private KerrState _derivative;
     private KerrPhotonSystem _system;
     private StepControl _control;
 
@@ -20,13 +19,18 @@ public class NumericsBenchmarks
     {
         _system = new KerrPhotonSystem(PhotonConstants.FromImagePlane(0.9, Math.Sin(1.4), Math.Cos(1.4), 8, 3));
         _control = new StepControl(1e-9, 1e-9, 1e-18, 1);
+        double[] state = [0.05, 0.7, 1.1, -4.0, 0.3];
+        for (int i = 0; i < state.Length; i++)
+        {
+            _state[i] = state[i];
+        }
     }
 
     /// <summary>One evaluation of the geodesic equations (one sin/cos pair).</summary>
     [Benchmark]
     public double Rhs()
     {
-        _system.Evaluate(_state, _derivative);
+        _system.Evaluate(_state, ref _derivative);
         return _derivative[4];
     }
 
@@ -34,7 +38,7 @@ public class NumericsBenchmarks
     [Benchmark]
     public double CashKarpStep()
     {
-        var integrator = new CashKarpIntegrator<KerrPhotonSystem>(_system, _control, _workspace);
+        var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(_system, _control);
         integrator.Reset(_state);
         integrator.StepExact(1e-3);
         integrator.Commit();

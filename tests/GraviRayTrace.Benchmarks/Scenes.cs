@@ -11,7 +11,7 @@ public static class Scenes
     /// The throughput scene: spin 0.9, r0 = 1000, inclination 80, disc 0..20, a 100 x 100 grid of
     /// pixel centres over +-12 M.
     /// </summary>
-    public static RayRequest[] Batch(int n = 100) => Reports.AccuracyBench.Generic(n);
+    public static RayRequest[] Batch(int n = 100) => Cli.Reports.AccuracyBench.Generic(n);
 
     /// <summary>An ordinary ray: lensed once, then to infinity.</summary>
     public static RayRequest Generic => new(0.9, 1000, 80, 8, 3, 0, 20);

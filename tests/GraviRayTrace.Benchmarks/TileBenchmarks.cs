@@ -14,6 +14,7 @@ public class TileBenchmarks
 {
     private Camera _camera = null!;
     private Shader _shader = null!;
+    private TraceBounds _bounds;
 
     [GlobalSetup]
     public void Setup()
@@ -22,6 +23,7 @@ public class TileBenchmarks
         var scene = new SceneDescription();
         _camera = new Camera(scene, 640, 480);
         _shader = new Shader(scene, _camera, sky, disc);
+        _bounds = _camera.Bounds(TraceSettings.Default);
     }
 
     /// <summary>The tile next to the shadow (pixels 256..319 x 160..223): lensed disc, sky and shadow edge.</summary>
@@ -34,7 +36,7 @@ public class TileBenchmarks
             for (int x = 256; x < 320; x++)
             {
                 PixelRay ray = _camera.RayThrough(x + 0.5, y + 0.5);
-                RayResult result = RayTracer.Trace(ray.Request, TraceSettings.Default);
+                RayResult result = RayTracer.Trace(ray.Start, _bounds, TraceSettings.Default);
                 sum += _shader.Shade(ray, result).G;
             }
         }

@@ -2,7 +2,7 @@ using System.CommandLine;
 using System.Globalization;
 using System.IO;
 using GraviRayTrace.IO;
-using GraviRayTrace.Reports;
+using GraviRayTrace.Cli.Reports;
 using GraviRayTrace.Rendering;
 
 namespace GraviRayTrace.Cli.Commands;

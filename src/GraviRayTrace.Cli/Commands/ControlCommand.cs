@@ -4,6 +4,7 @@ using System.CommandLine;
 using System.Globalization;
 using System.IO;
 using System.Linq;
+using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
@@ -34,7 +35,7 @@ public sealed class ControlCommand : Command
         var fps = new Option<double>("--fps") { Description = "Frames per second of the camera path.", DefaultValueFactory = _ => 25.0 };
         var quality = new Option<QualityMode>("--quality") { Description = "Low, Medium, High or UltraHigh.", DefaultValueFactory = _ => QualityMode.High };
         var frames = new Option<string?>("--frames") { Description = "Frames to render, e.g. 0-99 or 0-5681:57 (default: the whole path).", HelpName = "LIST" };
-        var set = new Option<string[]>("--set") { Description = "Scene settings key=value (" + string.Join(", ", ControlFile.SettingKeys) + "); repeatable.", AllowMultipleArgumentsPerToken = true };
+        var set = new Option<string[]>("--set") { Description = "Scene settings key=value (" + string.Join(", ", Parameters.ControlFileKeys()) + "; see the README's parameter table); repeatable, in any order.", AllowMultipleArgumentsPerToken = true };
         var command = new Command("init", "Write a new control file (never overwrites one).") { control, generator, output, width, height, fps, quality, frames, set };
         command.SetAction(parse =>
         {
@@ -58,7 +59,10 @@ public sealed class ControlCommand : Command
                 throw new UsageException("--frames: " + error);
             }
 
+            // Every --set is read for its form, then the whole scene is validated once: the order of --set never matters.
             var settings = new List<KeyValuePair<string, string>>();
+            var values = new ParameterValues();
+            var given = new Dictionary<Parameter, string>();
             foreach (string pair in parse.GetValue(set) ?? [])
             {
                 int equals = pair.IndexOf('=', StringComparison.Ordinal);
@@ -67,30 +71,41 @@ public sealed class ControlCommand : Command
                     throw new UsageException($"--set: expected key=value, not '{pair}'");
                 }
 
-                settings.Add(new(pair[..equals], pair[(equals + 1)..]));
+                string key = pair[..equals].Trim(), value = pair[(equals + 1)..].Trim();
+                Parameter parameter = Parameters.ByKey(key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
+                    ? p
+                    : throw new UsageException("--set: " + RenderJob.UnknownKey(key));
+                if (!given.TryAdd(parameter, pair))
+                {
+                    throw new UsageException($"--set {key}: given twice");
+                }
+
+                if (parameter.TryApply(values, value) is string error)
+                {
+                    throw new UsageException($"--set {key}: {error}");
+                }
+
+                settings.Add(new(key, value));
             }
 
-            var content = new ControlFile
+            values.Render = values.Render with { Width = parse.GetValue(width), Height = parse.GetValue(height), Quality = parse.GetValue(quality) };
+            if (Parameters.Validate(values) is { } problem)
             {
-                Generator = name,
-                OutputFolder = parse.GetValue(output)!,
-                Width = parse.GetValue(width),
-                Height = parse.GetValue(height),
-                Fps = rate,
-                Quality = parse.GetValue(quality),
-                Settings = settings,
-                Frames = new SortedDictionary<int, FrameEntry>(list.ToDictionary(f => f, _ => FrameEntry.Pending)),
-            };
-            ControlFile checkedContent;
+                string where = given.ContainsKey(problem.Parameter) ? "--set " + problem.Parameter.Key
+                    : problem.Parameter == Parameters.Width || problem.Parameter == Parameters.Height ? "--width/--height"
+                    : problem.Parameter.Key;
+                throw new UsageException($"{where}: {problem.Message}");
+            }
+
+            ControlFile content = ControlFile.Create(
+                [name, parse.GetValue(output)!, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), parse.GetValue(quality).ToString()],
+                settings,
+                list);
             try
             {
-                // The file must read back as written: every setting and the size are validated by the parser.
-                checkedContent = ControlFile.Parse(content.Format(), file.FullName);
-                var store = new ControlStore(file.FullName);
-                foreach (int f in new[] { list.Min, list.Max })
-                {
-                    WorkerFrameCheck(store, checkedContent, f);
-                }
+                // The file must read back as written and every frame must be one the workers can render.
+                RenderJob job = RenderJob.Compile(ControlFile.Parse(content.Format(), file.FullName), file.FullName);
+                job.ValidateFrames(list);
             }
             catch (ControlFileException e)
             {
@@ -107,25 +122,11 @@ public sealed class ControlCommand : Command
                 throw new UsageException($"folder does not exist: {folder.FullName}");
             }
 
-            new ControlStore(file.FullName).Create(checkedContent);
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {checkedContent.Width}x{checkedContent.Height} {checkedContent.Quality}"));
+            new ControlStore(file.FullName).Create(content);
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {parse.GetValue(quality)}"));
             return GravirayCli.ExitOk;
         });
         return command;
-    }
-
-    private static void WorkerFrameCheck(ControlStore store, ControlFile file, int frame)
-    {
-        (SceneDescription scene, RenderSettings settings) = FrameWorker.FrameScene(store, file, frame, 0);
-        if (scene.Validate() is { } problem)
-        {
-            throw new UsageException($"frame {frame}: {problem.Field}: {problem.Message}");
-        }
-
-        if (settings.Validate() is { } settingsProblem)
-        {
-            throw new UsageException($"{settingsProblem.Field}: {settingsProblem.Message}");
-        }
     }
 
     private static Command Status()
@@ -165,9 +166,9 @@ public sealed class ControlCommand : Command
             return "done";
         }
 
-        string folder = FrameWorker.OutputFolder(store, file);
+        string folder = Path.GetFullPath(Path.Combine(store.Folder, file.Header[1].Text));
         DateTime[] times = file.Frames.Where(f => f.Value.Status == FrameStatus.Finished)
-            .Select(f => FrameWorker.FramePath(folder, f.Key))
+            .Select(f => RenderJob.FramePath(folder, f.Key))
             .Where(File.Exists)
             .Select(File.GetLastWriteTimeUtc)
             .Order()

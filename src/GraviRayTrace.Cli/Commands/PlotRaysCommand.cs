@@ -3,7 +3,9 @@ using System.Globalization;
 using System.IO;
 using System.Linq;
 using GraviRayTrace.IO;
-using GraviRayTrace.Reports;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+using GraviRayTrace.Cli.Reports;
 using GraviRayTrace.Spacetime;
 
 namespace GraviRayTrace.Cli.Commands;
@@ -11,6 +13,8 @@ namespace GraviRayTrace.Cli.Commands;
 /// <summary><c>graviray plot-rays</c>: the 2015 article's ray diagrams, as PNG and the CSV behind it.</summary>
 public sealed class PlotRaysCommand : Command
 {
+    private static readonly SceneDescription s_defaults = new();
+
     /// <summary>Creates the command.</summary>
     public PlotRaysCommand()
         : base("plot-rays", "Draw a fan of rays in the plane through the spin axis and the camera, with the horizon, ergosphere, photon orbits and disc.")
@@ -24,13 +28,13 @@ public sealed class PlotRaysCommand : Command
     }
 
     /// <summary>Gets --spin.</summary>
-    public Option<double> SpinOption { get; } = new("--spin") { Description = "Spin a, -1 < a < 1.", DefaultValueFactory = _ => 0.9 };
+    public Option<double> SpinOption { get; } = new(Parameters.Spin.Flag) { Description = Parameters.Spin.Help, DefaultValueFactory = _ => SceneDescription.DefaultSpin };
 
     /// <summary>Gets --distance.</summary>
-    public Option<double> DistanceOption { get; } = new("--distance") { Description = "The camera's radius r, M.", DefaultValueFactory = _ => 30.0 };
+    public Option<double> DistanceOption { get; } = new(Parameters.Distance.Flag, [.. Parameters.Distance.Aliases]) { Description = Parameters.Distance.Help, DefaultValueFactory = _ => s_defaults.ViewDistance };
 
     /// <summary>Gets --inclination.</summary>
-    public Option<double> InclinationOption { get; } = new("--inclination") { Description = "The camera's polar angle, degrees.", DefaultValueFactory = _ => 80.0 };
+    public Option<double> InclinationOption { get; } = new(Parameters.Inclination.Flag, [.. Parameters.Inclination.Aliases]) { Description = Parameters.Inclination.Help, DefaultValueFactory = _ => s_defaults.ViewInclination };
 
     /// <summary>Gets --rays.</summary>
     public Option<int> RaysOption { get; } = new("--rays") { Description = "Rays in the fan.", DefaultValueFactory = _ => 31 };
@@ -42,7 +46,7 @@ public sealed class PlotRaysCommand : Command
     public Option<double?> DiscInnerOption { get; } = new("--disc-inner") { Description = "Disc inner radius (default: prograde ISCO)." };
 
     /// <summary>Gets --disc-outer.</summary>
-    public Option<double> DiscOuterOption { get; } = new("--disc-outer") { Description = "Disc outer radius.", DefaultValueFactory = _ => 20.0 };
+    public Option<double> DiscOuterOption { get; } = new(Parameters.DiscOuter.Flag) { Description = Parameters.DiscOuter.Help, DefaultValueFactory = _ => s_defaults.DiscOuter };
 
     /// <summary>Gets --no-disc.</summary>
     public Option<bool> NoDiscOption { get; } = new("--no-disc") { Description = "No disc: every ray escapes or falls in." };

@@ -6,6 +6,8 @@ using System.IO;
 using System.Linq;
 using System.Runtime.InteropServices;
 using System.Threading;
+using GraviRayTrace.IO;
+using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
@@ -55,7 +57,7 @@ public sealed class RenderCommand : Command
     public Option<string?> FrameIndexEnvOption { get; } = new("--frame-index-env") { Description = "Render the one frame named by this environment variable (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX, ...).", HelpName = "NAME" };
 
     /// <summary>Gets --threads.</summary>
-    public Option<int> ThreadsOption { get; } = new("--threads") { Description = "Render threads (0: all cores).", DefaultValueFactory = _ => 0 };
+    public Option<int> ThreadsOption { get; } = new(Parameters.Threads.Flag) { Description = Parameters.Threads.Help, DefaultValueFactory = _ => 0 };
 
     /// <summary>Gets --lock-timeout.</summary>
     public Option<double> LockTimeoutOption { get; } = new("--lock-timeout") { Description = "Seconds to keep trying for the control file's lock before giving up.", DefaultValueFactory = _ => 60.0 };
@@ -76,9 +78,16 @@ public sealed class RenderCommand : Command
             throw new UsageException("--worker: a name without spaces");
         }
 
-        IReadOnlySet<int>? frames = Frames(parse);
-        var store = new ControlStore(control.FullName) { LockTimeout = TimeSpan.FromSeconds(parse.GetValue(LockTimeoutOption)) };
-        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), parse.GetValue(WaitOption), frames, parse.GetValue(ThreadsOption));
+        int threads = parse.GetValue(ThreadsOption);
+        if (RenderSettings.CheckThreads(threads) is string threadsError)
+        {
+            throw new UsageException("--threads: " + threadsError);
+        }
+
+        SortedSet<int>? frames = Frames(parse);
+        IFaultHook faults = EnvironmentFaultHook.FromEnvironment();
+        var store = new ControlStore(control.FullName) { LockTimeout = TimeSpan.FromSeconds(parse.GetValue(LockTimeoutOption)), Faults = faults };
+        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), parse.GetValue(WaitOption), frames);
 
         using var cancel = new CancellationTokenSource();
         using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);
@@ -91,6 +100,12 @@ public sealed class RenderCommand : Command
 
         try
         {
+            // The control file is compiled once; every frame this worker may render is checked before it claims any.
+            RenderJob job = RenderJob.Read(store);
+            job.CheckOutputFolder();
+            ControlFile file = store.Read();
+            job.ValidateFrames(file.Frames.Keys.Where(f => frames is null || frames.Contains(f)));
+            var processor = new FrameRenderProcessor(job, threads, Textures.For, faults);
             if (GravirayCli.Interactive)
             {
                 IReadOnlyList<int> done = [];
@@ -100,14 +115,14 @@ public sealed class RenderCommand : Command
                     .Start(context =>
                     {
                         var log = new ProgressLog(context.AddTask("frames"));
-                        done = new FrameWorker(store, options, log).Run(Textures.For, cancel.Token);
+                        done = new FrameWorker(store, options, log).Run(processor, cancel.Token);
                     });
                 AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {done.Count} frames"));
             }
             else
             {
                 var log = new LineLog(output, worker);
-                IReadOnlyList<int> done = new FrameWorker(store, options, log).Run(Textures.For, cancel.Token);
+                IReadOnlyList<int> done = new FrameWorker(store, options, log).Run(processor, cancel.Token);
                 log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {done.Count} frames"));
             }
 
@@ -162,18 +177,13 @@ public sealed class RenderCommand : Command
     /// <summary>Plain, timestamped lines: for logs and redirected output.</summary>
     private sealed class LineLog(TextWriter output, string worker) : IWorkerLog
     {
-        private readonly DateTimeOffset _start = DateTimeOffset.UtcNow;
-        private int _finished;
 
         public void Claimed(int frame, int remaining, int total) =>
             Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: claimed ({remaining} of {total} frames left)"));
 
-        public void Finished(FinishedFrame frame)
+        public void Finished(int frame, string summary)
         {
-            _finished++;
-            RenderReport r = frame.Report;
-            Line(string.Create(CultureInfo.InvariantCulture,
-                $"frame {frame.Frame}: done in {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays ({r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s), {r.Undetermined} undetermined -> {frame.Path}"));
+            Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {summary}"));
         }
 
         public void Info(string message) => Line(message);
@@ -195,12 +205,10 @@ public sealed class RenderCommand : Command
             task.Description = string.Create(CultureInfo.InvariantCulture, $"frame {frame}");
         }
 
-        public void Finished(FinishedFrame frame)
+        public void Finished(int frame, string summary)
         {
             task.Increment(1);
-            RenderReport r = frame.Report;
-            AnsiConsole.MarkupLine(Markup.Escape(string.Create(CultureInfo.InvariantCulture,
-                $"frame {frame.Frame}: {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays, {r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s")));
+            AnsiConsole.MarkupLine(Markup.Escape(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {summary}")));
         }
 
         public void Info(string message) => AnsiConsole.MarkupLine(Markup.Escape(message));

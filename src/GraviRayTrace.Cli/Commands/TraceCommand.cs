@@ -4,6 +4,8 @@ using System.CommandLine;
 using System.Globalization;
 using System.IO;
 using GraviRayTrace.IO;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
 using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Cli.Commands;
@@ -37,19 +39,19 @@ public sealed class TraceCommand : Command
     /// <summary>Gets --spin.</summary>
     public Option<double> SpinOption { get; } = new("--spin")
     {
-        Description = "Spin a of the hole in units of M, -1 < a < 1; negative means the hole turns toward -phi.",
-        DefaultValueFactory = _ => 0.9,
+        Description = Parameters.Spin.Help + " [M; " + Parameters.Spin.Range + "]",
+        DefaultValueFactory = _ => SceneDescription.DefaultSpin,
     };
 
     /// <summary>Gets --distance.</summary>
-    public Option<double> DistanceOption { get; } = new("--distance")
+    public Option<double> DistanceOption { get; } = new(Parameters.Distance.Flag, [.. Parameters.Distance.Aliases])
     {
         Description = "Boyer-Lindquist radius r0 of the observer, in M; must lie outside the horizon.",
         DefaultValueFactory = _ => 1000.0,
     };
 
     /// <summary>Gets --inclination.</summary>
-    public Option<double> InclinationOption { get; } = new("--inclination")
+    public Option<double> InclinationOption { get; } = new(Parameters.Inclination.Flag, [.. Parameters.Inclination.Aliases])
     {
         Description = "Polar angle theta0 of the observer from the spin axis, in degrees, 0 to 180 (90 is edge-on).",
         DefaultValueFactory = _ => 80.0,
@@ -116,8 +118,8 @@ public sealed class TraceCommand : Command
     /// <summary>Gets --threads.</summary>
     public Option<int> ThreadsOption { get; } = new("--threads")
     {
-        Description = "Threads for a batch (default: all cores). Results do not depend on it.",
-        DefaultValueFactory = _ => Environment.ProcessorCount,
+        Description = "Threads for a batch; 0 (the default) means all cores, as for every command. Results do not depend on it.",
+        DefaultValueFactory = _ => 0,
     };
 
     private static string OptionName(string? field) => field switch
@@ -140,20 +142,22 @@ public sealed class TraceCommand : Command
         int threads = parse.GetValue(ThreadsOption);
         var settings = new TraceSettings(parse.GetValue(ToleranceOption), parse.GetValue(MaxStepsOption), TraceSettings.DefaultHorizonMargin);
 
-        if (!(settings.Tolerance >= RayRequest.MinTolerance && settings.Tolerance <= RayRequest.MaxTolerance))
+        if (TraceSettings.CheckTolerance(settings.Tolerance) is string toleranceError)
         {
-            throw new UsageException(FormattableString.Invariant($"--tolerance: must be in [{RayRequest.MinTolerance:R}, {RayRequest.MaxTolerance:R}]"));
+            throw new UsageException("--tolerance: " + toleranceError);
         }
 
-        if (settings.MaxSteps < 1)
+        if (TraceSettings.CheckMaxSteps(settings.MaxSteps) is string stepsError)
         {
-            throw new UsageException("--max-steps: must be at least 1");
+            throw new UsageException("--max-steps: " + stepsError);
         }
 
-        if (threads < 1)
+        if (RenderSettings.CheckThreads(threads) is string threadsError)
         {
-            throw new UsageException("--threads: must be at least 1");
+            throw new UsageException("--threads: " + threadsError);
         }
+
+        threads = RenderSettings.ResolveThreads(threads);
 
         int modes = (input is null ? 0 : 1) + (sample ? 1 : 0) + (alpha.HasValue || beta.HasValue ? 1 : 0);
         if (modes != 1)
@@ -195,24 +199,49 @@ public sealed class TraceCommand : Command
             parse.GetValue(DiscInnerOption),
             parse.GetValue(DiscOuterOption),
             null);
-        if (request.Validate(settings) is { } problem)
+        // The ray's geometry is built once, while it is checked, and traced as built.
+        if (request.Prepare(settings, out RayStart start, out TraceBounds bounds) is { } problem)
         {
             output.WriteLine(RayJson.FormatError("null", problem.Field, problem.Message, 0));
             throw new UsageException($"{OptionName(problem.Field)}: {problem.Message}");
         }
-
         if (path is null)
         {
-            output.WriteLine(RayJson.FormatResult("null", RayTracer.Trace(request, settings)));
+            output.WriteLine(RayJson.FormatResult("null", RayTracer.Trace(start, bounds, settings)));
             return GravirayCli.ExitOk;
         }
 
         var recorder = new RayPathRecorder();
-        RayResult result = RayTracer.Trace(request, settings, ref recorder);
+        RayResult result = RayTracer.Trace(start, bounds, settings, ref recorder);
         AtomicFile.WriteAllText(path.FullName, recorder.ToCsv(request.Spin));
         output.WriteLine(RayJson.FormatResult("null", result));
         error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"wrote {recorder.Points.Count} points to {path.FullName}"));
         return GravirayCli.ExitOk;
+    }
+
+    /// <summary>The <c>graviray trace</c> command that traces exactly this ray (numbers round-trip).</summary>
+    /// <param name="request">The ray.</param>
+    /// <returns>The command line.</returns>
+    public static string CommandLine(in RayRequest request)
+    {
+        var text = new System.Text.StringBuilder(FormattableString.Invariant(
+            $"graviray trace --spin {request.Spin:R} --distance {request.Distance:R} --inclination {request.InclinationDegrees:R} --alpha {request.Alpha:R} --beta {request.Beta:R}"));
+        if (request.DiscInner is double inner)
+        {
+            text.Append(FormattableString.Invariant($" --disc-inner {inner:R}"));
+        }
+
+        if (request.DiscOuter is double outer)
+        {
+            text.Append(FormattableString.Invariant($" --disc-outer {outer:R}"));
+        }
+
+        if (request.Tolerance is double tolerance)
+        {
+            text.Append(FormattableString.Invariant($" --tolerance {tolerance:R}"));
+        }
+
+        return text.ToString();
     }
 
     private static int RunBatch(IEnumerable<string> lines, string source, in TraceSettings settings, int threads, TextWriter output, TextWriter error)

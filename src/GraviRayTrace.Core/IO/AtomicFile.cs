@@ -15,9 +15,11 @@ public static class AtomicFile
     /// <summary>Writes bytes produced by <paramref name="write"/> to <paramref name="path"/> atomically.</summary>
     /// <param name="path">The target file.</param>
     /// <param name="write">Writes the content to the given stream.</param>
-    public static void Write(string path, Action<Stream> write)
+    /// <param name="faults">A test's fault hook (null: none).</param>
+    public static void Write(string path, Action<Stream> write, IFaultHook? faults = null)
     {
         ArgumentNullException.ThrowIfNull(write);
+        faults ??= NoFaults.Instance;
         string full = Path.GetFullPath(path);
         string folder = Path.GetDirectoryName(full) ?? ".";
         string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + Guid.NewGuid().ToString("N") + ".tmp");
@@ -25,12 +27,12 @@ public static class AtomicFile
         {
             using (var stream = new FileStream(temp, FileMode.CreateNew, FileAccess.Write, FileShare.None, 1 << 16))
             {
-                FaultInjection.ThrowIfDiskFull(full);
+                faults.BeforeWrite(full);
                 write(stream);
                 stream.Flush(flushToDisk: true);
             }
 
-            FaultInjection.Point("temp-written");
+            faults.Reached("temp-written");
             File.Move(temp, full, overwrite: true);
         }
         catch
@@ -43,10 +45,11 @@ public static class AtomicFile
     /// <summary>Writes UTF-8 text (no byte-order mark) atomically.</summary>
     /// <param name="path">The target file.</param>
     /// <param name="text">The content.</param>
-    public static void WriteAllText(string path, string text)
+    /// <param name="faults">A test's fault hook (null: none).</param>
+    public static void WriteAllText(string path, string text, IFaultHook? faults = null)
     {
         byte[] bytes = new UTF8Encoding(false).GetBytes(text);
-        Write(path, s => s.Write(bytes));
+        Write(path, s => s.Write(bytes), faults);
     }
 
     private static void TryDelete(string path)

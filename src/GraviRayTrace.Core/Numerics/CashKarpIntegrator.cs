@@ -1,4 +1,7 @@
 using System;
+using System.Diagnostics.CodeAnalysis;
+using System.Runtime.CompilerServices;
+using System.Runtime.InteropServices;
 
 namespace GraviRayTrace.Numerics;
 
@@ -12,19 +15,19 @@ namespace GraviRayTrace.Numerics;
 /// finds an acceptable step and leaves its result in <see cref="Proposed"/> without committing it; the
 /// caller inspects it (events), then calls <see cref="Commit"/>, or <see cref="StepExact"/> with a
 /// shorter step (to land on an event) followed by <see cref="Commit"/>.</para>
-/// <para>Committed states are projected onto the system's invariants (<see cref="IOdeSystem.Project"/>);
+/// <para>Committed states are projected onto the system's invariants (<see cref="IOdeSystem{TState}.Project"/>);
 /// trial states are not, so the error estimate is the method's own.</para>
 /// <para>Invariants: <see cref="Derivative"/> always holds f(<see cref="State"/>), so a step costs five
-/// new evaluations plus one at commit, six in all; nothing is allocated: all storage is the caller's
-/// workspace (usually stack memory).</para>
+/// new evaluations plus one at commit, six in all; nothing is allocated: the stage vectors are fixed-size
+/// fields of this ref struct, so they live on the caller's stack, and every loop runs over the system's
+/// constant <see cref="IOdeSystem{TState}.Dimension"/> without bounds checks.</para>
 /// </remarks>
 /// <typeparam name="TSystem">The ODE system.</typeparam>
-public ref struct CashKarpIntegrator<TSystem>
-    where TSystem : struct, IOdeSystem
+/// <typeparam name="TState">Its fixed-size state.</typeparam>
+public ref struct CashKarpIntegrator<TSystem, TState>
+    where TSystem : struct, IOdeSystem<TState>
+    where TState : struct
 {
-    /// <summary>Workspace doubles needed per state component.</summary>
-    public const int WorkspacePerComponent = 10;
-
     // Cash-Karp coupling coefficients. The nodes (1/5, 3/10, 3/5, 1, 7/8) are not needed: systems are autonomous.
     private const double A21 = 1.0 / 5.0;
     private const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
@@ -46,43 +49,29 @@ public ref struct CashKarpIntegrator<TSystem>
 #pragma warning disable IDE0044
     private TSystem _system;
 #pragma warning restore IDE0044
-    private readonly int _n;
-    private readonly Span<double> _y;
-    private readonly Span<double> _dydt;
-    private readonly Span<double> _yNew;
-    private readonly Span<double> _err;
-    private readonly Span<double> _k2;
-    private readonly Span<double> _k3;
-    private readonly Span<double> _k4;
-    private readonly Span<double> _k5;
-    private readonly Span<double> _k6;
-    private readonly Span<double> _tmp;
+    private TState _y;
+    private TState _dydt;
+    private TState _yNew;
+    private TState _k2;
+    private TState _k3;
+    private TState _k4;
+    private TState _k5;
+    private TState _k6;
+    private TState _tmp;
     private readonly StepControl _control;
 
-    /// <summary>Creates an integrator over caller-owned storage.</summary>
+    /// <summary>Creates an integrator; all its storage is inside it (on the caller's stack).</summary>
     /// <param name="system">The system (copied; it is a struct).</param>
     /// <param name="control">Tolerances and step limits.</param>
-    /// <param name="workspace">At least <see cref="WorkspacePerComponent"/> * dimension doubles.</param>
-    public CashKarpIntegrator(TSystem system, in StepControl control, Span<double> workspace)
+    public CashKarpIntegrator(TSystem system, scoped in StepControl control)
     {
-        _system = system;
-        _n = system.Dimension;
-        if (workspace.Length < WorkspacePerComponent * _n)
+        // A constant of the specialised code: the check costs nothing at run time.
+        if (Unsafe.SizeOf<TState>() != TSystem.Dimension * sizeof(double))
         {
-            throw new ArgumentException($"workspace needs {WorkspacePerComponent * _n} doubles", nameof(workspace));
+            throw new ArgumentException($"{typeof(TState).Name} must hold exactly {TSystem.Dimension} doubles", nameof(system));
         }
 
-        int n = _n;
-        _y = workspace.Slice(0, n);
-        _dydt = workspace.Slice(n, n);
-        _yNew = workspace.Slice(2 * n, n);
-        _err = workspace.Slice(3 * n, n);
-        _k2 = workspace.Slice(4 * n, n);
-        _k3 = workspace.Slice(5 * n, n);
-        _k4 = workspace.Slice(6 * n, n);
-        _k5 = workspace.Slice(7 * n, n);
-        _k6 = workspace.Slice(8 * n, n);
-        _tmp = workspace.Slice(9 * n, n);
+        _system = system;
         _control = control;
         Evaluations = 0;
         MaxProjection = 0;
@@ -91,13 +80,16 @@ public ref struct CashKarpIntegrator<TSystem>
     }
 
     /// <summary>Gets the committed state.</summary>
-    public readonly ReadOnlySpan<double> State => _y;
+    [UnscopedRef]
+    public readonly ref readonly TState State => ref _y;
 
     /// <summary>Gets f(<see cref="State"/>).</summary>
-    public readonly ReadOnlySpan<double> Derivative => _dydt;
+    [UnscopedRef]
+    public readonly ref readonly TState Derivative => ref _dydt;
 
     /// <summary>Gets the result of the last trial step (not yet committed).</summary>
-    public readonly ReadOnlySpan<double> Proposed => _yNew;
+    [UnscopedRef]
+    public readonly ref readonly TState Proposed => ref _yNew;
 
     /// <summary>Gets the number of right-hand-side evaluations so far.</summary>
     public long Evaluations { readonly get; private set; }
@@ -108,7 +100,7 @@ public ref struct CashKarpIntegrator<TSystem>
     /// <summary>Gets the number of trial steps rejected by the error test.</summary>
     public int RejectedSteps { readonly get; private set; }
 
-    /// <summary>Gets the largest invariant violation corrected at any commit (see <see cref="IOdeSystem.Project"/>).</summary>
+    /// <summary>Gets the largest invariant violation corrected at any commit (see <see cref="IOdeSystem{TState}.Project"/>).</summary>
     public double MaxProjection { readonly get; private set; }
 
     /// <summary>Gets the system, so a caller can read its constants.</summary>
@@ -116,10 +108,10 @@ public ref struct CashKarpIntegrator<TSystem>
 
     /// <summary>Starts from <paramref name="y0"/>.</summary>
     /// <param name="y0">The start state.</param>
-    public void Reset(ReadOnlySpan<double> y0)
+    public void Reset(in TState y0)
     {
-        y0.Slice(0, _n).CopyTo(_y);
-        _system.Evaluate(_y, _dydt);
+        _y = y0;
+        _system.Evaluate(in _y, ref _dydt);
         Evaluations++;
     }
 
@@ -127,17 +119,17 @@ public ref struct CashKarpIntegrator<TSystem>
     /// Replaces one component of the committed state (for example a reflection of coordinates at an event).
     /// The derivative is stale until <see cref="Refresh"/> is called.
     /// </summary>
-    /// <param name="index">The component.</param>
+    /// <param name="index">The component, 0 to Dimension - 1.</param>
     /// <param name="value">Its new value.</param>
     public void SetComponent(int index, double value)
     {
-        _y[index] = value;
+        Of(ref _y)[index] = value;
     }
 
     /// <summary>Re-evaluates f at the committed state after <see cref="SetComponent"/> calls.</summary>
     public void Refresh()
     {
-        _system.Evaluate(_y, _dydt);
+        _system.Evaluate(in _y, ref _dydt);
         Evaluations++;
     }
 
@@ -148,28 +140,29 @@ public ref struct CashKarpIntegrator<TSystem>
     /// <returns>The suggested first step.</returns>
     public double InitialStep()
     {
+        Span<double> y = Of(ref _y), dydt = Of(ref _dydt), tmp = Of(ref _tmp), k2 = Of(ref _k2);
         double d0 = 0, d1 = 0;
-        for (int i = 0; i < _n; i++)
+        for (int i = 0; i < y.Length; i++)
         {
-            double scale = _control.Absolute + (_control.Relative * Math.Abs(_y[i]));
-            d0 = Math.Max(d0, Math.Abs(_y[i]) / scale);
-            d1 = Math.Max(d1, Math.Abs(_dydt[i]) / scale);
+            double scale = _control.Absolute + (_control.Relative * Math.Abs(y[i]));
+            d0 = Math.Max(d0, Math.Abs(y[i]) / scale);
+            d1 = Math.Max(d1, Math.Abs(dydt[i]) / scale);
         }
 
         double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
         h0 = Math.Min(h0, _control.MaxStep);
-        for (int i = 0; i < _n; i++)
+        for (int i = 0; i < y.Length; i++)
         {
-            _tmp[i] = _y[i] + (h0 * _dydt[i]);
+            tmp[i] = y[i] + (h0 * dydt[i]);
         }
 
-        _system.Evaluate(_tmp, _k2);
+        _system.Evaluate(in _tmp, ref _k2);
         Evaluations++;
         double d2 = 0;
-        for (int i = 0; i < _n; i++)
+        for (int i = 0; i < y.Length; i++)
         {
-            double scale = _control.Absolute + (_control.Relative * Math.Abs(_y[i]));
-            d2 = Math.Max(d2, Math.Abs(_k2[i] - _dydt[i]) / scale);
+            double scale = _control.Absolute + (_control.Relative * Math.Abs(y[i]));
+            d2 = Math.Max(d2, Math.Abs(k2[i] - dydt[i]) / scale);
         }
 
         d2 /= h0;
@@ -225,50 +218,50 @@ public ref struct CashKarpIntegrator<TSystem>
     /// <returns>The error norm of the step (NaN-safe: a non-finite estimate is returned as infinity).</returns>
     public double StepExact(double h)
     {
-        int n = _n;
-        Span<double> y = _y, k1 = _dydt, tmp = _tmp;
-        Span<double> k2 = _k2, k3 = _k3, k4 = _k4, k5 = _k5, k6 = _k6;
+        int n = TSystem.Dimension;
+        Span<double> y = Of(ref _y), k1 = Of(ref _dydt), tmp = Of(ref _tmp);
+        Span<double> k2 = Of(ref _k2), k3 = Of(ref _k3), k4 = Of(ref _k4), k5 = Of(ref _k5), k6 = Of(ref _k6);
 
         for (int i = 0; i < n; i++)
         {
             tmp[i] = y[i] + (h * A21 * k1[i]);
         }
 
-        _system.Evaluate(tmp, k2);
+        _system.Evaluate(in _tmp, ref _k2);
         for (int i = 0; i < n; i++)
         {
             tmp[i] = y[i] + (h * ((A31 * k1[i]) + (A32 * k2[i])));
         }
 
-        _system.Evaluate(tmp, k3);
+        _system.Evaluate(in _tmp, ref _k3);
         for (int i = 0; i < n; i++)
         {
             tmp[i] = y[i] + (h * ((A41 * k1[i]) + (A42 * k2[i]) + (A43 * k3[i])));
         }
 
-        _system.Evaluate(tmp, k4);
+        _system.Evaluate(in _tmp, ref _k4);
         for (int i = 0; i < n; i++)
         {
             tmp[i] = y[i] + (h * ((A51 * k1[i]) + (A52 * k2[i]) + (A53 * k3[i]) + (A54 * k4[i])));
         }
 
-        _system.Evaluate(tmp, k5);
+        _system.Evaluate(in _tmp, ref _k5);
         for (int i = 0; i < n; i++)
         {
             tmp[i] = y[i] + (h * ((A61 * k1[i]) + (A62 * k2[i]) + (A63 * k3[i]) + (A64 * k4[i]) + (A65 * k5[i])));
         }
 
-        _system.Evaluate(tmp, k6);
+        _system.Evaluate(in _tmp, ref _k6);
         Evaluations += 5;
 
         double norm = 0;
-        Span<double> yNew = _yNew, err = _err;
+        Span<double> yNew = Of(ref _yNew);
         for (int i = 0; i < n; i++)
         {
             yNew[i] = y[i] + (h * ((B1 * k1[i]) + (B3 * k3[i]) + (B4 * k4[i]) + (B6 * k6[i])));
-            err[i] = h * ((E1 * k1[i]) + (E3 * k3[i]) + (E4 * k4[i]) + (E5 * k5[i]) + (E6 * k6[i]));
+            double err = h * ((E1 * k1[i]) + (E3 * k3[i]) + (E4 * k4[i]) + (E5 * k5[i]) + (E6 * k6[i]));
             double scale = _control.Absolute + (_control.Relative * Math.Max(Math.Abs(y[i]), Math.Abs(yNew[i])));
-            norm = Math.Max(norm, Math.Abs(err[i]) / scale);
+            norm = Math.Max(norm, Math.Abs(err) / scale);
         }
 
         // Math.Max propagates NaN; make it an unambiguous rejection.
@@ -281,10 +274,14 @@ public ref struct CashKarpIntegrator<TSystem>
     /// </summary>
     public void Commit()
     {
-        MaxProjection = Math.Max(MaxProjection, _system.Project(_yNew));
-        _yNew.CopyTo(_y);
-        _system.Evaluate(_y, _dydt);
+        MaxProjection = Math.Max(MaxProjection, _system.Project(ref _yNew));
+        _y = _yNew;
+        _system.Evaluate(in _y, ref _dydt);
         Evaluations++;
         AcceptedSteps++;
     }
+
+    /// <summary>The components of a state as a span of the constant length Dimension.</summary>
+    private static Span<double> Of(ref TState state) =>
+        MemoryMarshal.CreateSpan(ref Unsafe.As<TState, double>(ref state), TSystem.Dimension);
 }

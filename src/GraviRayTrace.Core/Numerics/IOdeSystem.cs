@@ -1,21 +1,26 @@
-using System;
-
 namespace GraviRayTrace.Numerics;
 
 /// <summary>
-/// An autonomous first-order ODE system dy/dt = f(y). Implementations are structs and are passed
-/// to the integrator as a generic type argument (<c>where TSystem : struct, IOdeSystem</c>), so the
-/// JIT specialises and inlines <see cref="Evaluate"/>: no interface dispatch, no boxing, no allocation.
+/// An autonomous first-order ODE system dy/dt = f(y) over a fixed-size state. Implementations are structs and
+/// are passed to the integrator as generic type arguments (<c>where TSystem : struct, IOdeSystem&lt;TState&gt;</c>),
+/// so the JIT specialises and inlines <see cref="Evaluate"/>: no interface dispatch, no boxing, no allocation.
 /// </summary>
-public interface IOdeSystem
+/// <remarks>
+/// The state is a value type of exactly <see cref="Dimension"/> doubles (an <c>[InlineArray(N)]</c> struct), so
+/// the dimension is a constant of the specialised code: element access with constant indices needs no bounds
+/// check and every stage loop has a fixed trip count.
+/// </remarks>
+/// <typeparam name="TState">The state: <see cref="Dimension"/> doubles laid out contiguously.</typeparam>
+public interface IOdeSystem<TState>
+    where TState : struct
 {
-    /// <summary>Gets the number of state components.</summary>
-    int Dimension { get; }
+    /// <summary>Gets the number of state components (the size of <typeparamref name="TState"/> in doubles).</summary>
+    static abstract int Dimension { get; }
 
-    /// <summary>Writes f(y) into <paramref name="dydt"/>. Must not allocate and must not keep the spans.</summary>
-    /// <param name="y">The state, of length <see cref="Dimension"/>.</param>
-    /// <param name="dydt">The derivative, of length <see cref="Dimension"/>.</param>
-    void Evaluate(ReadOnlySpan<double> y, Span<double> dydt);
+    /// <summary>Writes f(y) into <paramref name="dydt"/>. Must not allocate.</summary>
+    /// <param name="y">The state.</param>
+    /// <param name="dydt">The derivative.</param>
+    void Evaluate(in TState y, ref TState dydt);
 
     /// <summary>
     /// Moves an accepted state back onto the system's known invariant manifold (for example a first
@@ -25,5 +30,5 @@ public interface IOdeSystem
     /// </summary>
     /// <param name="y">The state to correct in place.</param>
     /// <returns>The size of the violation that was corrected (0 for a system without invariants).</returns>
-    double Project(Span<double> y);
+    double Project(ref TState y);
 }

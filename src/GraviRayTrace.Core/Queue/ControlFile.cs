@@ -3,8 +3,6 @@ using System.Collections.Generic;
 using System.Globalization;
 using System.Linq;
 using System.Text;
-using GraviRayTrace.Rendering;
-using GraviRayTrace.Scenes;
 
 namespace GraviRayTrace.Queue;
 
@@ -67,46 +65,63 @@ public sealed class ControlFileException : Exception
     public static ControlFileException At(string path, int line, string message) => new($"{path}:{line}: {message}");
 }
 
+/// <summary>A line of a control file that the queue carries but does not interpret.</summary>
+/// <param name="Line">Its 1-based line number in the file it was read from (0 for one made in code).</param>
+/// <param name="Text">Its text, trimmed.</param>
+public readonly record struct ControlLine(int Line, string Text);
+
+/// <summary>A <c>key=value</c> setting line, carried as text: what it means is the job's business, not the queue's.</summary>
+/// <param name="Line">Its 1-based line number (0 for one made in code).</param>
+/// <param name="Key">The key, trimmed.</param>
+/// <param name="Value">The value, trimmed.</param>
+public readonly record struct ControlSetting(int Line, string Key, string Value);
+
 /// <summary>
-/// The control file shared by every worker. The 2015 format, readable as it is: line 1 the scene generator,
-/// line 2 the output folder (relative to the control file's folder), line 3 <c>width height</c>, line 4 frames per
-/// second, line 5 the quality, then frame lines <c>{frame} {status}</c> (1 pending, 2 processing, 3 finished).
-/// Extensions every worker honours: scene settings as <c>key=value</c> lines after line 5, and a processing line
-/// <c>{frame} 2 {worker} {lease expiry, UTC ISO 8601}</c>. A UTF-8 byte-order mark is optional, line ends LF or CRLF,
-/// blank lines and lines starting with # are ignored.
+/// The control file shared by every worker. The 2015 format, readable as it is: five header lines (the 2015
+/// program's generator, output folder, <c>width height</c>, frames per second and quality), then frame lines
+/// <c>{frame} {status}</c> (1 pending, 2 processing, 3 finished). Extensions every worker honours: settings as
+/// <c>key=value</c> lines after the header, and a processing line <c>{frame} 2 {worker} {lease expiry, UTC ISO 8601}</c>.
+/// A UTF-8 byte-order mark is optional, line ends LF or CRLF, blank lines and lines starting with # are ignored.
 /// </summary>
+/// <remarks>
+/// The queue knows frames and leases only: the header and settings are kept as text with their line numbers and
+/// given meaning by the job that renders them (<c>Jobs.RenderJob</c>), so this layer has no idea what a frame is
+/// made of.
+/// </remarks>
 public sealed record ControlFile
 {
-    /// <summary>The scene settings a control file may carry, with what they set.</summary>
-    public static readonly IReadOnlyList<string> SettingKeys =
-        ["spin", "effects", "skyTexture", "discTexture", "tolerance", "discInner", "discOuter", "counterRotating", "discTemperature", "threshold"];
+    /// <summary>The number of header lines.</summary>
+    public const int HeaderLines = 5;
 
-    /// <summary>Gets the scene generator's name (2015 assembly-qualified names, type names and short names).</summary>
-    public required string Generator { get; init; }
-
-    /// <summary>Gets the output folder as written (relative paths are relative to the control file's folder).</summary>
-    public required string OutputFolder { get; init; }
-
-    /// <summary>Gets the frame width.</summary>
-    public required int Width { get; init; }
-
-    /// <summary>Gets the frame height.</summary>
-    public required int Height { get; init; }
-
-    /// <summary>Gets the frames per second of the camera path.</summary>
-    public required double Fps { get; init; }
-
-    /// <summary>Gets the quality mode.</summary>
-    public required QualityMode Quality { get; init; }
+    /// <summary>Gets the five header lines.</summary>
+    public required IReadOnlyList<ControlLine> Header { get; init; }
 
     /// <summary>Gets the key=value settings, in file order.</summary>
-    public IReadOnlyList<KeyValuePair<string, string>> Settings { get; init; } = [];
-
-    /// <summary>Gets the line of each setting in the parsed file (for messages).</summary>
-    internal IReadOnlyDictionary<string, int> SettingLines { get; init; } = new Dictionary<string, int>();
+    public IReadOnlyList<ControlSetting> Settings { get; init; } = [];
 
     /// <summary>Gets the frames by number.</summary>
     public IReadOnlyDictionary<int, FrameEntry> Frames { get; init; } = new SortedDictionary<int, FrameEntry>();
+
+    /// <summary>A control file from header texts, settings and frames (for <c>control init</c> and tests).</summary>
+    /// <param name="header">The five header lines' texts.</param>
+    /// <param name="settings">key=value settings.</param>
+    /// <param name="frames">The frames.</param>
+    /// <returns>The file.</returns>
+    public static ControlFile Create(IReadOnlyList<string> header, IEnumerable<KeyValuePair<string, string>> settings, IEnumerable<int> frames)
+    {
+        ArgumentNullException.ThrowIfNull(header);
+        if (header.Count != HeaderLines)
+        {
+            throw new ArgumentException($"a control file has {HeaderLines} header lines", nameof(header));
+        }
+
+        return new ControlFile
+        {
+            Header = header.Select(h => new ControlLine(0, h)).ToArray(),
+            Settings = settings.Select(kv => new ControlSetting(0, kv.Key, kv.Value)).ToArray(),
+            Frames = new SortedDictionary<int, FrameEntry>(frames.ToDictionary(f => f, _ => FrameEntry.Pending)),
+        };
+    }
 
     /// <summary>Parses a control file's text.</summary>
     /// <param name="text">The content.</param>
@@ -122,43 +137,23 @@ public sealed record ControlFile
         }
 
         string[] lines = text.Replace("\r\n", "\n", StringComparison.Ordinal).Split('\n');
-        var header = new List<(int Number, string Text)>();
+        var header = new List<ControlLine>();
         int i = 0;
-        for (; i < lines.Length && header.Count < 5; i++)
+        for (; i < lines.Length && header.Count < HeaderLines; i++)
         {
             string line = lines[i].Trim();
             if (line.Length > 0 && line[0] != '#')
             {
-                header.Add((i + 1, line));
+                header.Add(new ControlLine(i + 1, line));
             }
         }
 
-        if (header.Count < 5)
+        if (header.Count < HeaderLines)
         {
             throw ControlFileException.At(path, i, "expected 5 header lines: generator, output folder, 'width height', frames per second, quality");
         }
 
-        string generator = header[0].Text;
-        string output = header[1].Text;
-        string[] size = header[2].Text.Split((char[]?)null, StringSplitOptions.RemoveEmptyEntries);
-        if (size.Length != 2 || !int.TryParse(size[0], NumberStyles.None, CultureInfo.InvariantCulture, out int width)
-            || !int.TryParse(size[1], NumberStyles.None, CultureInfo.InvariantCulture, out int height) || width < 1 || height < 1)
-        {
-            throw ControlFileException.At(path, header[2].Number, $"expected 'width height' as two whole numbers >= 1, not '{header[2].Text}'");
-        }
-
-        if (!double.TryParse(header[3].Text, NumberStyles.Float, CultureInfo.InvariantCulture, out double fps) || !(fps > 0) || !double.IsFinite(fps))
-        {
-            throw ControlFileException.At(path, header[3].Number, $"expected frames per second (a number > 0), not '{header[3].Text}'");
-        }
-
-        if (!Enum.TryParse(header[4].Text, ignoreCase: true, out QualityMode quality) || !Enum.IsDefined(quality) || char.IsDigit(header[4].Text[0]))
-        {
-            throw ControlFileException.At(path, header[4].Number, $"expected a quality (Low, Medium, High, UltraHigh), not '{header[4].Text}'");
-        }
-
-        var settings = new List<KeyValuePair<string, string>>();
-        var settingLines = new Dictionary<string, int>();
+        var settings = new List<ControlSetting>();
         var frames = new SortedDictionary<int, FrameEntry>();
         for (; i < lines.Length; i++)
         {
@@ -172,19 +167,12 @@ public sealed record ControlFile
             int equals = line.IndexOf('=', StringComparison.Ordinal);
             if (equals >= 0)
             {
-                string key = line[..equals].Trim(), value = line[(equals + 1)..].Trim();
-                if (!SettingKeys.Contains(key, StringComparer.Ordinal))
-                {
-                    throw ControlFileException.At(path, number, $"unknown setting '{key}' (known: {string.Join(", ", SettingKeys)})");
-                }
-
                 if (frames.Count > 0)
                 {
                     throw ControlFileException.At(path, number, "settings must come before the frame lines");
                 }
 
-                settings.Add(new(key, value));
-                settingLines[key] = number;
+                settings.Add(new ControlSetting(number, line[..equals].Trim(), line[(equals + 1)..].Trim()));
                 continue;
             }
 
@@ -195,9 +183,7 @@ public sealed record ControlFile
             }
         }
 
-        var file = new ControlFile { Generator = generator, OutputFolder = output, Width = width, Height = height, Fps = fps, Quality = quality, Settings = settings, SettingLines = settingLines, Frames = frames };
-        file.BaseScene(path); // validates the settings now, with their line in the message
-        return file;
+        return new ControlFile { Header = header, Settings = settings, Frames = frames };
     }
 
     /// <summary>The file's text: the same format, LF line ends, no byte-order mark.</summary>
@@ -205,9 +191,12 @@ public sealed record ControlFile
     public string Format()
     {
         var text = new StringBuilder();
-        text.Append(Generator).Append('\n').Append(OutputFolder).Append('\n');
-        text.Append(CultureInfo.InvariantCulture, $"{Width} {Height}\n{Fps.ToString("R", CultureInfo.InvariantCulture)}\n{Quality}\n");
-        foreach (KeyValuePair<string, string> setting in Settings)
+        foreach (ControlLine line in Header)
+        {
+            text.Append(line.Text).Append('\n');
+        }
+
+        foreach (ControlSetting setting in Settings)
         {
             text.Append(setting.Key).Append('=').Append(setting.Value).Append('\n');
         }
@@ -240,30 +229,6 @@ public sealed record ControlFile
         return this with { Frames = frames };
     }
 
-    /// <summary>The scene every frame shares (the settings on top of the defaults), checked.</summary>
-    /// <param name="path">The control file, for messages.</param>
-    /// <returns>The base scene.</returns>
-    public SceneDescription BaseScene(string path)
-    {
-        var scene = new SceneDescription();
-        foreach ((string key, string value) in Settings)
-        {
-            scene = Apply(scene, key, value, path);
-        }
-
-        return scene;
-    }
-
-    /// <summary>The quality-mode threshold (setting <c>threshold</c>, else the default).</summary>
-    public double Threshold => Settings.LastOrDefault(s => s.Key == "threshold").Value is string t
-        && double.TryParse(t, NumberStyles.Float, CultureInfo.InvariantCulture, out double value) ? value : RenderSettings.DefaultThreshold;
-
-    /// <summary>The generator this file names, from the registry.</summary>
-    /// <param name="path">The control file, for messages.</param>
-    /// <returns>The generator.</returns>
-    public ISceneGenerator FindGenerator(string path) => SceneGenerators.Find(Generator)
-        ?? throw ControlFileException.At(path, 1, $"unknown scene generator '{Generator}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))})");
-
     private static (int Frame, FrameEntry Entry) ParseFrame(string line, string path, int number)
     {
         string[] parts = line.Split((char[]?)null, StringSplitOptions.RemoveEmptyEntries);
@@ -287,37 +252,4 @@ public sealed record ControlFile
 
         return (frame, new FrameEntry(status, parts[2], expiry));
     }
-
-    private SceneDescription Apply(SceneDescription scene, string key, string value, string path)
-    {
-        int line = LineOf(key);
-        double Number()
-        {
-            return double.TryParse(value, NumberStyles.Float, CultureInfo.InvariantCulture, out double v) && double.IsFinite(v)
-                ? v
-                : throw ControlFileException.At(path, line, $"{key}: expected a number, not '{value}'");
-        }
-
-        SceneDescription result = key switch
-        {
-            "spin" => scene with { Spin = Number() },
-            "tolerance" => scene with { Tolerance = Number() },
-            "discInner" => scene with { DiscInner = Number() },
-            "discOuter" => scene with { DiscOuter = Number() },
-            "discTemperature" => scene with { DiscTemperature = Number() },
-            "threshold" => Number() is >= 0 and <= 1 ? scene : throw ControlFileException.At(path, line, "threshold: expected a number in [0, 1]"),
-            "counterRotating" => bool.TryParse(value, out bool b) ? scene with { CounterRotatingDisc = b } : throw ControlFileException.At(path, line, $"{key}: expected true or false, not '{value}'"),
-            "skyTexture" => scene with { SkyTexture = value },
-            "discTexture" => scene with { DiscTexture = value },
-            _ => EffectNames.TryParse(value, out Effects effects, out string? error) ? scene with { Effects = effects } : throw ControlFileException.At(path, line, "effects: " + error),
-        };
-        if (result.Validate() is { } problem && key != "effects")
-        {
-            throw ControlFileException.At(path, line, $"{key}: {problem.Message}");
-        }
-
-        return result;
-    }
-
-    private int LineOf(string key) => SettingLines.TryGetValue(key, out int line) ? line : 5;
 }

@@ -64,6 +64,9 @@ public sealed class ControlStore
     /// <summary>Gets the folder relative output paths start from.</summary>
     public string Folder => System.IO.Path.GetDirectoryName(Path)!;
 
+    /// <summary>Gets or sets a test's fault hook (default: none).</summary>
+    public IFaultHook Faults { get; set; } = NoFaults.Instance;
+
     /// <summary>Gets or sets how long to try for the lock before giving up.</summary>
     public TimeSpan LockTimeout { get; set; } = TimeSpan.FromSeconds(60);
 
@@ -90,14 +93,14 @@ public sealed class ControlStore
     {
         ArgumentNullException.ThrowIfNull(change);
         using FileStream lockHandle = AcquireLock();
-        FaultInjection.Point("locked");
+        Faults.Reached("locked");
         ControlFile current = Read();
-        FaultInjection.Point("read");
+        Faults.Reached("read");
         (ControlFile? next, T result) = change(current);
         if (next is not null)
         {
-            AtomicFile.WriteAllText(Path, next.Format());
-            FaultInjection.Point("written");
+            AtomicFile.WriteAllText(Path, next.Format(), Faults);
+            Faults.Reached("written");
         }
 
         return result;
@@ -114,7 +117,7 @@ public sealed class ControlStore
             throw new IOException($"{Path} exists already");
         }
 
-        AtomicFile.WriteAllText(Path, file.Format());
+        AtomicFile.WriteAllText(Path, file.Format(), Faults);
     }
 
     private FileStream AcquireLock()

@@ -4,20 +4,16 @@ using System.Globalization;
 using System.IO;
 using System.Linq;
 using System.Threading;
-using GraviRayTrace.IO;
-using GraviRayTrace.Rendering;
-using GraviRayTrace.Scenes;
 
 namespace GraviRayTrace.Queue;
 
 /// <summary>How a worker behaves.</summary>
 /// <param name="Name">Its name in processing lines (no spaces), for example host:pid.</param>
-/// <param name="Lease">How long a claim lasts without renewal; it is renewed every third of it while rendering.</param>
+/// <param name="Lease">How long a claim lasts without renewal; it is renewed every third of it while the frame is processed.</param>
 /// <param name="Wait">Keep polling while frames are processing elsewhere (their leases may lapse).</param>
 /// <param name="Frames">Only these frames (scheduler mode), or null for all.</param>
-/// <param name="Threads">Render threads, 0 for all cores.</param>
 /// <param name="Poll">How often to look again with <paramref name="Wait"/>.</param>
-public sealed record WorkerOptions(string Name, TimeSpan Lease, bool Wait = false, IReadOnlySet<int>? Frames = null, int Threads = 0, TimeSpan? Poll = null)
+public sealed record WorkerOptions(string Name, TimeSpan Lease, bool Wait = false, IReadOnlySet<int>? Frames = null, TimeSpan? Poll = null)
 {
     /// <summary>Gets the default lease.</summary>
     public static TimeSpan DefaultLease => TimeSpan.FromMinutes(5);
@@ -27,34 +23,42 @@ public sealed record WorkerOptions(string Name, TimeSpan Lease, bool Wait = fals
     public static string DefaultName() => string.Create(CultureInfo.InvariantCulture, $"{Environment.MachineName.Replace(' ', '_')}:{Environment.ProcessId}");
 }
 
-/// <summary>A frame a worker finished.</summary>
-/// <param name="Frame">The frame.</param>
-/// <param name="Path">Its PNG.</param>
-/// <param name="Report">What it cost.</param>
-public sealed record FinishedFrame(int Frame, string Path, RenderReport Report);
-
 /// <summary>What a worker tells its host (the console, a test).</summary>
 public interface IWorkerLog
 {
     /// <summary>A frame was claimed.</summary>
     /// <param name="frame">The frame.</param>
     /// <param name="remaining">Frames pending or processing (including this one).</param>
-    /// <param name="total">Frames this worker may render.</param>
+    /// <param name="total">Frames this worker may take.</param>
     void Claimed(int frame, int remaining, int total);
 
     /// <summary>A frame was finished.</summary>
     /// <param name="frame">The frame.</param>
-    void Finished(FinishedFrame frame);
+    /// <param name="summary">What its processing reported.</param>
+    void Finished(int frame, string summary);
 
     /// <summary>Anything else worth a line.</summary>
     /// <param name="message">The message.</param>
     void Info(string message);
 }
 
+/// <summary>Does the work of one claimed frame; the queue knows nothing of what that is.</summary>
+public interface IFrameProcessor
+{
+    /// <summary>
+    /// Processes a claimed frame, leaving its result in place before returning (the frame is marked finished only
+    /// after). Throws to hand the frame back; OperationCanceledException when cancelled.
+    /// </summary>
+    /// <param name="frame">The frame.</param>
+    /// <param name="cancel">Cancels the work.</param>
+    /// <returns>A one-line summary for the log.</returns>
+    string Process(int frame, CancellationToken cancel);
+}
+
 /// <summary>
-/// One worker of the frame queue: claims a pending frame (or one whose lease lapsed), renders it along the scene
-/// generator's path, writes its PNG (temporary file, then rename) and only then marks it finished, renewing its
-/// lease while it renders. Cancelled (Ctrl+C, SIGTERM), it hands its frame back at once.
+/// One worker of the frame queue, as a lease protocol: <see cref="Claim"/> a pending frame (or one whose lease
+/// lapsed), <see cref="Renew"/> the lease every third of it while a <see cref="IFrameProcessor"/> works on it,
+/// then <see cref="Finish"/> it, or <see cref="Release"/> it when the work failed or was cancelled.
 /// </summary>
 public sealed class FrameWorker
 {
@@ -77,59 +81,13 @@ public sealed class FrameWorker
         }
     }
 
-    /// <summary>The PNG file of a frame in an output folder.</summary>
-    /// <param name="folder">The output folder.</param>
-    /// <param name="frame">The frame.</param>
-    /// <returns>The path.</returns>
-    public static string FramePath(string folder, int frame) => Path.Combine(folder, string.Create(CultureInfo.InvariantCulture, $"frame{frame:D5}.png"));
-
-    /// <summary>The output folder of a control file (relative to the control file's folder).</summary>
-    /// <param name="store">The store.</param>
-    /// <param name="file">The file.</param>
-    /// <returns>The full path.</returns>
-    public static string OutputFolder(ControlStore store, ControlFile file) =>
-        Path.GetFullPath(Path.Combine(store.Folder, file.OutputFolder));
-
-    /// <summary>The scene and render settings of one frame, as every worker (and <c>still --scene</c>) computes them.</summary>
-    /// <param name="store">The store (for relative texture paths).</param>
-    /// <param name="file">The control file.</param>
-    /// <param name="frame">The frame.</param>
-    /// <param name="threads">Render threads.</param>
-    /// <returns>The scene and settings.</returns>
-    public static (SceneDescription Scene, RenderSettings Settings) FrameScene(ControlStore store, ControlFile file, int frame, int threads)
-    {
-        ArgumentNullException.ThrowIfNull(store);
-        ArgumentNullException.ThrowIfNull(file);
-        SceneDescription baseScene = file.BaseScene(store.Path);
-        baseScene = baseScene with
-        {
-            SkyTexture = baseScene.SkyTexture is string sky ? Path.GetFullPath(Path.Combine(store.Folder, sky)) : null,
-            DiscTexture = baseScene.DiscTexture is string disc ? Path.GetFullPath(Path.Combine(store.Folder, disc)) : null,
-        };
-        ISceneGenerator generator = file.FindGenerator(store.Path);
-        if (frame < 0 || frame >= generator.FrameCount(file.Fps))
-        {
-            throw new ControlFileException($"{store.Path}: frame {frame} is beyond {generator.Name}'s path (frames 0 to {generator.FrameCount(file.Fps) - 1} at {file.Fps} fps)");
-        }
-
-        return (generator.Frame(baseScene, frame, file.Fps), new RenderSettings(file.Width, file.Height, file.Quality, file.Threshold, threads));
-    }
-
-    /// <summary>Renders frames until none is left (or, with Wait, none is pending or processing).</summary>
-    /// <param name="textures">Loads the textures a scene needs.</param>
+    /// <summary>Processes frames until none is left (or, with Wait, none is pending or processing).</summary>
+    /// <param name="processor">Does each claimed frame's work.</param>
     /// <param name="cancel">Stops the worker; its frame is handed back.</param>
     /// <returns>The frames this worker finished.</returns>
-    public IReadOnlyList<int> Run(Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, CancellationToken cancel)
+    public IReadOnlyList<int> Run(IFrameProcessor processor, CancellationToken cancel)
     {
-        ArgumentNullException.ThrowIfNull(textures);
-        ControlFile first = _store.Read();
-        string output = OutputFolder(_store, first);
-        CheckWritable(output);
-        foreach (int frame in first.Frames.Keys.Where(f => _options.Frames is null || _options.Frames.Contains(f)))
-        {
-            FrameScene(_store, first, frame, _options.Threads); // every frame's scene is valid before anything is claimed
-        }
-
+        ArgumentNullException.ThrowIfNull(processor);
         var done = new List<int>();
         while (!cancel.IsCancellationRequested)
         {
@@ -148,10 +106,13 @@ public sealed class FrameWorker
             }
 
             _log.Claimed(n, remaining, total);
-            FaultInjection.Point("claimed");
+            _store.Faults.Reached("claimed");
+            string summary;
             try
             {
-                done.Add(RenderClaimed(n, textures, cancel));
+                using var renewal = new Timer(_ => Renew(n), null, _options.Lease / 3, _options.Lease / 3);
+                summary = processor.Process(n, cancel);
+                renewal.Change(Timeout.Infinite, Timeout.Infinite);
             }
             catch (OperationCanceledException)
             {
@@ -164,27 +125,18 @@ public sealed class FrameWorker
                 Release(n);
                 throw;
             }
+
+            Finish(n);
+            _log.Finished(n, summary);
+            done.Add(n);
         }
 
         return done;
     }
 
-    private static void CheckWritable(string folder)
-    {
-        try
-        {
-            Directory.CreateDirectory(folder);
-            string probe = Path.Combine(folder, ".graviray-write-test-" + Guid.NewGuid().ToString("N"));
-            File.WriteAllBytes(probe, []);
-            File.Delete(probe);
-        }
-        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
-        {
-            throw new OutputFolderException($"output folder {folder} is not writable: {e.Message}", e);
-        }
-    }
-
-    private (int? Frame, bool OthersBusy, int Remaining, int Total) Claim()
+    /// <summary>Claims the first frame that is pending or whose lease lapsed, under the lock.</summary>
+    /// <returns>The frame (or null), whether others hold frames, and the counts for the log.</returns>
+    public (int? Frame, bool OthersBusy, int Remaining, int Total) Claim()
     {
         DateTimeOffset now = DateTimeOffset.UtcNow;
         return _store.Update(file =>
@@ -214,30 +166,9 @@ public sealed class FrameWorker
         });
     }
 
-    private int RenderClaimed(int frame, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, CancellationToken cancel)
-    {
-        ControlFile file = _store.Read();
-        (SceneDescription scene, RenderSettings settings) = FrameScene(_store, file, frame, _options.Threads);
-        (Texture? sky, Texture? disc) = textures(scene);
-        using var renewal = new Timer(_ => Renew(frame), null, _options.Lease / 3, _options.Lease / 3);
-        Frame image = new FrameRenderer(scene, settings, sky, disc).Render(cancel);
-        FaultInjection.Point("rendered");
-        string path = FramePath(OutputFolder(_store, file), frame);
-        FrameImage.SavePng(image, path);
-        FaultInjection.Point("png-written");
-        renewal.Change(Timeout.Infinite, Timeout.Infinite);
-
-        // Finished only now that the PNG is in place. If our lease lapsed and another worker took the frame, its
-        // result will be the same bytes; either of us may mark it.
-        _store.Update(f => f.Frames.TryGetValue(frame, out FrameEntry e) && e.Status != FrameStatus.Finished
-            ? (f.With(frame, new FrameEntry(FrameStatus.Finished)), true)
-            : ((ControlFile?)null, false));
-        FaultInjection.Point("finished");
-        _log.Finished(new FinishedFrame(frame, path, image.Report));
-        return frame;
-    }
-
-    private void Renew(int frame)
+    /// <summary>Extends this worker's lease of a frame it holds; a failure is logged and retried at the next tick.</summary>
+    /// <param name="frame">The frame.</param>
+    public void Renew(int frame)
     {
         try
         {
@@ -252,7 +183,21 @@ public sealed class FrameWorker
         }
     }
 
-    private void Release(int frame)
+    /// <summary>Marks a frame finished, once its result is in place.</summary>
+    /// <param name="frame">The frame.</param>
+    public void Finish(int frame)
+    {
+        // If our lease lapsed and another worker took the frame, its result will be the same bytes; either of us may
+        // mark it.
+        _store.Update(f => f.Frames.TryGetValue(frame, out FrameEntry e) && e.Status != FrameStatus.Finished
+            ? (f.With(frame, new FrameEntry(FrameStatus.Finished)), true)
+            : ((ControlFile?)null, false));
+        _store.Faults.Reached("finished");
+    }
+
+    /// <summary>Hands a frame this worker holds back to pending; a failure is logged (its lease will lapse).</summary>
+    /// <param name="frame">The frame.</param>
+    public void Release(int frame)
     {
         try
         {
@@ -264,29 +209,5 @@ public sealed class FrameWorker
         {
             _log.Info($"could not hand frame {frame} back ({e.Message}); its lease will lapse");
         }
-    }
-}
-
-/// <summary>The control file's output folder cannot be written; nothing was claimed.</summary>
-public sealed class OutputFolderException : IOException
-{
-    /// <summary>Creates the exception.</summary>
-    public OutputFolderException()
-    {
-    }
-
-    /// <summary>Creates the exception.</summary>
-    /// <param name="message">The message.</param>
-    public OutputFolderException(string message)
-        : base(message)
-    {
-    }
-
-    /// <summary>Creates the exception.</summary>
-    /// <param name="message">The message.</param>
-    /// <param name="innerException">The cause.</param>
-    public OutputFolderException(string message, Exception innerException)
-        : base(message, innerException)
-    {
     }
 }

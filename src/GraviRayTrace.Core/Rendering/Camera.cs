@@ -1,15 +1,18 @@
 using System;
 using GraviRayTrace.Numerics;
 using GraviRayTrace.Scenes;
+using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Rendering;
 
-/// <summary>One pixel's ray: the <c>trace</c> request and the photon's conserved energy and angular momentum.</summary>
-/// <param name="Request">The ray in the trace contract (so <c>graviray trace</c> reproduces it).</param>
+/// <summary>One pixel's ray: its start for the tracer, its Bardeen image-plane point, and the photon's conserved energy and angular momentum.</summary>
+/// <param name="Start">The tracer's input.</param>
+/// <param name="Alpha">Bardeen α (so <c>graviray trace</c> reproduces the ray: see <see cref="Camera.RequestFor"/>).</param>
+/// <param name="Beta">Bardeen β.</param>
 /// <param name="Energy">Conserved E of the photon, in units where its energy in the camera's frame is 1.</param>
 /// <param name="AngularMomentum">Conserved L, same units.</param>
-public readonly record struct PixelRay(RayRequest Request, double Energy, double AngularMomentum);
+public readonly record struct PixelRay(RayStart Start, double Alpha, double Beta, double Energy, double AngularMomentum);
 
 /// <summary>
 /// A pinhole camera in the frame of the zero-angular-momentum observer (ZAMO; Bardeen, Press and Teukolsky 1972,
@@ -24,6 +27,9 @@ public readonly record struct PixelRay(RayRequest Request, double Energy, double
 /// L = sqrt(A/Sigma) sin(theta) n_phi and E = sqrt(Sigma Delta / A) + omega L, and Theta(theta0) = Sigma n_theta^2 / E^2.
 /// So lambda = L/E gives alpha = -lambda / sin(theta0) and beta = sqrt(Sigma) d_up / E: the trace contract's ray
 /// with the same constants and start direction.</para>
+/// <para>Per frame, the metric, the ZAMO frame and the observer's angles are computed once; per pixel, only the
+/// direction, (alpha, beta) and the start. The constants are taken from (alpha, beta) by the same arithmetic that
+/// <c>graviray trace</c> uses, so the command printed for a bad pixel reproduces its ray bit for bit.</para>
 /// <para>The trace contract integrates d phi / d lambda_M = Phi(r, theta) with the photon's own constants (as the
 /// shared reference does) while r and theta run backward; the photon's true past path has the same r and theta and
 /// azimuth -phi. Sky and disc are therefore looked up at ViewAngle - phi.</para>
@@ -38,10 +44,9 @@ public sealed class Camera
     private readonly int _height;
     private readonly double _inclination;
     private readonly double _sin;
+    private readonly ZamoFrame _zamo;
     private readonly double _sqrtSigma;
-    private readonly double _lFactor;
-    private readonly double _eRedshift;
-    private readonly double _omega;
+    private readonly ObserverPosition _observer;
     private readonly double _tanHalf;
     private readonly double _tiltSin;
     private readonly double _tiltCos;
@@ -58,20 +63,18 @@ public sealed class Camera
         _height = height;
         _inclination = Math.Clamp(scene.ViewInclination, MinimumPolarAngle, 180 - MinimumPolarAngle);
         (double s, double c) = DetMath.SinCosPi(_inclination / 180);
-        double a = scene.Spin, r = scene.ViewDistance;
-        double sigma = (r * r) + (a * a * c * c);
-        double delta = (r * r) - (2 * r) + (a * a);
-        double big = ((r * r) + (a * a)) * ((r * r) + (a * a));
-        double bigA = big - (a * a * delta * s * s);
+        Metric = new KerrMetric(scene.Spin);
         _sin = s;
-        _sqrtSigma = Math.Sqrt(sigma);
-        _lFactor = Math.Sqrt(bigA / sigma) * s;
-        _eRedshift = Math.Sqrt(sigma * delta / bigA);
-        _omega = 2 * a * r / bigA;
+        _zamo = Metric.Zamo(scene.ViewDistance, s, c);
+        _sqrtSigma = Math.Sqrt(_zamo.Sigma);
+        _observer = new ObserverPosition(scene.Spin, scene.ViewDistance, _inclination);
         (double halfSin, double halfCos) = DetMath.SinCos(scene.HalfFieldOfView);
         _tanHalf = halfSin / halfCos;
         (_tiltSin, _tiltCos) = DetMath.SinCosPi(scene.CameraTilt / 180);
     }
+
+    /// <summary>Gets the metric of the scene's hole (made once per frame).</summary>
+    public KerrMetric Metric { get; }
 
     /// <summary>Gets the camera's azimuth in radians (ViewAngle).</summary>
     public double Azimuth => _scene.ViewAngle * (Math.PI / 180);
@@ -94,20 +97,38 @@ public sealed class Camera
         up /= norm;
 
         // Arriving direction n = -d: n_phi = -right.
-        double angularMomentum = _lFactor * -right;
-        double energy = _eRedshift + (_omega * angularMomentum);
+        double angularMomentum = _zamo.AzimuthalRadius * -right;
+        double energy = _zamo.Lapse + (_zamo.Omega * angularMomentum);
         double lambda = angularMomentum / energy;
         double alpha = -lambda / _sin;
         double beta = _sqrtSigma * up / energy;
-        var request = new RayRequest(
+        return new PixelRay(_observer.Launch(alpha, beta), alpha, beta, energy, angularMomentum);
+    }
+
+    /// <summary>The horizon and disc that end this scene's rays, made once per frame.</summary>
+    /// <param name="settings">The integrator settings.</param>
+    /// <returns>The bounds.</returns>
+    public TraceBounds Bounds(in TraceSettings settings)
+    {
+        bool disc = (_scene.Effects & Effects.Disc) != 0;
+        double inner = _scene.DiscInner ?? Metric.Isco(prograde: !_scene.CounterRotatingDisc);
+        return new TraceBounds(Metric, settings, disc, inner, _scene.DiscOuter);
+    }
+
+    /// <summary>The <c>trace</c> contract's request for a pixel's ray, which traces it bit for bit as the renderer did.</summary>
+    /// <param name="ray">The pixel's ray.</param>
+    /// <returns>The request.</returns>
+    public RayRequest RequestFor(in PixelRay ray)
+    {
+        bool disc = (_scene.Effects & Effects.Disc) != 0;
+        return new RayRequest(
             _scene.Spin,
             _scene.ViewDistance,
             _inclination,
-            alpha,
-            beta,
-            (_scene.Effects & Effects.Disc) != 0 ? _scene.EffectiveDiscInner : null,
-            (_scene.Effects & Effects.Disc) != 0 ? _scene.DiscOuter : null,
+            ray.Alpha,
+            ray.Beta,
+            disc ? _scene.DiscInner ?? Metric.Isco(prograde: !_scene.CounterRotatingDisc) : null,
+            disc ? _scene.DiscOuter : null,
             _scene.Tolerance);
-        return new PixelRay(request, energy, angularMomentum);
     }
 }

@@ -20,7 +20,7 @@ namespace GraviRayTrace.Rendering;
 /// </remarks>
 public sealed class DiscPhysics
 {
-    private readonly double _a;
+    private readonly KerrMetric _metric;
     private readonly double _sense;
     private readonly double _inner;
     private readonly double _x0;
@@ -33,14 +33,23 @@ public sealed class DiscPhysics
     /// <param name="spin">a.</param>
     /// <param name="counterRotating">True for a disc orbiting against the hole.</param>
     public DiscPhysics(double spin, bool counterRotating)
+        : this(new KerrMetric(spin), counterRotating)
     {
-        _a = spin;
+    }
+
+    /// <summary>Creates the disc model in a metric made once per frame.</summary>
+    /// <param name="metric">The metric.</param>
+    /// <param name="counterRotating">True for a disc orbiting against the hole.</param>
+    public DiscPhysics(in KerrMetric metric, bool counterRotating)
+    {
+        _metric = metric;
+        double spin = metric.Spin;
         double coSense = spin < 0 ? -1 : 1;
         _sense = counterRotating ? -coSense : coSense;
 
         // In the orbit's own sense the spin is s a: positive for co-rotation.
         double aOrbit = _sense * spin;
-        _inner = Kerr.Isco(spin, prograde: !counterRotating);
+        _inner = metric.Isco(prograde: !counterRotating);
         _x0 = Math.Sqrt(_inner);
 
         // Roots of x^3 - 3x + 2 aOrbit = 0 (Page and Thorne 1974). The cubic has its local maximum 2 + 2a >= 0 at
@@ -66,20 +75,12 @@ public sealed class DiscPhysics
     /// <summary>Angular velocity d phi / dt of the circular orbit at r (signed).</summary>
     /// <param name="r">Radius.</param>
     /// <returns>Omega.</returns>
-    public double AngularVelocity(double r) => _sense / ((r * Math.Sqrt(r)) + (_sense * _a));
+    public double AngularVelocity(double r) => _metric.OrbitalAngularVelocity(r, _sense);
 
     /// <summary>u^t of the circular orbit at r; NaN where no timelike circular orbit exists.</summary>
     /// <param name="r">Radius.</param>
     /// <returns>dt/dtau.</returns>
-    public double TimeComponent(double r)
-    {
-        double omega = AngularVelocity(r);
-        double gtt = -(1 - (2 / r));
-        double gtphi = -2 * _a / r;
-        double gphiphi = (r * r) + (_a * _a) + (2 * _a * _a / r);
-        double norm = -(gtt + (2 * omega * gtphi) + (omega * omega * gphiphi));
-        return norm > 0 ? 1 / Math.Sqrt(norm) : double.NaN;
-    }
+    public double TimeComponent(double r) => _metric.OrbitalTimeComponent(r, _sense);
 
     /// <summary>g = E_camera / (u^t (E - Omega L)) for a photon of energy E and angular momentum L.</summary>
     /// <param name="r">Emitter radius.</param>

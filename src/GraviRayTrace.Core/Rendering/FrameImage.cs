@@ -33,9 +33,10 @@ public static class FrameImage
     /// <summary>Writes a frame as PNG: to a temporary file, flushed, then renamed into place.</summary>
     /// <param name="frame">The frame.</param>
     /// <param name="path">The target.</param>
-    public static void SavePng(Frame frame, string path)
+    /// <param name="faults">A test's fault hook (null: none).</param>
+    public static void SavePng(Frame frame, string path, IFaultHook? faults = null)
     {
         using Image<Rgb24> image = ToImage(frame);
-        AtomicFile.Write(path, stream => image.SaveAsPng(stream));
+        AtomicFile.Write(path, stream => image.SaveAsPng(stream), faults);
     }
 }

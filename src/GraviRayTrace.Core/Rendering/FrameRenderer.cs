@@ -10,7 +10,7 @@ using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Rendering;
 
-/// <summary>Image size, quality and threads of a render.</summary>
+/// <summary>Image size, quality and threads of a render (checked by <see cref="Parameters.Validate(ParameterValues)"/>).</summary>
 /// <param name="Width">Pixels across.</param>
 /// <param name="Height">Pixels down.</param>
 /// <param name="Quality">The quality mode.</param>
@@ -22,36 +22,37 @@ public sealed record RenderSettings(int Width, int Height, QualityMode Quality, 
     /// <summary>The default threshold: about 10 of 255 levels on a perceptual (sqrt of linear) scale.</summary>
     public const double DefaultThreshold = 0.04;
 
+    /// <summary>The default width of a still.</summary>
+    public const int DefaultWidth = 640;
+
+    /// <summary>The default height of a still.</summary>
+    public const int DefaultHeight = 480;
+
+    /// <summary>The default quality.</summary>
+    public const QualityMode DefaultQuality = QualityMode.High;
+
     /// <summary>The most pixels a frame may have.</summary>
     public const long MaxPixels = 100_000_000;
 
-    /// <summary>Checks the settings; returns the first problem with the field's name.</summary>
-    /// <returns>Null when valid.</returns>
-    public (string Field, string Message)? Validate()
-    {
-        if (Width < 1 || Height < 1 || (long)Width * Height > MaxPixels)
-        {
-            return ("size", $"width and height must be >= 1 with at most {MaxPixels} pixels");
-        }
+    /// <summary>The most threads a render may ask for.</summary>
+    public const int MaxThreads = 1024;
 
-        if (!(Threshold >= 0 && Threshold <= 1))
-        {
-            return ("threshold", "must be in [0, 1]");
-        }
+    /// <summary>The one thread-count rule of every command: 0 means all cores.</summary>
+    /// <param name="threads">Threads asked for, 0 to <see cref="MaxThreads"/>.</param>
+    /// <returns>Threads to use.</returns>
+    public static int ResolveThreads(int threads) => threads > 0 ? threads : Environment.ProcessorCount;
 
-        if (MaxSteps < 1)
-        {
-            return ("max-steps", "must be >= 1");
-        }
-
-        return Threads < 0 ? ("threads", "must be >= 0") : null;
-    }
+    /// <summary>The one range check of a thread count.</summary>
+    /// <param name="threads">Threads asked for.</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckThreads(int threads) =>
+        threads >= 0 && threads <= MaxThreads ? null : FormattableString.Invariant($"threads must be from 0 (all cores) to {MaxThreads}");
 }
 
 /// <summary>A pixel whose ray could not be determined (or gave a non-finite colour).</summary>
 /// <param name="X">Column.</param>
 /// <param name="Y">Row.</param>
-/// <param name="Request">The ray, for <c>graviray trace</c>.</param>
+/// <param name="Request">The ray in the <c>trace</c> contract, which re-traces it bit for bit.</param>
 public readonly record struct BadPixel(int X, int Y, RayRequest Request);
 
 /// <summary>What a render cost.</summary>
@@ -71,24 +72,26 @@ public sealed record Frame(int Width, int Height, Rgb[] Pixels, RenderReport Rep
 
 /// <summary>
 /// Renders a frame: every pixel's colour is a pure function of its rays, each stage of a quality mode
-/// finishes before the next starts, and stages are spread over all cores in tiles handed out dynamically, so the
-/// image is bit-identical for any thread count.
+/// finishes before the next starts, and stages are spread over all cores in tiles of rows handed out
+/// dynamically, so the image is bit-identical for any thread count.
 /// </summary>
+/// <remarks>
+/// A renderer holds only what a frame's rays share (camera, shader, trace bounds, made once); everything one
+/// render counts lives in a <see cref="Pass"/> made by that render, so rendering twice reports the same counts
+/// twice. Each stage is a <c>readonly struct</c> row operation run by <see cref="ForRows{TOperation}"/> (as
+/// ImageSharp's ParallelRowIterator does): no closure per block or per pixel.
+/// </remarks>
 public sealed class FrameRenderer
 {
     private const int Block = 4;
     private const int TileRows = 8;
     private const int MaxBadPixelsKept = 10;
 
-    private readonly SceneDescription _scene;
     private readonly RenderSettings _settings;
     private readonly Camera _camera;
     private readonly Shader _shader;
     private readonly TraceSettings _trace;
-    private readonly ConcurrentBag<BadPixel> _bad = new();
-    private CancellationToken _cancel;
-    private long _rays;
-    private long _undetermined;
+    private readonly TraceBounds _bounds;
 
     /// <summary>Prepares a render.</summary>
     /// <param name="scene">The scene (validated).</param>
@@ -99,11 +102,11 @@ public sealed class FrameRenderer
     {
         ArgumentNullException.ThrowIfNull(scene);
         ArgumentNullException.ThrowIfNull(settings);
-        _scene = scene;
         _settings = settings;
         _camera = new Camera(scene, settings.Width, settings.Height);
         _shader = new Shader(scene, _camera, sky, disc);
         _trace = TraceSettings.Default with { Tolerance = scene.Tolerance, MaxSteps = settings.MaxSteps };
+        _bounds = _camera.Bounds(_trace);
     }
 
     /// <summary>Gets the camera (to re-trace single pixels).</summary>
@@ -118,152 +121,49 @@ public sealed class FrameRenderer
     /// <returns>The frame.</returns>
     public Frame Render(CancellationToken cancel)
     {
-        _cancel = cancel;
         var watch = Stopwatch.StartNew();
         int w = _settings.Width, h = _settings.Height;
-        var pixels = new Rgb[w * h];
+        var pass = new Pass(this, new Rgb[w * h]);
         switch (_settings.Quality)
         {
             case QualityMode.UltraHigh:
-                ForRows(h, y =>
-                {
-                    for (int x = 0; x < w; x++)
-                    {
-                        pixels[(y * w) + x] = Supersample(x, y, 4);
-                    }
-                });
+                ForRows(h, new SupersampleRows(pass, null, 4), cancel);
                 break;
             default:
-                RenderBlocks(pixels);
+                int nx = (w + Block - 1) / Block, ny = (h + Block - 1) / Block;
+                var nodes = new Rgb[nx * ny];
+                ForRows(ny, new BlockCornerRows(pass, nodes, nx), cancel);
+                ForRows(ny, new BlockFillRows(pass, nodes, nx, ny, _settings.Quality != QualityMode.Low), cancel);
                 if (_settings.Quality == QualityMode.High)
                 {
-                    SupersampleEdges(pixels);
+                    ForRows(h, new SupersampleRows(pass, MarkEdges(pass.Pixels), 2), cancel);
                 }
 
                 break;
         }
 
-        BadPixel[] bad = _bad.OrderBy(p => p.Y).ThenBy(p => p.X).Take(MaxBadPixelsKept).ToArray();
-        var report = new RenderReport(_rays, (double)_rays / (w * (long)h), _undetermined, watch.Elapsed, bad);
-        return new Frame(w, h, pixels, report);
+        BadPixel[] bad = pass.Bad.OrderBy(p => p.Y).ThenBy(p => p.X).Take(MaxBadPixelsKept).ToArray();
+        var report = new RenderReport(pass.Rays, (double)pass.Rays / (w * (long)h), pass.Undetermined, watch.Elapsed, bad);
+        return new Frame(w, h, pass.Pixels, report);
     }
 
-    /// <summary>Traces and shades the ray through a point of the image (pixel units).</summary>
+    /// <summary>Traces and shades the ray through a point of the image (pixel units), outside any render.</summary>
     /// <param name="x">Horizontal position.</param>
     /// <param name="y">Vertical position.</param>
     /// <returns>The colour.</returns>
-    public Rgb Sample(double x, double y)
-    {
-        PixelRay ray = _camera.RayThrough(x, y);
-        RayResult result = RayTracer.Trace(ray.Request, _trace);
-        Interlocked.Increment(ref _rays);
-        Rgb colour = _shader.Shade(ray, result);
-        if (result.Outcome == RayOutcome.Undetermined || !colour.IsFinite)
-        {
-            Interlocked.Increment(ref _undetermined);
-            _bad.Add(new BadPixel((int)x, (int)y, ray.Request));
-            return Rgb.Undetermined;
-        }
+    public Rgb Sample(double x, double y) => new Pass(this, []).Sample(x, y);
 
-        return colour;
-    }
-
-    private void ForRows(int rows, Action<int> row)
+    /// <summary>Runs a row operation over all rows in tiles of <see cref="TileRows"/>, on the settings' threads.</summary>
+    private void ForRows<TOperation>(int rows, TOperation operation, CancellationToken cancel)
+        where TOperation : struct, IRowOperation
     {
         int tiles = (rows + TileRows - 1) / TileRows;
-        var options = new ParallelOptions { MaxDegreeOfParallelism = _settings.Threads > 0 ? _settings.Threads : Environment.ProcessorCount, CancellationToken = _cancel };
-        Parallel.For(0, tiles, options, tile =>
-        {
-            int end = Math.Min(rows, (tile + 1) * TileRows);
-            for (int y = tile * TileRows; y < end; y++)
-            {
-                row(y);
-            }
-        });
+        var options = new ParallelOptions { MaxDegreeOfParallelism = RenderSettings.ResolveThreads(_settings.Threads), CancellationToken = cancel };
+        Parallel.For(0, tiles, options, new TileBody<TOperation>(operation, rows).Invoke);
     }
 
-    private Rgb Supersample(int x, int y, int n)
-    {
-        Rgb sum = Rgb.Black;
-        for (int j = 0; j < n; j++)
-        {
-            for (int i = 0; i < n; i++)
-            {
-                sum += Sample(x + ((i + 0.5) / n), y + ((j + 0.5) / n));
-            }
-        }
-
-        return sum * (1.0 / (n * n));
-    }
-
-    /// <summary>Low and Medium: one ray per block corner, then per-pixel rays where the corners disagree.</summary>
-    private void RenderBlocks(Rgb[] pixels)
-    {
-        int w = _settings.Width, h = _settings.Height;
-        int nx = (w + Block - 1) / Block, ny = (h + Block - 1) / Block;
-        var nodes = new Rgb[nx * ny];
-        ForRows(ny, j =>
-        {
-            for (int i = 0; i < nx; i++)
-            {
-                nodes[(j * nx) + i] = Sample((i * Block) + 0.5, (j * Block) + 0.5);
-            }
-        });
-
-        bool medium = _settings.Quality != QualityMode.Low;
-        double threshold = _settings.Threshold;
-        ForRows(ny, bj =>
-        {
-            for (int bi = 0; bi < nx; bi++)
-            {
-                Rgb c00 = nodes[(bj * nx) + bi];
-                bool interior = bi + 1 < nx && bj + 1 < ny;
-                if (!medium)
-                {
-                    FillBlock(pixels, bi, bj, (_, _) => c00);
-                    continue;
-                }
-
-                if (interior)
-                {
-                    Rgb c10 = nodes[(bj * nx) + bi + 1], c01 = nodes[((bj + 1) * nx) + bi], c11 = nodes[((bj + 1) * nx) + bi + 1];
-                    double spread = Math.Max(
-                        Math.Max(c00.PerceptualDifference(c10), c00.PerceptualDifference(c01)),
-                        Math.Max(Math.Max(c00.PerceptualDifference(c11), c10.PerceptualDifference(c01)), Math.Max(c10.PerceptualDifference(c11), c01.PerceptualDifference(c11))));
-                    if (spread <= threshold)
-                    {
-                        FillBlock(pixels, bi, bj, (u, v) => (((c00 * (1 - u)) + (c10 * u)) * (1 - v)) + (((c01 * (1 - u)) + (c11 * u)) * v));
-                        continue;
-                    }
-                }
-
-                // Corners disagree, or the block has no right or lower neighbour: a ray per pixel (its corner is reused).
-                for (int dy = 0; dy < Block && (bj * Block) + dy < h; dy++)
-                {
-                    for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
-                    {
-                        int x = (bi * Block) + dx, y = (bj * Block) + dy;
-                        pixels[(y * w) + x] = dx == 0 && dy == 0 ? c00 : Sample(x + 0.5, y + 0.5);
-                    }
-                }
-            }
-        });
-    }
-
-    private void FillBlock(Rgb[] pixels, int bi, int bj, Func<double, double, Rgb> colour)
-    {
-        int w = _settings.Width, h = _settings.Height;
-        for (int dy = 0; dy < Block && (bj * Block) + dy < h; dy++)
-        {
-            for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
-            {
-                pixels[(((bj * Block) + dy) * w) + (bi * Block) + dx] = colour(dx / (double)Block, dy / (double)Block);
-            }
-        }
-    }
-
-    /// <summary>High: 2 x 2 supersampling of every pixel that differs from its right or lower neighbour.</summary>
-    private void SupersampleEdges(Rgb[] pixels)
+    /// <summary>High: every pixel that differs from its right or lower neighbour gets 2 x 2 supersampling.</summary>
+    private bool[] MarkEdges(Rgb[] pixels)
     {
         int w = _settings.Width, h = _settings.Height;
         double threshold = _settings.Threshold;
@@ -285,15 +185,176 @@ public sealed class FrameRenderer
             }
         }
 
-        ForRows(h, y =>
+        return marked;
+    }
+
+    /// <summary>One row of a stage.</summary>
+    private interface IRowOperation
+    {
+        void Invoke(int y);
+    }
+
+    /// <summary>Runs the rows of one tile; one instance per stage, its bound method the only delegate.</summary>
+    private sealed class TileBody<TOperation>(TOperation operation, int rows)
+        where TOperation : struct, IRowOperation
+    {
+        public void Invoke(int tile)
         {
-            for (int x = 0; x < w; x++)
+            int end = Math.Min(rows, (tile + 1) * TileRows);
+            for (int y = tile * TileRows; y < end; y++)
             {
-                if (marked[(y * w) + x])
+                operation.Invoke(y);
+            }
+        }
+    }
+
+    /// <summary>What one render counts, and its image: made per render, so renders never share counts.</summary>
+    private sealed class Pass(FrameRenderer renderer, Rgb[] pixels)
+    {
+        private long _rays;
+        private long _undetermined;
+
+        public Rgb[] Pixels { get; } = pixels;
+
+        public ConcurrentBag<BadPixel> Bad { get; } = new();
+
+        public int Width => renderer._settings.Width;
+
+        public int Height => renderer._settings.Height;
+
+        public double Threshold => renderer._settings.Threshold;
+
+        public long Rays => Interlocked.Read(ref _rays);
+
+        public long Undetermined => Interlocked.Read(ref _undetermined);
+
+        public Rgb Sample(double x, double y)
+        {
+            PixelRay ray = renderer._camera.RayThrough(x, y);
+            RayResult result = RayTracer.Trace(ray.Start, renderer._bounds, renderer._trace);
+            Interlocked.Increment(ref _rays);
+            Rgb colour = renderer._shader.Shade(ray, result);
+            if (result.Outcome == RayOutcome.Undetermined || !colour.IsFinite)
+            {
+                Interlocked.Increment(ref _undetermined);
+                Bad.Add(new BadPixel((int)x, (int)y, renderer._camera.RequestFor(ray)));
+                return Rgb.Undetermined;
+            }
+
+            return colour;
+        }
+
+        public Rgb Supersample(int x, int y, int n)
+        {
+            Rgb sum = Rgb.Black;
+            for (int j = 0; j < n; j++)
+            {
+                for (int i = 0; i < n; i++)
                 {
-                    pixels[(y * w) + x] = Supersample(x, y, 2);
+                    sum += Sample(x + ((i + 0.5) / n), y + ((j + 0.5) / n));
                 }
             }
-        });
+
+            return sum * (1.0 / (n * n));
+        }
+    }
+
+    /// <summary>UltraHigh (every pixel, n = 4) or High's edges (marked pixels, n = 2): n x n rays per pixel.</summary>
+    private readonly struct SupersampleRows(Pass pass, bool[]? marked, int n) : IRowOperation
+    {
+        public void Invoke(int y)
+        {
+            int w = pass.Width;
+            for (int x = 0; x < w; x++)
+            {
+                if (marked is null || marked[(y * w) + x])
+                {
+                    pass.Pixels[(y * w) + x] = pass.Supersample(x, y, n);
+                }
+            }
+        }
+    }
+
+    /// <summary>Low and Medium, first stage: one ray per block corner (the block's top-left pixel centre).</summary>
+    private readonly struct BlockCornerRows(Pass pass, Rgb[] nodes, int nx) : IRowOperation
+    {
+        public void Invoke(int j)
+        {
+            for (int i = 0; i < nx; i++)
+            {
+                nodes[(j * nx) + i] = pass.Sample((i * Block) + 0.5, (j * Block) + 0.5);
+            }
+        }
+    }
+
+    /// <summary>
+    /// Low and Medium, second stage: Low fills each block with its corner; Medium interpolates where the four corners
+    /// agree and traces a ray per pixel where they do not (or where the block has no right or lower neighbour).
+    /// </summary>
+    private readonly struct BlockFillRows(Pass pass, Rgb[] nodes, int nx, int ny, bool medium) : IRowOperation
+    {
+        public void Invoke(int bj)
+        {
+            int w = pass.Width, h = pass.Height;
+            for (int bi = 0; bi < nx; bi++)
+            {
+                Rgb c00 = nodes[(bj * nx) + bi];
+                if (!medium)
+                {
+                    FillFlat(bi, bj, c00);
+                    continue;
+                }
+
+                if (bi + 1 < nx && bj + 1 < ny)
+                {
+                    Rgb c10 = nodes[(bj * nx) + bi + 1], c01 = nodes[((bj + 1) * nx) + bi], c11 = nodes[((bj + 1) * nx) + bi + 1];
+                    double spread = Math.Max(
+                        Math.Max(c00.PerceptualDifference(c10), c00.PerceptualDifference(c01)),
+                        Math.Max(Math.Max(c00.PerceptualDifference(c11), c10.PerceptualDifference(c01)), Math.Max(c10.PerceptualDifference(c11), c01.PerceptualDifference(c11))));
+                    if (spread <= pass.Threshold)
+                    {
+                        Fill(bi, bj, c00, c10, c01, c11);
+                        continue;
+                    }
+                }
+
+                // Corners disagree, or the block has no right or lower neighbour: a ray per pixel (its corner is reused).
+                for (int dy = 0; dy < Block && (bj * Block) + dy < h; dy++)
+                {
+                    for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
+                    {
+                        int x = (bi * Block) + dx, y = (bj * Block) + dy;
+                        pass.Pixels[(y * w) + x] = dx == 0 && dy == 0 ? c00 : pass.Sample(x + 0.5, y + 0.5);
+                    }
+                }
+            }
+        }
+
+        /// <summary>Low: the block in its corner's colour.</summary>
+        private void FillFlat(int bi, int bj, Rgb colour)
+        {
+            int w = pass.Width, h = pass.Height;
+            for (int dy = 0; dy < Block && (bj * Block) + dy < h; dy++)
+            {
+                for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
+                {
+                    pass.Pixels[(((bj * Block) + dy) * w) + (bi * Block) + dx] = colour;
+                }
+            }
+        }
+
+        /// <summary>Medium: bilinear fill of a block from its four corners.</summary>
+        private void Fill(int bi, int bj, Rgb c00, Rgb c10, Rgb c01, Rgb c11)
+        {
+            int w = pass.Width, h = pass.Height;
+            for (int dy = 0; dy < Block && (bj * Block) + dy < h; dy++)
+            {
+                for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
+                {
+                    double u = dx / (double)Block, v = dy / (double)Block;
+                    pass.Pixels[(((bj * Block) + dy) * w) + (bi * Block) + dx] = (((c00 * (1 - u)) + (c10 * u)) * (1 - v)) + (((c01 * (1 - u)) + (c11 * u)) * v);
+                }
+            }
+        }
     }
 }

@@ -52,12 +52,12 @@ public sealed class Shader
         _sky = sky;
         _disc = disc;
         _azimuth = camera.Azimuth;
-        _inner = scene.EffectiveDiscInner;
+        _inner = scene.DiscInner ?? camera.Metric.Isco(prograde: !scene.CounterRotatingDisc);
         _outer = scene.DiscOuter;
         _temperature = scene.DiscTemperature;
         _white = _blackbody.Colour(WhitePoint);
         bool needsPhysics = discOn && (_effects & (Effects.Redshift | Effects.Beaming | Effects.Blackbody)) != 0;
-        _physics = needsPhysics ? new DiscPhysics(scene.Spin, scene.CounterRotatingDisc) : null;
+        _physics = needsPhysics ? new DiscPhysics(camera.Metric, scene.CounterRotatingDisc) : null;
     }
 
     /// <summary>The colour of a traced pixel ray.</summary>

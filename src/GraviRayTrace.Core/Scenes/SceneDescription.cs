@@ -8,8 +8,15 @@ namespace GraviRayTrace.Scenes;
 /// Everything that fixes one frame: the 2015 program's camera fields with their meaning, and what a scene
 /// needs beyond them (spin, disc, field of view, textures, effects, tolerance).
 /// </summary>
+/// <remarks>
+/// Each default is written here once; the parameter table (<c>Rendering.Parameters</c>) reads it from a new
+/// instance, checks every field and the rules between them, and names the flag or key at fault.
+/// </remarks>
 public sealed record SceneDescription
 {
+    /// <summary>The default spin of every command.</summary>
+    public const double DefaultSpin = 0.9;
+
     /// <summary>Gets the camera's Boyer-Lindquist radius r (2015: ViewDistance).</summary>
     public double ViewDistance { get; init; } = 30;
 
@@ -35,7 +42,7 @@ public sealed record SceneDescription
     public double? FieldOfView { get; init; } = 80;
 
     /// <summary>Gets the spin a of the hole, -1 &lt; a &lt; 1.</summary>
-    public double Spin { get; init; } = 0.9;
+    public double Spin { get; init; } = DefaultSpin;
 
     /// <summary>Gets the disc's inner radius; null means the ISCO of the disc's own sense of rotation.</summary>
     public double? DiscInner { get; init; }
@@ -66,77 +73,4 @@ public sealed record SceneDescription
 
     /// <summary>Gets the disc's inner radius: the ISCO of its sense of rotation unless set.</summary>
     public double EffectiveDiscInner => DiscInner ?? Kerr.Isco(Spin, prograde: !CounterRotatingDisc);
-
-    /// <summary>Checks every field; returns the first problem with the field's name.</summary>
-    /// <returns>Null when the scene can be rendered.</returns>
-    public (string Field, string Message)? Validate()
-    {
-        if (Kerr.ValidateSpin(Spin) is string spinError)
-        {
-            return ("Spin", spinError);
-        }
-
-        double stop = RayTracer.StopRadius(Spin, TraceSettings.Default);
-        if (!double.IsFinite(ViewDistance) || ViewDistance <= stop)
-        {
-            return ("ViewDistance", FormattableString.Invariant($"must be a finite radius outside the horizon (r+ = {Kerr.OuterHorizon(Spin):R})"));
-        }
-
-        if (!double.IsFinite(ViewInclination) || ViewInclination < 0 || ViewInclination > 180)
-        {
-            return ("ViewInclination", "must be a number of degrees in [0, 180]");
-        }
-
-        if (!double.IsFinite(ViewAngle))
-        {
-            return ("ViewAngle", "must be a finite number of degrees");
-        }
-
-        if (!double.IsFinite(CameraTilt))
-        {
-            return ("CameraTilt", "must be a finite number of degrees");
-        }
-
-        if (!double.IsFinite(CameraYaw) || Math.Abs(CameraYaw) > 10)
-        {
-            return ("CameraYaw", "must be a number of image widths in [-10, 10]");
-        }
-
-        if (FieldOfView is double fov && (!double.IsFinite(fov) || fov <= 0 || fov >= 180))
-        {
-            return ("FieldOfView", "must be a number of degrees in (0, 180)");
-        }
-
-        if (FieldOfView is null && (!double.IsFinite(CameraAperture) || CameraAperture <= 0 || HalfFieldOfView >= Math.PI / 2))
-        {
-            return ("CameraAperture", "must be > 0 and give a field of view below 180 degrees (0.02 * ViewDistance / CameraAperture < pi/2)");
-        }
-
-        if (DiscInner is double inner && (!double.IsFinite(inner) || inner < 0))
-        {
-            return ("DiscInner", "must be a finite radius >= 0");
-        }
-
-        if (!double.IsFinite(DiscOuter) || DiscOuter < 0)
-        {
-            return ("DiscOuter", "must be a finite radius >= 0");
-        }
-
-        if ((Effects & Effects.Disc) != 0 && EffectiveDiscInner >= DiscOuter)
-        {
-            return ("DiscInner", FormattableString.Invariant($"the disc's inner radius ({EffectiveDiscInner:R}) must be below its outer radius ({DiscOuter:R})"));
-        }
-
-        if (!double.IsFinite(DiscTemperature) || DiscTemperature < 500 || DiscTemperature > 1e6)
-        {
-            return ("DiscTemperature", "must be in [500, 1e6] kelvin");
-        }
-
-        if (!(Tolerance >= RayRequest.MinTolerance && Tolerance <= RayRequest.MaxTolerance))
-        {
-            return ("Tolerance", FormattableString.Invariant($"must be in [{RayRequest.MinTolerance:R}, {RayRequest.MaxTolerance:R}]"));
-        }
-
-        return null;
-    }
 }

@@ -21,14 +21,16 @@ namespace GraviRayTrace.Spacetime;
 /// First integrals: p_u² = U(u) and p_χ² = Θ(χ), which together are the null condition with Carter's constant.
 /// </summary>
 /// <remarks>
-/// <para>State layout: [u, p_u, χ, p_χ, φ]. One sin/cos pair per evaluation; no allocation.</para>
+/// <para>State layout: [u, p_u, χ, p_χ, φ] in a fixed-size <see cref="KerrState"/>. One sin/cos pair per
+/// evaluation; no allocation. Δ/r² comes from <see cref="KerrMetric.DeltaOverR2"/>, Θ(χ) and Θ'(χ) from
+/// <see cref="PhotonConstants.PolarPotential"/> and <see cref="PhotonConstants.PolarForce"/>: written once each.</para>
 /// <para>Why <see cref="Project"/> matters: near the photon shell a ray's fate and winding depend on its
 /// constants through ln(1/ε), ε its distance from the critical curve, so an error δ in the first integral
 /// p_u² = U(u) acts like an error δ in the constants and is amplified by about 1/ε (measured: direction
 /// error ≈ tolerance / ε without projection). The constants are exact parameters here, so restoring both
 /// first integrals after every step leaves only a phase error along the true orbit, which is not amplified.</para>
 /// </remarks>
-public readonly struct KerrPhotonSystem : IOdeSystem
+public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
 {
     /// <summary>Index of u = 1/r.</summary>
     public const int U = 0;
@@ -48,10 +50,15 @@ public readonly struct KerrPhotonSystem : IOdeSystem
     /// <summary>The state dimension.</summary>
     public const int StateSize = 5;
 
+    /// <summary>The radial event coordinate u and its momentum p_u (its derivative in Mino time).</summary>
+    public static readonly EventCoordinate Radial = new(U, PU);
+
+    /// <summary>The polar event coordinate χ and its momentum p_χ.</summary>
+    public static readonly EventCoordinate Polar = new(Chi, PChi);
+
+    private readonly KerrMetric _metric;
     private readonly double _a;
-    private readonly double _a2;
     private readonly double _lambda;
-    private readonly double _lambda2;
     private readonly double _aLambda;
     private readonly double _c1;
     private readonly double _c2;
@@ -60,12 +67,19 @@ public readonly struct KerrPhotonSystem : IOdeSystem
     /// <summary>Creates the system for one photon.</summary>
     /// <param name="constants">The photon's constants of motion.</param>
     public KerrPhotonSystem(in PhotonConstants constants)
+        : this(constants, new KerrMetric(constants.Spin))
+    {
+    }
+
+    /// <summary>Creates the system for one photon in a metric made once per frame.</summary>
+    /// <param name="constants">The photon's constants of motion.</param>
+    /// <param name="metric">The metric of the same spin.</param>
+    public KerrPhotonSystem(in PhotonConstants constants, in KerrMetric metric)
     {
         Constants = constants;
+        _metric = metric;
         _a = constants.Spin;
-        _a2 = _a * _a;
         _lambda = constants.Lambda;
-        _lambda2 = _lambda * _lambda;
         _aLambda = _a * _lambda;
 
         // U'(u)/2 = c1 u + c2 u^2 + c3 u^3 with U = 1 + U2 u^2 + U3 u^3 + U4 u^4.
@@ -78,11 +92,11 @@ public readonly struct KerrPhotonSystem : IOdeSystem
     public PhotonConstants Constants { get; }
 
     /// <inheritdoc />
-    public int Dimension => StateSize;
+    public static int Dimension => StateSize;
 
     /// <inheritdoc />
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public void Evaluate(ReadOnlySpan<double> y, Span<double> dydt)
+    public void Evaluate(in KerrState y, ref KerrState dydt)
     {
         double u = y[U];
         double chi = y[Chi];
@@ -90,15 +104,12 @@ public readonly struct KerrPhotonSystem : IOdeSystem
         double inverseSin2 = 1.0 / (sin * sin);
 
         // Delta / r^2: zero on the horizons; the tracer stops before the outer one.
-        double deltaOverR2 = 1 - (2 * u) + (_a2 * u * u);
+        double deltaOverR2 = _metric.DeltaOverR2(u);
 
         dydt[U] = y[PU];
         dydt[PU] = u * (_c1 + (u * (_c2 + (u * _c3))));
         dydt[Chi] = y[PChi];
-
-        // lambda = 0 rays pass through the pole; keep their polar force finite there (0 * inf would be NaN).
-        double lambdaForce = _lambda2 == 0 ? 0 : _lambda2 * cos * inverseSin2 / sin;
-        dydt[PChi] = (-_a2 * sin * cos) + lambdaForce;
+        dydt[PChi] = Constants.PolarForce(sin, cos, inverseSin2);
         double lambdaTwist = _lambda == 0 ? 0 : _lambda * inverseSin2;
         dydt[Phi] = (_a * u * (2 - (_aLambda * u)) / deltaOverR2) + lambdaTwist;
     }
@@ -110,7 +121,7 @@ public readonly struct KerrPhotonSystem : IOdeSystem
     /// </summary>
     /// <param name="y">The state.</param>
     /// <returns>max(|p_u² - U(u)|, |p_χ² - Θ(χ)|) before the correction.</returns>
-    public double Project(Span<double> y)
+    public double Project(ref KerrState y)
     {
         double u = y[U], pu = y[PU];
         double g = (pu * pu) - Constants.RadialPotential(u);
@@ -126,10 +137,8 @@ public readonly struct KerrPhotonSystem : IOdeSystem
         double chi = y[Chi], pChi = y[PChi];
         (double sin, double cos) = DetMath.SinCos(chi);
         double inverseSin2 = 1.0 / (sin * sin);
-        double c2 = cos * cos;
-        double lambdaTerm = _lambda2 == 0 ? 0 : _lambda2 * c2 * inverseSin2;
-        double theta = Constants.Eta + (_a2 * c2) - lambdaTerm;
-        double dTheta = 2 * ((-_a2 * sin * cos) + (_lambda2 == 0 ? 0 : _lambda2 * cos * inverseSin2 / sin));
+        double theta = Constants.PolarPotential(cos, inverseSin2);
+        double dTheta = 2 * Constants.PolarForce(sin, cos, inverseSin2);
         double gPolar = (pChi * pChi) - theta;
         double normPolar2 = (dTheta * dTheta) + (4 * pChi * pChi);
         if (normPolar2 > 0 && double.IsFinite(gPolar) && double.IsFinite(normPolar2))
@@ -142,3 +151,15 @@ public readonly struct KerrPhotonSystem : IOdeSystem
         return Math.Max(Math.Abs(g), Math.Abs(gPolar));
     }
 }
+
+/// <summary>The state [u, p_u, χ, p_χ, φ] of <see cref="KerrPhotonSystem"/>: five doubles, no bounds checks at constant indices.</summary>
+[InlineArray(KerrPhotonSystem.StateSize)]
+public struct KerrState
+{
+    private double _element0;
+}
+
+/// <summary>A state coordinate that events are located on, and the momentum that is its derivative in Mino time.</summary>
+/// <param name="Coordinate">The index of the coordinate (u or χ).</param>
+/// <param name="Momentum">The index of its momentum (p_u or p_χ), the event function's slope for Newton's method.</param>
+public readonly record struct EventCoordinate(int Coordinate, int Momentum);

@@ -79,15 +79,34 @@ public readonly struct PhotonConstants
     /// <returns>U'(u).</returns>
     public double RadialPotentialDerivative(double u) => u * ((2 * U2) + (u * ((3 * U3) + (4 * U4 * u))));
 
-    /// <summary>Theta(theta) = eta + a^2 cos^2 - lambda^2 cos^2 / sin^2, from sin and cos of the angle.</summary>
-    /// <param name="sin">sin theta.</param>
+    /// <summary>
+    /// Theta(theta) = eta + a^2 cos^2 - lambda^2 cos^2 / sin^2 (Gralla and Lupsasca 2020, eq. 9), from the
+    /// angle's cosine and 1 / sin^2, so that the ODE system and its projection share one expression.
+    /// </summary>
     /// <param name="cos">cos theta.</param>
+    /// <param name="inverseSin2">1 / sin^2 theta.</param>
     /// <returns>The polar potential.</returns>
-    public double PolarPotential(double sin, double cos)
+    public double PolarPotential(double cos, double inverseSin2)
     {
         double c2 = cos * cos;
-        double lambdaTerm = Lambda == 0 ? 0 : Lambda * Lambda * c2 / (sin * sin);
+        double lambda2 = Lambda * Lambda;
+        double lambdaTerm = lambda2 == 0 ? 0 : lambda2 * c2 * inverseSin2;
         return Eta + (Spin * Spin * c2) - lambdaTerm;
+    }
+
+    /// <summary>
+    /// Theta'(theta)/2 = -a^2 sin cos + lambda^2 cos / sin^3: the polar force of the second-order equations. For
+    /// lambda = 0 the second term is exactly 0, so rays through the pole stay finite there (0 * inf would be NaN).
+    /// </summary>
+    /// <param name="sin">sin theta.</param>
+    /// <param name="cos">cos theta.</param>
+    /// <param name="inverseSin2">1 / sin^2 theta.</param>
+    /// <returns>dp_theta / d lambda_M.</returns>
+    public double PolarForce(double sin, double cos, double inverseSin2)
+    {
+        double lambda2 = Lambda * Lambda;
+        double lambdaForce = lambda2 == 0 ? 0 : lambda2 * cos * inverseSin2 / sin;
+        return (-(Spin * Spin) * sin * cos) + lambdaForce;
     }
 
     /// <summary>

@@ -63,7 +63,7 @@ public static class RayBatch
                     return;
                 }
 
-                RayResult result = RayTracer.Trace(line.Request, settings);
+                RayResult result = RayTracer.Trace(line.Start, line.Bounds, settings.WithTolerance(line.Request.Tolerance));
                 outputs[i] = RayJson.FormatResult(line.IdJson, result);
                 problems[i] = null;
                 unsettled[i] = result.Outcome == RayOutcome.Undetermined;

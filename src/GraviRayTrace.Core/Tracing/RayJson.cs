@@ -10,7 +10,9 @@ namespace GraviRayTrace.Tracing;
 /// <param name="Request">The ray when the line is valid.</param>
 /// <param name="Field">The field at fault, when invalid.</param>
 /// <param name="Error">The message, when invalid.</param>
-public readonly record struct RayLine(string IdJson, RayRequest Request, string? Field, string? Error)
+/// <param name="Start">The ray's start, built once while validating (valid lines only).</param>
+/// <param name="Bounds">The ray's horizon and disc (valid lines only).</param>
+public readonly record struct RayLine(string IdJson, RayRequest Request, string? Field, string? Error, RayStart Start = default, TraceBounds Bounds = default)
 {
     /// <summary>Gets a value indicating whether the line is a valid ray.</summary>
     public bool IsValid => Error is null;
@@ -65,8 +67,8 @@ public static class RayJson
             }
 
             var request = new RayRequest(spin, distance, inclination, alpha, beta, discInner, discOuter, tolerance);
-            (string Field, string Message)? problem = request.Validate(settings);
-            return problem is { } p ? new RayLine(id, request, p.Field, p.Message) : new RayLine(id, request, null, null);
+            (string Field, string Message)? problem = request.Prepare(settings, out RayStart start, out TraceBounds bounds);
+            return problem is { } p ? new RayLine(id, request, p.Field, p.Message) : new RayLine(id, request, null, null, start, bounds);
         }
     }
 

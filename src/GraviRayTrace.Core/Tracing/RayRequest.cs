@@ -25,12 +25,6 @@ public readonly record struct RayRequest(
     double? DiscOuter = null,
     double? Tolerance = null)
 {
-    /// <summary>Smallest accepted tolerance.</summary>
-    public const double MinTolerance = 1e-14;
-
-    /// <summary>Largest accepted tolerance.</summary>
-    public const double MaxTolerance = 1e-2;
-
     /// <summary>Gets a value indicating whether the scene has a disc.</summary>
     public bool HasDisc => DiscInner.HasValue || DiscOuter.HasValue;
 
@@ -40,28 +34,21 @@ public readonly record struct RayRequest(
     /// <summary>Gets the disc's outer radius (default: infinity).</summary>
     public double EffectiveDiscOuter => DiscOuter ?? double.PositiveInfinity;
 
-    /// <summary>The <c>graviray trace</c> command that traces exactly this ray (numbers round-trip).</summary>
-    /// <returns>The command line.</returns>
-    public string ToCommandLine()
+    /// <summary>The observer of this ray, with the quantities all its rays share.</summary>
+    /// <returns>The observer.</returns>
+    public ObserverPosition Observer() => new(Spin, Distance, InclinationDegrees);
+
+    /// <summary>The physics-level start of this ray (no validation: see <see cref="Validate"/>).</summary>
+    /// <returns>The start.</returns>
+    public RayStart Start() => Observer().Launch(Alpha, Beta);
+
+    /// <summary>The horizon and disc that end this ray.</summary>
+    /// <param name="settings">The settings (for the horizon margin).</param>
+    /// <returns>The bounds.</returns>
+    public TraceBounds Bounds(in TraceSettings settings)
     {
-        var text = new System.Text.StringBuilder(FormattableString.Invariant(
-            $"graviray trace --spin {Spin:R} --distance {Distance:R} --inclination {InclinationDegrees:R} --alpha {Alpha:R} --beta {Beta:R}"));
-        if (DiscInner is double inner)
-        {
-            text.Append(FormattableString.Invariant($" --disc-inner {inner:R}"));
-        }
-
-        if (DiscOuter is double outer)
-        {
-            text.Append(FormattableString.Invariant($" --disc-outer {outer:R}"));
-        }
-
-        if (Tolerance is double tolerance)
-        {
-            text.Append(FormattableString.Invariant($" --tolerance {tolerance:R}"));
-        }
-
-        return text.ToString();
+        var metric = new KerrMetric(Spin);
+        return new TraceBounds(metric, settings, HasDisc, DiscInner ?? metric.IscoPrograde, EffectiveDiscOuter);
     }
 
     /// <summary>
@@ -69,17 +56,28 @@ public readonly record struct RayRequest(
     /// </summary>
     /// <param name="settings">The settings the ray would be traced with (for the horizon margin).</param>
     /// <returns>Null when the ray can be traced, else (field, message).</returns>
-    public (string Field, string Message)? Validate(in TraceSettings settings)
+    public (string Field, string Message)? Validate(in TraceSettings settings) => Prepare(settings, out _, out _);
+
+    /// <summary>
+    /// Checks the request and, when it can be traced, builds its start and bounds once (the tracer's input).
+    /// </summary>
+    /// <param name="settings">The settings the ray would be traced with (for the horizon margin).</param>
+    /// <param name="start">The ray's start, when valid.</param>
+    /// <param name="bounds">The ray's horizon and disc, when valid.</param>
+    /// <returns>Null when the ray can be traced, else (field, message).</returns>
+    public (string Field, string Message)? Prepare(in TraceSettings settings, out RayStart start, out TraceBounds bounds)
     {
+        start = default;
+        bounds = default;
         string? spinError = Kerr.ValidateSpin(Spin);
         if (spinError is not null)
         {
             return ("spin", spinError);
         }
 
-        if (!double.IsFinite(InclinationDegrees) || InclinationDegrees < 0 || InclinationDegrees > 180)
+        if (CheckInclination(InclinationDegrees) is string inclinationError)
         {
-            return ("inclination", "inclination must be a number of degrees in [0, 180]");
+            return ("inclination", inclinationError);
         }
 
         if (!double.IsFinite(Alpha))
@@ -92,11 +90,9 @@ public readonly record struct RayRequest(
             return ("beta", "beta must be a finite number");
         }
 
-        double stop = RayTracer.StopRadius(Spin, settings);
-        if (!double.IsFinite(Distance) || !(Distance > stop))
+        if (CheckDistance(Spin, Distance, settings) is string distanceError)
         {
-            return ("distance", FormattableString.Invariant(
-                $"distance must be a finite radius outside the horizon (r+ = {Kerr.OuterHorizon(Spin):R}; the tracer stops at {stop:R})"));
+            return ("distance", distanceError);
         }
 
         if (DiscInner is double inner && (!double.IsFinite(inner) || inner < 0))
@@ -115,17 +111,38 @@ public readonly record struct RayRequest(
                 $"discInner ({EffectiveDiscInner:R}) must not exceed discOuter ({EffectiveDiscOuter:R})"));
         }
 
-        if (Tolerance is double tol && (!double.IsFinite(tol) || tol < MinTolerance || tol > MaxTolerance))
+        if (Tolerance is double tol && TraceSettings.CheckTolerance(tol) is string toleranceError)
         {
-            return ("tolerance", FormattableString.Invariant($"tolerance must be in [{MinTolerance:R}, {MaxTolerance:R}]"));
+            return ("tolerance", toleranceError);
         }
 
-        RayGeometry geometry = RayGeometry.Create(this);
-        if (!(geometry.Constants.RadialPotential(1 / Distance) >= 0))
+        RayStart candidate = Start();
+        if (!(candidate.Constants.RadialPotential(1 / Distance) >= 0))
         {
             return ("beta", "no photon with these alpha, beta exists at r0: R(r0) < 0");
         }
 
+        start = candidate;
+        bounds = Bounds(settings);
         return null;
+    }
+
+    /// <summary>The one range check of an observer's polar angle.</summary>
+    /// <param name="degrees">θ0 in degrees.</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckInclination(double degrees) =>
+        double.IsFinite(degrees) && degrees >= 0 && degrees <= 180 ? null : "inclination must be a number of degrees in [0, 180]";
+
+    /// <summary>The one range check of an observer's radius: finite and outside where the tracer stops.</summary>
+    /// <param name="spin">a (valid).</param>
+    /// <param name="distance">r0.</param>
+    /// <param name="settings">The settings (for the horizon margin).</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckDistance(double spin, double distance, in TraceSettings settings)
+    {
+        double stop = RayTracer.StopRadius(spin, settings);
+        return double.IsFinite(distance) && distance > stop
+            ? null
+            : FormattableString.Invariant($"distance must be a finite radius outside the horizon (r+ = {Kerr.OuterHorizon(spin):R}; the tracer stops at {stop:R})");
     }
 }

@@ -8,17 +8,20 @@ namespace GraviRayTrace.Tracing;
 /// Traces one photon backward from the observer to its end: the horizon, the disc, or infinity.
 /// </summary>
 /// <remarks>
-/// <para>Stages: <see cref="RayGeometry"/> sets up the start; the integration loop takes adaptive
-/// Cash-Karp steps of <see cref="KerrPhotonSystem"/>; each trial step is checked for events, and an event
-/// is located to full precision by Newton iteration on the step length from the state before it (each
-/// iterate is a full Cash-Karp step, the event function's derivative is the state's own momentum
-/// component), never by stepping past it.</para>
+/// <para>One door: <see cref="Trace{TObserver}(in RayStart, in TraceBounds, in TraceSettings, ref TObserver)"/>
+/// takes the physics-level start (constants and state) and the per-frame bounds; a <see cref="RayRequest"/> of the
+/// <c>trace</c> contract is turned into those by <see cref="RayRequest.Start"/> and <see cref="RayRequest.Bounds"/>.</para>
+/// <para>Stages, one function each: <see cref="Begin"/> sets up the integrator; <see cref="Advance"/> takes one
+/// adaptive Cash-Karp step of <see cref="KerrPhotonSystem"/>; <see cref="FirstEvent"/> checks the trial step for
+/// events, each located to full precision by Newton iteration on the step length from the state before it (each
+/// iterate is a full Cash-Karp step, the event function's derivative is its coordinate's own momentum, named by an
+/// <see cref="EventCoordinate"/>), never by stepping past it; <see cref="OnEvent"/> ends the ray or carries it on.</para>
 /// <para>Events: escape (u = 0), horizon (r = r+ (1 + margin)), equator crossing (χ = π/2: disc hit or
 /// mirror χ → π - χ and count), pole passage for lambda = 0 rays (χ = 0: reflect χ → -χ, φ += π).
 /// A step is capped at an eighth of the exact Mino-time polar period
 /// (<see cref="PhotonConstants.MinoPolarPeriod"/>): crossings are half a period apart, so no step can
 /// hold two of them, however close to the equator the polar turning point lies.</para>
-/// <para>Nothing here allocates: state and workspace live on the stack.</para>
+/// <para>Nothing here allocates: the state and the integrator's stages are fixed-size values on the stack.</para>
 /// </remarks>
 public static class RayTracer
 {
@@ -31,8 +34,8 @@ public static class RayTracer
     public static double StopRadius(double spin, in TraceSettings settings) =>
         Kerr.OuterHorizon(spin) * (1 + settings.HorizonMargin);
 
-    /// <summary>Traces a validated ray.</summary>
-    /// <param name="request">The ray (see <see cref="RayRequest.Validate"/>).</param>
+    /// <summary>Traces a ray of the <c>trace</c> contract (validate it first with <see cref="RayRequest.Validate"/>).</summary>
+    /// <param name="request">The ray.</param>
     /// <param name="settings">Integrator settings; the request's own tolerance wins.</param>
     /// <returns>The result.</returns>
     public static RayResult Trace(in RayRequest request, in TraceSettings settings)
@@ -41,7 +44,7 @@ public static class RayTracer
         return Trace(request, settings, ref none);
     }
 
-    /// <summary>Traces a validated ray, reporting its points.</summary>
+    /// <summary>Traces a ray of the <c>trace</c> contract, reporting its points.</summary>
     /// <typeparam name="TObserver">Receives points; a struct so the no-op one vanishes.</typeparam>
     /// <param name="request">The ray (see <see cref="RayRequest.Validate"/>).</param>
     /// <param name="settings">Integrator settings; the request's own tolerance wins.</param>
@@ -51,131 +54,165 @@ public static class RayTracer
         where TObserver : struct, IRayObserver
     {
         TraceSettings s = settings.WithTolerance(request.Tolerance);
-        RayGeometry geometry = RayGeometry.Create(request);
-        PhotonConstants constants = geometry.Constants;
-        var system = new KerrPhotonSystem(constants);
-        var control = new StepControl(s.Tolerance, s.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
+        return Trace(request.Start(), request.Bounds(s), s, ref observer);
+    }
 
-        Span<double> workspace = stackalloc double[CashKarpIntegrator<KerrPhotonSystem>.WorkspacePerComponent * KerrPhotonSystem.StateSize];
-        Span<double> y0 = stackalloc double[KerrPhotonSystem.StateSize];
-        double u0 = 1 / request.Distance;
-        y0[KerrPhotonSystem.U] = u0;
-        y0[KerrPhotonSystem.PU] = Math.Sqrt(Math.Max(0, constants.RadialPotential(u0)));
-        y0[KerrPhotonSystem.Chi] = geometry.Chi0;
-        y0[KerrPhotonSystem.PChi] = geometry.PChi0;
-        y0[KerrPhotonSystem.Phi] = geometry.Phi0;
+    /// <summary>Traces a ray from its physics-level start.</summary>
+    /// <param name="start">The start (see <see cref="ObserverPosition.Launch"/>).</param>
+    /// <param name="bounds">The frame's horizon and disc.</param>
+    /// <param name="settings">Integrator settings.</param>
+    /// <returns>The result.</returns>
+    public static RayResult Trace(in RayStart start, in TraceBounds bounds, in TraceSettings settings)
+    {
+        NoRayObserver none = default;
+        return Trace(start, bounds, settings, ref none);
+    }
 
-        var integrator = new CashKarpIntegrator<KerrPhotonSystem>(system, control, workspace);
-        integrator.Reset(y0);
+    /// <summary>Traces a ray from its physics-level start, reporting its points.</summary>
+    /// <typeparam name="TObserver">Receives points; a struct so the no-op one vanishes.</typeparam>
+    /// <param name="start">The start (see <see cref="ObserverPosition.Launch"/>).</param>
+    /// <param name="bounds">The frame's horizon and disc.</param>
+    /// <param name="settings">Integrator settings.</param>
+    /// <param name="observer">The observer.</param>
+    /// <returns>The result.</returns>
+    public static RayResult Trace<TObserver>(in RayStart start, in TraceBounds bounds, in TraceSettings settings, ref TObserver observer)
+        where TObserver : struct, IRayObserver
+    {
+        var integrator = Begin(start, bounds, settings);
+        var ray = new RayProgress(start);
+        Report(ref observer, integrator.State, ray.South, ray.Mino);
 
-        var state = new TraceState
-        {
-            South = geometry.StartsSouth,
-            UStop = 1 / StopRadius(request.Spin, s),
-            HasDisc = request.HasDisc,
-            DiscInner = request.EffectiveDiscInner,
-            DiscOuter = request.EffectiveDiscOuter,
-            ThroughPoles = constants.Lambda == 0,
-            Equatorial = geometry.Equatorial,
-        };
-
-        double stepCap = constants.MinoPolarPeriod() / 8;
-        double h = integrator.InitialStep();
-        double mino = 0;
-        int extraRejections = 0;
-        Report(ref observer, integrator.State, state.South, mino);
-
-        if (state.Equatorial && state.HasDisc && state.InDisc(1 / u0))
+        if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
         {
             // An in-plane observer inside the disc sees the disc at its own position.
-            return Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, request.Distance, 0, extraRejections, mino, UndeterminedReason.None);
+            return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, start.Distance);
         }
 
+        double stepCap = start.Constants.MinoPolarPeriod() / 8;
+        double h = integrator.InitialStep();
         while (true)
         {
-            if (integrator.AcceptedSteps >= s.MaxSteps)
+            if (integrator.AcceptedSteps >= settings.MaxSteps)
             {
-                return Finish(ref integrator, RayOutcome.Undetermined, double.NaN, double.NaN, double.NaN, state.Crossings, extraRejections, mino, UndeterminedReason.StepBudget);
+                return ray.Undetermined(ref integrator, UndeterminedReason.StepBudget);
             }
 
-            if (!integrator.TryAdvance(ref h, stepCap, out double hTaken))
+            StepOutcome step = Advance(ref integrator, ref ray, ref h, stepCap, out double hTaken);
+            if (step == StepOutcome.Underflow)
             {
-                return Finish(ref integrator, RayOutcome.Undetermined, double.NaN, double.NaN, double.NaN, state.Crossings, extraRejections, mino, UndeterminedReason.StepUnderflow);
+                return ray.Undetermined(ref integrator, UndeterminedReason.StepUnderflow);
             }
 
-            ReadOnlySpan<double> trial = integrator.Proposed;
-            if (trial[KerrPhotonSystem.Chi] < 0 && !state.ThroughPoles)
+            if (step == StepOutcome.Retry)
             {
-                // A ray with lambda != 0 turns before the pole; a step past it skipped the turning point.
-                extraRejections++;
-                h = hTaken * 0.25;
-                if (h < TraceSettings.MinStep)
-                {
-                    return Finish(ref integrator, RayOutcome.Undetermined, double.NaN, double.NaN, double.NaN, state.Crossings, extraRejections, mino, UndeterminedReason.StepUnderflow);
-                }
-
                 continue;
             }
 
-            EventKind kind = FirstEvent(ref integrator, state, hTaken, out double tEvent);
+            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, out double tEvent);
             if (kind == EventKind.None)
             {
                 integrator.Commit();
-                mino += hTaken;
-                Report(ref observer, integrator.State, state.South, mino);
+                ray.Mino += hTaken;
+                Report(ref observer, integrator.State, ray.South, ray.Mino);
                 continue;
             }
 
             integrator.StepExact(tEvent);
             integrator.Commit();
-            mino += tEvent;
-            ReadOnlySpan<double> y = integrator.State;
-            switch (kind)
+            ray.Mino += tEvent;
+            if (OnEvent(ref integrator, ref ray, ref observer, bounds, kind) is RayResult result)
             {
-                case EventKind.Escape:
-                    integrator.SetComponent(KerrPhotonSystem.U, 0);
-                    Report(ref observer, integrator.State, state.South, mino);
-                    return Finish(ref integrator, RayOutcome.Escaped, state.Theta(y[KerrPhotonSystem.Chi]), y[KerrPhotonSystem.Phi], double.NaN, state.Crossings, extraRejections, mino, UndeterminedReason.None);
-
-                case EventKind.Horizon:
-                    Report(ref observer, integrator.State, state.South, mino);
-                    return Finish(ref integrator, RayOutcome.Horizon, double.NaN, double.NaN, double.NaN, state.Crossings, extraRejections, mino, UndeterminedReason.None);
-
-                case EventKind.DiscEdge:
-                    Report(ref observer, integrator.State, state.South, mino);
-                    return Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], 1 / y[KerrPhotonSystem.U], state.Crossings, extraRejections, mino, UndeterminedReason.None);
-
-                case EventKind.Equator:
-                {
-                    Report(ref observer, integrator.State, state.South, mino);
-                    double r = 1 / y[KerrPhotonSystem.U];
-                    if (state.HasDisc && state.InDisc(r))
-                    {
-                        return Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], r, state.Crossings, extraRejections, mino, UndeterminedReason.None);
-                    }
-
-                    // Into the other hemisphere: the same equations with χ measured from the other pole.
-                    state.Crossings++;
-                    state.South = !state.South;
-                    integrator.SetComponent(KerrPhotonSystem.Chi, Math.PI - y[KerrPhotonSystem.Chi]);
-                    integrator.SetComponent(KerrPhotonSystem.PChi, -y[KerrPhotonSystem.PChi]);
-                    integrator.Refresh();
-                    break;
-                }
-
-                case EventKind.Pole:
-                    // lambda = 0: the equations are odd in χ, so reflecting is exact; the azimuth jumps by pi.
-                    integrator.SetComponent(KerrPhotonSystem.Chi, Math.Abs(y[KerrPhotonSystem.Chi]));
-                    integrator.SetComponent(KerrPhotonSystem.PChi, -y[KerrPhotonSystem.PChi]);
-                    integrator.SetComponent(KerrPhotonSystem.Phi, y[KerrPhotonSystem.Phi] + Math.PI);
-                    integrator.Refresh();
-                    Report(ref observer, integrator.State, state.South, mino);
-                    break;
+                return result;
             }
         }
     }
 
-    private static void Report<TObserver>(ref TObserver observer, ReadOnlySpan<double> y, bool south, double mino)
+    /// <summary>The start stage: the integrator at the ray's first state.</summary>
+    private static CashKarpIntegrator<KerrPhotonSystem, KerrState> Begin(in RayStart start, in TraceBounds bounds, in TraceSettings settings)
+    {
+        var system = new KerrPhotonSystem(start.Constants, bounds.Metric);
+        var control = new StepControl(settings.Tolerance, settings.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
+        var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(system, control);
+        integrator.Reset(start.State);
+        return integrator;
+    }
+
+    /// <summary>
+    /// The step stage: an acceptable trial step in <c>Proposed</c>, or a retry with a quarter of the step when it
+    /// jumped past a polar turning point, or underflow when no step is small enough.
+    /// </summary>
+    private static StepOutcome Advance(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, ref RayProgress ray, ref double h, double stepCap, out double hTaken)
+    {
+        if (!integrator.TryAdvance(ref h, stepCap, out hTaken))
+        {
+            return StepOutcome.Underflow;
+        }
+
+        if (integrator.Proposed[KerrPhotonSystem.Chi] < 0 && !ray.ThroughPoles)
+        {
+            // A ray with lambda != 0 turns before the pole; a step past it skipped the turning point.
+            ray.ExtraRejections++;
+            h = hTaken * 0.25;
+            return h < TraceSettings.MinStep ? StepOutcome.Underflow : StepOutcome.Retry;
+        }
+
+        return StepOutcome.Accepted;
+    }
+
+    /// <summary>The event stage: what a committed event does. Returns the result when the ray ends there.</summary>
+    private static RayResult? OnEvent<TObserver>(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, ref RayProgress ray, ref TObserver observer, in TraceBounds bounds, EventKind kind)
+        where TObserver : struct, IRayObserver
+    {
+        ref readonly KerrState y = ref integrator.State;
+        switch (kind)
+        {
+            case EventKind.Escape:
+                integrator.SetComponent(KerrPhotonSystem.U, 0);
+                Report(ref observer, integrator.State, ray.South, ray.Mino);
+                return ray.Finish(ref integrator, RayOutcome.Escaped, ray.Theta(y[KerrPhotonSystem.Chi]), y[KerrPhotonSystem.Phi], double.NaN);
+
+            case EventKind.Horizon:
+                Report(ref observer, integrator.State, ray.South, ray.Mino);
+                return ray.Finish(ref integrator, RayOutcome.Horizon, double.NaN, double.NaN, double.NaN);
+
+            case EventKind.DiscEdge:
+                Report(ref observer, integrator.State, ray.South, ray.Mino);
+                return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], 1 / y[KerrPhotonSystem.U]);
+
+            case EventKind.Equator:
+            {
+                Report(ref observer, integrator.State, ray.South, ray.Mino);
+                double r = 1 / y[KerrPhotonSystem.U];
+                if (bounds.HasDisc && bounds.InDisc(r))
+                {
+                    return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], r);
+                }
+
+                // Into the other hemisphere: the same equations with χ measured from the other pole.
+                ray.Crossings++;
+                ray.South = !ray.South;
+                double chi = y[KerrPhotonSystem.Chi], pChi = y[KerrPhotonSystem.PChi];
+                integrator.SetComponent(KerrPhotonSystem.Chi, Math.PI - chi);
+                integrator.SetComponent(KerrPhotonSystem.PChi, -pChi);
+                integrator.Refresh();
+                return null;
+            }
+
+            default:
+            {
+                // The pole, for lambda = 0: the equations are odd in χ, so reflecting is exact; the azimuth jumps by pi.
+                double chi = y[KerrPhotonSystem.Chi], pChi = y[KerrPhotonSystem.PChi], phi = y[KerrPhotonSystem.Phi];
+                integrator.SetComponent(KerrPhotonSystem.Chi, Math.Abs(chi));
+                integrator.SetComponent(KerrPhotonSystem.PChi, -pChi);
+                integrator.SetComponent(KerrPhotonSystem.Phi, phi + Math.PI);
+                integrator.Refresh();
+                Report(ref observer, integrator.State, ray.South, ray.Mino);
+                return null;
+            }
+        }
+    }
+
+    private static void Report<TObserver>(ref TObserver observer, in KerrState y, bool south, double mino)
         where TObserver : struct, IRayObserver
     {
         double u = y[KerrPhotonSystem.U];
@@ -184,21 +221,21 @@ public static class RayTracer
     }
 
     /// <summary>Which event, if any, the trial step holds first, and when.</summary>
-    private static EventKind FirstEvent(ref CashKarpIntegrator<KerrPhotonSystem> integrator, in TraceState state, double hTaken, out double tEvent)
+    private static EventKind FirstEvent(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in RayProgress ray, in TraceBounds bounds, double hTaken, out double tEvent)
     {
-        ReadOnlySpan<double> trial = integrator.Proposed;
-        double u1 = trial[KerrPhotonSystem.U];
-        double chi1 = trial[KerrPhotonSystem.Chi];
+        double u1 = integrator.Proposed[KerrPhotonSystem.U];
+        double chi1 = integrator.Proposed[KerrPhotonSystem.Chi];
         double u0 = integrator.State[KerrPhotonSystem.U];
 
         // Flags first (cheap), then locate only what was flagged; locating overwrites Proposed.
         bool escape = u1 <= 0;
-        bool horizon = u1 >= state.UStop;
-        bool equator = !state.Equatorial && chi1 >= HalfPi;
-        bool pole = state.ThroughPoles && chi1 < 0;
-        double uOuter = 1 / state.DiscOuter, uInner = 1 / state.DiscInner;
-        bool outerEdge = state.Equatorial && state.HasDisc && u0 < uOuter && u1 >= uOuter;
-        bool innerEdge = state.Equatorial && state.HasDisc && u0 > uInner && u1 <= uInner;
+        bool horizon = u1 >= bounds.UStop;
+        bool equator = !ray.Equatorial && chi1 >= HalfPi;
+        bool pole = ray.ThroughPoles && chi1 < 0;
+        double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
+        bool discEdges = ray.Equatorial && bounds.HasDisc;
+        bool outerEdge = discEdges && u0 < uOuter && u1 >= uOuter;
+        bool innerEdge = discEdges && u0 > uInner && u1 <= uInner;
 
         EventKind kind = EventKind.None;
         tEvent = double.PositiveInfinity;
@@ -207,23 +244,23 @@ public static class RayTracer
             return kind;
         }
 
-        Consider(ref integrator, escape, KerrPhotonSystem.U, 0, hTaken, EventKind.Escape, ref kind, ref tEvent);
-        Consider(ref integrator, horizon, KerrPhotonSystem.U, state.UStop, hTaken, EventKind.Horizon, ref kind, ref tEvent);
-        Consider(ref integrator, equator, KerrPhotonSystem.Chi, HalfPi, hTaken, EventKind.Equator, ref kind, ref tEvent);
-        Consider(ref integrator, pole, KerrPhotonSystem.Chi, 0, hTaken, EventKind.Pole, ref kind, ref tEvent);
-        Consider(ref integrator, outerEdge, KerrPhotonSystem.U, uOuter, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
-        Consider(ref integrator, innerEdge, KerrPhotonSystem.U, uInner, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
+        Consider(ref integrator, escape, KerrPhotonSystem.Radial, 0, hTaken, EventKind.Escape, ref kind, ref tEvent);
+        Consider(ref integrator, horizon, KerrPhotonSystem.Radial, bounds.UStop, hTaken, EventKind.Horizon, ref kind, ref tEvent);
+        Consider(ref integrator, equator, KerrPhotonSystem.Polar, HalfPi, hTaken, EventKind.Equator, ref kind, ref tEvent);
+        Consider(ref integrator, pole, KerrPhotonSystem.Polar, 0, hTaken, EventKind.Pole, ref kind, ref tEvent);
+        Consider(ref integrator, outerEdge, KerrPhotonSystem.Radial, uOuter, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
+        Consider(ref integrator, innerEdge, KerrPhotonSystem.Radial, uInner, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
         return kind;
     }
 
-    private static void Consider(ref CashKarpIntegrator<KerrPhotonSystem> integrator, bool flagged, int index, double target, double hTaken, EventKind candidate, ref EventKind kind, ref double tEvent)
+    private static void Consider(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, bool flagged, EventCoordinate coordinate, double target, double hTaken, EventKind candidate, ref EventKind kind, ref double tEvent)
     {
         if (!flagged)
         {
             return;
         }
 
-        double t = Locate(ref integrator, index, target, hTaken);
+        double t = Locate(ref integrator, coordinate, target, hTaken);
         if (t < tEvent)
         {
             tEvent = t;
@@ -232,15 +269,16 @@ public static class RayTracer
     }
 
     /// <summary>
-    /// The step length t in [0, hTaken] at which component <paramref name="index"/> equals
-    /// <paramref name="target"/>: safeguarded Newton iteration, whose derivative is the next state
-    /// component (p_u for u, p_χ for χ), bracketed by the sign change across the trial step.
+    /// The step length t in [0, hTaken] at which <paramref name="coordinate"/> equals <paramref name="target"/>:
+    /// safeguarded Newton iteration, whose derivative is the coordinate's momentum (p_u for u, p_χ for χ),
+    /// bracketed by the sign change across the trial step.
     /// </summary>
-    private static double Locate(ref CashKarpIntegrator<KerrPhotonSystem> integrator, int index, double target, double hTaken)
+    private static double Locate(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, EventCoordinate coordinate, double target, double hTaken)
     {
+        int x = coordinate.Coordinate, p = coordinate.Momentum;
         double lo = 0, hi = hTaken;
-        double gLo = integrator.State[index] - target;
-        double gHi = integrator.Proposed[index] - target;
+        double gLo = integrator.State[x] - target;
+        double gHi = integrator.Proposed[x] - target;
         if (gLo == 0)
         {
             return 0;
@@ -251,8 +289,8 @@ public static class RayTracer
         for (int iteration = 0; iteration < 40; iteration++)
         {
             integrator.StepExact(t);
-            double g = integrator.Proposed[index] - target;
-            double slope = integrator.Proposed[index + 1];
+            double g = integrator.Proposed[x] - target;
+            double slope = integrator.Proposed[p];
             if (g == 0)
             {
                 return t;
@@ -287,20 +325,11 @@ public static class RayTracer
         return t;
     }
 
-    private static RayResult Finish(ref CashKarpIntegrator<KerrPhotonSystem> integrator, RayOutcome outcome, double theta, double phi, double r, int crossings, int extraRejections, double mino, UndeterminedReason reason)
+    private enum StepOutcome
     {
-        return new RayResult(
-            outcome,
-            theta,
-            phi,
-            r,
-            crossings,
-            integrator.AcceptedSteps,
-            integrator.RejectedSteps + extraRejections,
-            integrator.Evaluations,
-            integrator.MaxProjection,
-            mino,
-            reason);
+        Accepted,
+        Retry,
+        Underflow,
     }
 
     private enum EventKind
@@ -313,19 +342,33 @@ public static class RayTracer
         DiscEdge,
     }
 
-    private struct TraceState
+    /// <summary>What the ray has done so far beyond the integrator's own counts; builds the result.</summary>
+    private struct RayProgress
     {
         public bool South;
         public int Crossings;
-        public double UStop;
-        public bool HasDisc;
-        public double DiscInner;
-        public double DiscOuter;
-        public bool ThroughPoles;
-        public bool Equatorial;
+        public int ExtraRejections;
+        public double Mino;
+        public readonly bool ThroughPoles;
+        public readonly bool Equatorial;
 
-        public readonly bool InDisc(double r) => r >= DiscInner && r <= DiscOuter;
+        public RayProgress(in RayStart start)
+        {
+            South = start.South;
+            ThroughPoles = start.Constants.Lambda == 0;
+            Equatorial = start.Equatorial;
+        }
 
         public readonly double Theta(double chi) => South ? Math.PI - chi : chi;
+
+        public readonly RayResult Undetermined(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, UndeterminedReason reason) =>
+            Build(ref integrator, RayOutcome.Undetermined, double.NaN, double.NaN, double.NaN, reason);
+
+        public readonly RayResult Finish(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, RayOutcome outcome, double theta, double phi, double r) =>
+            Build(ref integrator, outcome, theta, phi, r, UndeterminedReason.None);
+
+        private readonly RayResult Build(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, RayOutcome outcome, double theta, double phi, double r, UndeterminedReason reason) =>
+            new(outcome, theta, phi, r, Crossings, integrator.AcceptedSteps, integrator.RejectedSteps + ExtraRejections,
+                integrator.Evaluations, integrator.MaxProjection, Mino, reason);
     }
 }

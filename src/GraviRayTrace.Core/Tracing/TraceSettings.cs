@@ -11,6 +11,12 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
     /// <summary>The default tolerance.</summary>
     public const double DefaultTolerance = 1e-9;
 
+    /// <summary>Smallest accepted tolerance.</summary>
+    public const double MinTolerance = 1e-14;
+
+    /// <summary>Largest accepted tolerance.</summary>
+    public const double MaxTolerance = 1e-2;
+
     /// <summary>The default step budget.</summary>
     public const int DefaultMaxSteps = 20_000;
 
@@ -34,17 +40,28 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
     /// <returns>The settings.</returns>
     public TraceSettings WithTolerance(double? tolerance) => tolerance is double t ? this with { Tolerance = t } : this;
 
+    /// <summary>The one range check of a tolerance, wherever it comes from.</summary>
+    /// <param name="tolerance">The tolerance.</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckTolerance(double tolerance) =>
+        tolerance >= MinTolerance && tolerance <= MaxTolerance ? null : FormattableString.Invariant($"tolerance must be in [{MinTolerance:R}, {MaxTolerance:R}]");
+
+    /// <summary>The one range check of a step budget.</summary>
+    /// <param name="maxSteps">The budget.</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckMaxSteps(int maxSteps) => maxSteps >= 1 ? null : "the step budget must be at least 1";
+
     /// <summary>Throws when a setting is out of range.</summary>
     public void Check()
     {
-        if (!(Tolerance >= RayRequest.MinTolerance && Tolerance <= RayRequest.MaxTolerance))
+        if (CheckTolerance(Tolerance) is string toleranceError)
         {
-            throw new ArgumentOutOfRangeException(nameof(Tolerance), Tolerance, "out of range");
+            throw new ArgumentOutOfRangeException(nameof(Tolerance), Tolerance, toleranceError);
         }
 
-        if (MaxSteps < 1)
+        if (CheckMaxSteps(MaxSteps) is string stepsError)
         {
-            throw new ArgumentOutOfRangeException(nameof(MaxSteps), MaxSteps, "must be >= 1");
+            throw new ArgumentOutOfRangeException(nameof(MaxSteps), MaxSteps, stepsError);
         }
 
         if (!(HorizonMargin > 0 && HorizonMargin < 1))

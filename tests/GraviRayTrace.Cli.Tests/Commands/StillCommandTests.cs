@@ -17,7 +17,7 @@ public sealed class StillCommandTests : IDisposable
     public void TheOptionsBuildTheDefaultScene()
     {
         var command = new StillCommand();
-        SceneDescription scene = command.SceneFrom(command.Parse(string.Empty));
+        SceneDescription scene = command.ValuesFrom(command.Parse(string.Empty)).Scene;
         Assert.Equal(new SceneDescription() with { SkyTexture = null, DiscTexture = null }, scene);
     }
 
@@ -25,9 +25,9 @@ public sealed class StillCommandTests : IDisposable
     public void EveryFieldIsAnOption()
     {
         var command = new StillCommand();
-        SceneDescription scene = command.SceneFrom(command.Parse(
+        SceneDescription scene = command.ValuesFrom(command.Parse(
             "--view-distance 50 --view-inclination 70 --view-angle 30 --camera-tilt 5 --camera-aperture 2 --camera-yaw 0.1 --fov 0 " +
-            "--spin -0.5 --disc-inner 7 --disc-outer 15 --counter-rotating --effects sky,disc,redshift,beaming --disc-temperature 8000 --tolerance 1e-8"));
+            "--spin -0.5 --disc-inner 7 --disc-outer 15 --counter-rotating --effects sky,disc,redshift,beaming --disc-temperature 8000 --tolerance 1e-8")).Scene;
         Assert.Equal(50, scene.ViewDistance);
         Assert.Equal(70, scene.ViewInclination);
         Assert.Equal(30, scene.ViewAngle);
@@ -48,7 +48,7 @@ public sealed class StillCommandTests : IDisposable
     public void ASceneFrameComesFromThePath()
     {
         var command = new StillCommand();
-        SceneDescription scene = command.SceneFrom(command.Parse("--scene DefaultPath --frame 250 --fps 25"));
+        SceneDescription scene = command.ValuesFrom(command.Parse("--scene DefaultPath --frame 250 --fps 25")).Scene;
         Assert.Equal(600 - (2.53 * 10), scene.ViewDistance, 1e-12);
         Assert.Equal(30, scene.ViewAngle, 1e-12);
     }

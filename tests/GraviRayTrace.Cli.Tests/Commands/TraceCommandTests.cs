@@ -73,7 +73,7 @@ public sealed class TraceCommandTests : IDisposable
         Assert.Equal(1000, parse.GetValue(command.DistanceOption));
         Assert.Equal(80, parse.GetValue(command.InclinationOption));
         Assert.Equal(1e-9, parse.GetValue(command.ToleranceOption));
-        Assert.Equal(Environment.ProcessorCount, parse.GetValue(command.ThreadsOption));
+        Assert.Equal(0, parse.GetValue(command.ThreadsOption)); // 0: all cores, the rule of every command
     }
 
     [Fact]

@@ -19,7 +19,7 @@ public sealed partial class WorkerProcessTests : IDisposable
 
     private string Control => Path.Combine(_folder, "film.control");
 
-    private string FramePng(int frame) => FrameWorker.FramePath(Path.Combine(_folder, "frames"), frame);
+    private string FramePng(int frame) => GraviRayTrace.Jobs.RenderJob.FramePath(Path.Combine(_folder, "frames"), frame);
 
     private void Init(string size, string quality, string frames)
     {

@@ -10,7 +10,7 @@ public class CashKarpIntegratorTests
     public void FixedStepGlobalErrorFallsAsTheFifthPowerOfTheStep()
     {
         // y'' = -y to T = 8 has the exact solution sin(8); halving h must divide the error by 2^5.
-        double[] y0 = [0, 1];
+        Vec2 y0 = Vec2.Of(0, 1);
         double previous = double.NaN;
         for (int steps = 20; steps <= 160; steps *= 2)
         {
@@ -29,7 +29,7 @@ public class CashKarpIntegratorTests
     public void AdaptiveGlobalErrorIsProportionalToTheTolerance()
     {
         // Error per step control with local extrapolation: global error ~ tolerance^1 (slope 1 in log-log).
-        double[] y0 = [0, 1];
+        Vec2 y0 = Vec2.Of(0, 1);
         double[] tolerances = [1e-5, 1e-7, 1e-9, 1e-11];
         double[] errors = new double[tolerances.Length];
         for (int i = 0; i < tolerances.Length; i++)
@@ -46,7 +46,7 @@ public class CashKarpIntegratorTests
     public void WorkFollowsTheOrder()
     {
         // Steps ~ tolerance^(-1/5): a 10^4 tighter tolerance costs about 10^(4/5) = 6.3 times the evaluations.
-        double[] y0 = [0, 1];
+        Vec2 y0 = Vec2.Of(0, 1);
         Integrate.Adaptive(new HarmonicOscillator(), y0, 1e-6, 20, out long loose);
         Integrate.Adaptive(new HarmonicOscillator(), y0, 1e-10, 20, out long tight);
         Assert.InRange((double)tight / loose, 4.5, 8.5);
@@ -56,9 +56,8 @@ public class CashKarpIntegratorTests
     public void EmbeddedErrorEstimateIsOfFifthOrderInTheStep()
     {
         // The 5(4) pair's estimate is the fourth-order solution's local error, ~ h^5.
-        Span<double> work = stackalloc double[20];
-        var integrator = new CashKarpIntegrator<HarmonicOscillator>(new HarmonicOscillator(), new StepControl(1, 0, 1e-12, 10), work);
-        integrator.Reset([0, 1]);
+        var integrator = new CashKarpIntegrator<HarmonicOscillator, Vec2>(new HarmonicOscillator(), new StepControl(1, 0, 1e-12, 10));
+        integrator.Reset(Vec2.Of(0, 1));
         double e1 = integrator.StepExact(0.1);
         double e2 = integrator.StepExact(0.05);
         Assert.InRange(Math.Log2(e1 / e2), 4.7, 5.3);
@@ -67,9 +66,8 @@ public class CashKarpIntegratorTests
     [Fact]
     public void ASingularityEndsInStepUnderflowNotAHang()
     {
-        Span<double> work = stackalloc double[10];
-        var integrator = new CashKarpIntegrator<BlowUp>(new BlowUp(), new StepControl(1e-10, 1e-10, 1e-12, 1), work);
-        integrator.Reset([1]);
+        var integrator = new CashKarpIntegrator<BlowUp, Vec1>(new BlowUp(), new StepControl(1e-10, 1e-10, 1e-12, 1));
+        integrator.Reset(Vec1.Of(1));
         double h = 0.01;
         int accepted = 0;
         while (integrator.TryAdvance(ref h, 1, out _))
@@ -87,9 +85,8 @@ public class CashKarpIntegratorTests
     public void NonFiniteStagesAreRejectedNotAccepted()
     {
         // Past t = 1 the stage values overflow; such a trial must never be accepted.
-        Span<double> work = stackalloc double[10];
-        var integrator = new CashKarpIntegrator<BlowUp>(new BlowUp(), new StepControl(1e-6, 1e-6, 1e-300, 100), work);
-        integrator.Reset([1]);
+        var integrator = new CashKarpIntegrator<BlowUp, Vec1>(new BlowUp(), new StepControl(1e-6, 1e-6, 1e-300, 100));
+        integrator.Reset(Vec1.Of(1));
         double h = 50;
         Assert.True(integrator.TryAdvance(ref h, 50, out double taken));
         Assert.True(double.IsFinite(integrator.Proposed[0]));
@@ -98,9 +95,15 @@ public class CashKarpIntegratorTests
     }
 
     [Fact]
+    public void AStateOfTheWrongSizeIsRefused()
+    {
+        Assert.Throws<ArgumentException>(() => new CashKarpIntegrator<Mismatched, Vec2>(new Mismatched(), new StepControl(1, 1, 1e-12, 1)).Evaluations);
+    }
+
+    [Fact]
     public void StepsAllocateNothing()
     {
-        double[] y0 = [0, 1];
+        Vec2 y0 = Vec2.Of(0, 1);
         Integrate.Adaptive(new HarmonicOscillator(), y0, 1e-9, 50, out _);
         long before = GC.GetAllocatedBytesForCurrentThread();
         Integrate.Adaptive(new HarmonicOscillator(), y0, 1e-9, 50, out long evaluations);

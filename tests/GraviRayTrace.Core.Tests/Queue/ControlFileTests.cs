@@ -1,6 +1,7 @@
 using System;
 using System.IO;
 using System.Linq;
+using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
@@ -20,9 +21,10 @@ public sealed class ControlFileTests : IDisposable
     public void The2015FormatReadsAsItIs()
     {
         ControlFile file = ControlFile.Parse(File2015, "film.control");
-        Assert.Equal("GraviRayTraceSharp.Scene.DefaultPathSceneGenerator, GraviRayTraceSharp", file.Generator);
-        Assert.IsType<DefaultPathSceneGenerator>(file.FindGenerator("film.control"));
-        Assert.Equal((1600, 1200, 25.0, QualityMode.High), (file.Width, file.Height, file.Fps, file.Quality));
+        Assert.Equal("GraviRayTraceSharp.Scene.DefaultPathSceneGenerator, GraviRayTraceSharp", file.Header[0].Text);
+        RenderJob job = RenderJob.Compile(file, "film.control");
+        Assert.IsType<DefaultPathSceneGenerator>(job.Generator);
+        Assert.Equal((1600, 1200, 25.0, QualityMode.High), (job.Render.Width, job.Render.Height, job.Fps, job.Render.Quality));
         Assert.Equal(FrameStatus.Finished, file.Frames[0].Status);
         Assert.Equal(new FrameEntry(FrameStatus.Processing), file.Frames[1]);
         Assert.Equal(FrameStatus.Pending, file.Frames[2].Status);
@@ -40,7 +42,7 @@ public sealed class ControlFileTests : IDisposable
         Assert.Equal(new DateTimeOffset(2026, 12, 13, 6, 0, 0, TimeSpan.Zero), claim.LeaseExpiry);
         Assert.True(claim.IsStale(claim.LeaseExpiry!.Value));
         Assert.False(claim.IsStale(claim.LeaseExpiry!.Value.AddSeconds(-1)));
-        SceneDescription scene = file.BaseScene("c");
+        SceneDescription scene = RenderJob.Compile(file, "c").BaseScene;
         Assert.Equal(-0.5, scene.Spin);
         Assert.Equal(Effects.Sky | Effects.Disc | Effects.Redshift, scene.Effects);
     }
@@ -57,7 +59,7 @@ public sealed class ControlFileTests : IDisposable
     [InlineData("DefaultPath\nframes\n", 3, "5 header lines")] // the first missing line
     public void MalformedFilesNameTheLineAndWhatWasExpected(string text, int line, string expected)
     {
-        ControlFileException e = Assert.Throws<ControlFileException>(() => ControlFile.Parse(text, "x.control"));
+        ControlFileException e = Assert.Throws<ControlFileException>(() => RenderJob.Compile(ControlFile.Parse(text, "x.control"), "x.control"));
         Assert.StartsWith($"x.control:{line}:", e.Message);
         Assert.Contains(expected, e.Message);
     }

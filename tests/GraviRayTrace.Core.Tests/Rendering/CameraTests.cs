@@ -20,10 +20,10 @@ public class CameraTests
         PixelRay right = camera.RayThrough(100, 50);
         PixelRay up = camera.RayThrough(50, 0);
         double psi = Math.Atan(tanHalf);
-        Assert.Equal(r0 * Math.Sin(psi), right.Request.Alpha, 1e-5 * r0 * psi);
-        Assert.Equal(0, right.Request.Beta, 1e-9);
-        Assert.Equal(r0 * Math.Sin(psi), up.Request.Beta, 1e-5 * r0 * psi);
-        Assert.Equal(0, up.Request.Alpha, 1e-9);
+        Assert.Equal(r0 * Math.Sin(psi), right.Alpha, 1e-5 * r0 * psi);
+        Assert.Equal(0, right.Beta, 1e-9);
+        Assert.Equal(r0 * Math.Sin(psi), up.Beta, 1e-5 * r0 * psi);
+        Assert.Equal(0, up.Alpha, 1e-9);
         Assert.Equal(1, right.Energy, 1e-6);
     }
 
@@ -37,11 +37,31 @@ public class CameraTests
             for (int x = 0; x < 32; x += 3)
             {
                 PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
-                Assert.Null(ray.Request.Validate(TraceSettings.Default));
+                Assert.Null(camera.RequestFor(ray).Validate(TraceSettings.Default));
 
                 // Its photon satisfies the null condition at the camera: R(r0) >= 0 (else Validate fails) and
                 // Theta(theta0) = beta^2, with E > 0.
                 Assert.True(ray.Energy > 0);
+            }
+        }
+    }
+
+    [Fact]
+    public void APixelsRequestTracesItsRayBitForBit()
+    {
+        // The renderer traces the camera's start directly; the trace contract's request for the same pixel (the
+        // command printed for a bad pixel) must give the very same bits.
+        var scene = new SceneDescription();
+        var camera = new Camera(scene, 32, 24);
+        TraceBounds bounds = camera.Bounds(TraceSettings.Default);
+        for (int y = 0; y < 24; y += 5)
+        {
+            for (int x = 0; x < 32; x += 5)
+            {
+                PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
+                RayResult direct = RayTracer.Trace(ray.Start, bounds, TraceSettings.Default);
+                RayResult viaRequest = RayTracer.Trace(camera.RequestFor(ray), TraceSettings.Default);
+                Assert.Equal(direct, viaRequest);
             }
         }
     }
@@ -53,8 +73,8 @@ public class CameraTests
         var rolled = new Camera(new SceneDescription { CameraTilt = 90 }, 40, 40);
         PixelRay a = level.RayThrough(30, 20);
         PixelRay b = rolled.RayThrough(20, 30); // rolled 90 degrees: what was right of centre is now below it
-        Assert.Equal(a.Request.Alpha, b.Request.Alpha, 1e-9);
-        Assert.Equal(a.Request.Beta, b.Request.Beta, 1e-9);
+        Assert.Equal(a.Alpha, b.Alpha, 1e-9);
+        Assert.Equal(a.Beta, b.Beta, 1e-9);
     }
 
     [Fact]

@@ -55,7 +55,7 @@ public class ColourAndDiscTests
             for (int i = 0; i < 8; i++)
             {
                 PixelRay ray = camera.RayThrough(i + 0.5, j + 0.5);
-                RayResult result = RayTracer.Trace(ray.Request, TraceSettings.Default);
+                RayResult result = RayTracer.Trace(ray.Start, camera.Bounds(TraceSettings.Default), TraceSettings.Default);
                 if (result.Outcome == RayOutcome.Disc)
                 {
                     hits++;

@@ -180,6 +180,24 @@ public class FrameRendererTests
         Assert.All(blends, p => Assert.Equal(Math.Round(p.R * 16), p.R * 16, 1e-9));
     }
 
+    [Theory]
+    [InlineData(QualityMode.Low)]
+    [InlineData(QualityMode.High)]
+    [InlineData(QualityMode.UltraHigh)]
+    public void RenderingTwiceWithOneRendererReportsTheSameCountsTwice(QualityMode quality)
+    {
+        // Counts belong to a render, not to the renderer: a second render of the same frame must not add to the first.
+        var renderer = new FrameRenderer(new SceneDescription(), new RenderSettings(12, 9, quality, MaxSteps: 40), s_sky, s_disc);
+        Frame first = renderer.Render();
+        Frame second = renderer.Render();
+        Assert.True(first.Report.Rays > 0);
+        Assert.True(first.Report.Undetermined > 0, "the small step budget should leave some rays undetermined");
+        Assert.Equal(first.Report.Rays, second.Report.Rays);
+        Assert.Equal(first.Report.Undetermined, second.Report.Undetermined);
+        Assert.Equal(first.Report.BadPixels, second.Report.BadPixels);
+        Assert.Equal(first.Pixels, second.Pixels);
+    }
+
     [Fact]
     public void UndeterminedRaysAreMagentaCountedAndReportedWithACommand()
     {
@@ -189,7 +207,11 @@ public class FrameRendererTests
         Assert.All(frame.Pixels, p => Assert.Equal(Rgb.Undetermined, p));
         BadPixel first = frame.Report.BadPixels[0];
         Assert.Equal((0, 0), (first.X, first.Y));
-        Assert.StartsWith("graviray trace --spin 0.9 --distance 30 --inclination 80 --alpha ", first.Request.ToCommandLine());
+        Assert.Equal((0.9, 30.0, 80.0), (first.Request.Spin, first.Request.Distance, first.Request.InclinationDegrees));
+
+        // The reported request is the pixel's ray itself: traced again, it ends the same way.
+        var settings = GraviRayTrace.Tracing.TraceSettings.Default with { MaxSteps = 3 };
+        Assert.Equal(GraviRayTrace.Tracing.RayOutcome.Undetermined, GraviRayTrace.Tracing.RayTracer.Trace(first.Request, settings).Outcome);
     }
 
     [Fact]
@@ -199,6 +221,7 @@ public class FrameRendererTests
         var scene = new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift | Effects.Beaming };
         var camera = new Camera(scene, 64, 48);
         var shader = new Shader(scene, camera, s_sky, s_disc);
+        GraviRayTrace.Tracing.TraceBounds bounds = camera.Bounds(GraviRayTrace.Tracing.TraceSettings.Default);
         double Tile()
         {
             double sum = 0;
@@ -207,7 +230,7 @@ public class FrameRendererTests
                 for (int x = 0; x < 64; x += 2)
                 {
                     PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
-                    sum += shader.Shade(ray, GraviRayTrace.Tracing.RayTracer.Trace(ray.Request, GraviRayTrace.Tracing.TraceSettings.Default)).R;
+                    sum += shader.Shade(ray, GraviRayTrace.Tracing.RayTracer.Trace(ray.Start, bounds, GraviRayTrace.Tracing.TraceSettings.Default)).R;
                 }
             }
 

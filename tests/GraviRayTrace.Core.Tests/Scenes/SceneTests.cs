@@ -26,7 +26,7 @@ public class SceneTests
         Assert.InRange(last.ViewDistance, 25, 25.2);
         Assert.Equal(1, last.CameraYaw, 1e-2);
         Assert.Equal(87, last.ViewInclination, 0.1);
-        Assert.Null(last.Validate());
+        Assert.Null(GraviRayTrace.Rendering.Parameters.Validate(last));
         Assert.Throws<ArgumentOutOfRangeException>(() => path.Frame(baseScene, frames, 25));
     }
 
@@ -75,12 +75,12 @@ public class SceneTests
     }
 
     [Theory]
-    [InlineData("Spin")]
-    [InlineData("ViewDistance")]
-    [InlineData("ViewInclination")]
-    [InlineData("FieldOfView")]
-    [InlineData("DiscInner")]
-    public void BadScenesNameTheirField(string field)
+    [InlineData("Spin", "spin")]
+    [InlineData("ViewDistance", "distance")]
+    [InlineData("ViewInclination", "inclination")]
+    [InlineData("FieldOfView", "fov")]
+    [InlineData("DiscInner", "discInner")]
+    public void BadScenesNameTheirField(string field, string key)
     {
         SceneDescription scene = field switch
         {
@@ -90,6 +90,6 @@ public class SceneTests
             "FieldOfView" => new SceneDescription { FieldOfView = 180 },
             _ => new SceneDescription { DiscInner = 25 },
         };
-        Assert.Equal(field, scene.Validate()?.Field);
+        Assert.Equal(key, GraviRayTrace.Rendering.Parameters.Validate(scene)?.Parameter.Key);
     }
 }

@@ -15,7 +15,7 @@ public class PhotonConstantsTests
     {
         double theta = inclination * Math.PI / 180;
         var photon = PhotonConstants.FromImagePlane(a, Math.Sin(theta), Math.Cos(theta), alpha, beta);
-        Assert.Equal(beta * beta, photon.PolarPotential(Math.Sin(theta), Math.Cos(theta)), 1e-12);
+        Assert.Equal(beta * beta, photon.PolarPotential(Math.Cos(theta), 1 / (Math.Sin(theta) * Math.Sin(theta))), 1e-12);
         Assert.Equal(-alpha * Math.Sin(theta), photon.Lambda, 1e-15);
     }
 
@@ -48,19 +48,19 @@ public class PhotonConstantsTests
         var system = new PolarOnly(photon);
         double chi0 = eta > 0 ? Math.PI / 2 : Math.Acos(Math.Sqrt(0.5 * ((a * a) - eta - (lambda * lambda)) / (a * a)));
         (double s, double c) = DetMath.SinCos(chi0);
-        double p0 = Math.Sqrt(Math.Max(0, photon.PolarPotential(s, c)));
+        double p0 = Math.Sqrt(Math.Max(0, photon.PolarPotential(c, 1 / (s * s))));
 
         // Integrate [chi, p] for exactly one period with fixed small steps; it must return to the start.
         int steps = 20_000;
         // Compare on the circle: a lambda = 0 ray passes the poles, so its theta gains 2 pi per period.
-        double endChi = Numerics.Integrate.Fixed(system, [chi0, p0], period / steps, steps);
+        double endChi = Numerics.Integrate.Fixed(system, Numerics.Vec2.Of(chi0, p0), period / steps, steps);
         Assert.Equal(Math.Cos(chi0), Math.Cos(endChi), 1e-7);
         Assert.Equal(Math.Sin(chi0), Math.Sin(endChi), 1e-7);
 
         // And not before: at half a period (eta > 0) it is at the mirror image, not the start.
         if (eta > 0 && lambda != 0)
         {
-            double halfChi = Numerics.Integrate.Fixed(system, [chi0, p0], period / 2 / steps, steps);
+            double halfChi = Numerics.Integrate.Fixed(system, Numerics.Vec2.Of(chi0, p0), period / 2 / steps, steps);
             Assert.Equal(Math.PI / 2, halfChi, 1e-7);
         }
     }
@@ -84,7 +84,7 @@ public class PhotonConstantsTests
     }
 
     /// <summary>The polar half of the Kerr system, in BL theta (not mirrored), for the period test.</summary>
-    private readonly struct PolarOnly : IOdeSystem
+    private readonly struct PolarOnly : IOdeSystem<Numerics.Vec2>
     {
         private readonly double _a2;
         private readonly double _lambda2;
@@ -95,15 +95,15 @@ public class PhotonConstantsTests
             _lambda2 = photon.Lambda * photon.Lambda;
         }
 
-        public int Dimension => 2;
+        public static int Dimension => 2;
 
-        public void Evaluate(ReadOnlySpan<double> y, Span<double> dydt)
+        public void Evaluate(in Numerics.Vec2 y, ref Numerics.Vec2 dydt)
         {
             (double s, double c) = DetMath.SinCos(y[0]);
             dydt[0] = y[1];
             dydt[1] = (-_a2 * s * c) + (_lambda2 == 0 ? 0 : _lambda2 * c / (s * s * s));
         }
 
-        public double Project(Span<double> y) => 0;
+        public double Project(ref Numerics.Vec2 y) => 0;
     }
 }

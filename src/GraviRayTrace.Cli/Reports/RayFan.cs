@@ -7,7 +7,7 @@ using GraviRayTrace.Numerics;
 using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;
 
-namespace GraviRayTrace.Reports;
+namespace GraviRayTrace.Cli.Reports;
 
 /// <summary>A traced ray of a fan, projected onto the x-z plane through the spin axis and the camera.</summary>
 /// <param name="Beta">Its image-plane beta.</param>

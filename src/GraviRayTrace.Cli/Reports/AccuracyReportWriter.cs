@@ -3,7 +3,7 @@ using System.Globalization;
 using System.Text;
 using GraviRayTrace.Scenes;
 
-namespace GraviRayTrace.Reports;
+namespace GraviRayTrace.Cli.Reports;
 
 /// <summary>The accuracy report as Markdown and CSV.</summary>
 public static class AccuracyReportWriter

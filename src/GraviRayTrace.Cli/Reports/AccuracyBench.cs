@@ -8,7 +8,7 @@ using GraviRayTrace.Scenes;
 using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;
 
-namespace GraviRayTrace.Reports;
+namespace GraviRayTrace.Cli.Reports;
 
 /// <summary>One ray class at one tolerance.</summary>
 /// <param name="RayClass">The class.</param>
@@ -73,7 +73,9 @@ public sealed record AccuracyBenchOptions(bool Quick = false, int Runs = 3);
 /// <remarks>
 /// Ray classes (fixed, so runs compare): <b>generic</b>, a 24 x 24 grid of the throughput scene (spin 0.9, r0 = 1000,
 /// inclination 80, disc 0..20, +-12 M); <b>near-critical</b>, 120 points 1e-5 outside Bardeen's critical curve of
-/// that scene, no disc; <b>polar</b>, observers at inclination 0, 1e-4 and 180 and alpha = 0 rays over the pole.
+/// that scene, no disc (and, but for --quick, 1e-3 and 1e-7 outside it); <b>polar</b>, observers at inclination 0,
+/// 1e-4 and 180 and alpha = 0 rays over the pole; <b>far</b> (not --quick), the grid from r0 = 1e4 and 1e6.
+/// This is the one accuracy report of the project (the BenchmarkDotNet suite measures time only).
 /// Reference: tolerance 1e-14. Frames: the default scene, reference UltraHigh at tolerance 1e-12.
 /// </remarks>
 public static class AccuracyBench
@@ -95,7 +97,9 @@ public static class AccuracyBench
         ArgumentNullException.ThrowIfNull(options);
         ArgumentNullException.ThrowIfNull(progress);
         double[] rayTolerances = options.Quick ? [1e-3, 1e-5, 1e-7, 1e-9, 1e-11] : [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12];
-        var classes = new (string Name, RayRequest[] Rays)[] { ("generic", Generic()), ("near-critical", NearCritical()), ("polar", Polar()) };
+        var classes = options.Quick
+            ? new (string Name, RayRequest[] Rays)[] { ("generic", Generic()), ("near-critical", NearCritical()), ("polar", Polar()) }
+            : [("generic", Generic()), ("near-critical 1e-3", NearCritical(1e-3)), ("near-critical", NearCritical()), ("near-critical 1e-7", NearCritical(1e-7)), ("polar", Polar()), ("far", Far())];
         var rayRows = new List<RayRow>();
         foreach ((string name, RayRequest[] rays) in classes)
         {
@@ -299,6 +303,11 @@ public static class AccuracyBench
         double centre = points.Average(p => p.Alpha);
         return points.Take(count).Select(p => new RayRequest(a, 1000, 80, centre + ((1 + epsilon) * (p.Alpha - centre)), (1 + epsilon) * p.Beta)).ToArray();
     }
+
+    /// <summary>The far class: the generic grid (10 x 10) seen from r0 = 1e4 and 1e6.</summary>
+    /// <returns>The rays.</returns>
+    public static RayRequest[] Far() =>
+        Generic(10).Select(r => r with { Distance = 1e4 }).Concat(Generic(10).Select(r => r with { Distance = 1e6 })).ToArray();
 
     /// <summary>The polar class: on-axis and near-axis observers, and rays over the pole.</summary>
     /// <returns>The rays.</returns>

@@ -1,0 +1,257 @@
+using System;
+using System.Collections.Generic;
+using System.Globalization;
+using System.IO;
+using System.Linq;
+using System.Threading;
+using GraviRayTrace.IO;
+using GraviRayTrace.Queue;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+
+namespace GraviRayTrace.Jobs;
+
+/// <summary>
+/// A control file compiled once into what renders its frames: the scene generator, the base scene and render
+/// settings (its header and <c>key=value</c> lines read through the parameter table, validated as a whole), and the
+/// output folder. Every worker and <c>still --scene</c> take a frame's scene from <see cref="Frame"/>.
+/// </summary>
+public sealed class RenderJob
+{
+    private readonly ParameterValues _base;
+
+    private RenderJob(string path, ISceneGenerator generator, string outputFolder, double fps, ParameterValues values)
+    {
+        Path = path;
+        Generator = generator;
+        OutputFolder = outputFolder;
+        Fps = fps;
+        _base = values;
+    }
+
+    /// <summary>Gets the control file's full path (for messages).</summary>
+    public string Path { get; }
+
+    /// <summary>Gets the scene generator.</summary>
+    public ISceneGenerator Generator { get; }
+
+    /// <summary>Gets the output folder's full path.</summary>
+    public string OutputFolder { get; }
+
+    /// <summary>Gets the frames per second of the camera path.</summary>
+    public double Fps { get; }
+
+    /// <summary>Gets the scene every frame starts from (textures resolved against the control file's folder).</summary>
+    public SceneDescription BaseScene => _base.Scene;
+
+    /// <summary>Gets the render settings of every frame (threads: all cores).</summary>
+    public RenderSettings Render => _base.Render;
+
+    /// <summary>The PNG file of a frame in an output folder.</summary>
+    /// <param name="folder">The output folder.</param>
+    /// <param name="frame">The frame.</param>
+    /// <returns>The path.</returns>
+    public static string FramePath(string folder, int frame) => System.IO.Path.Combine(folder, string.Create(CultureInfo.InvariantCulture, $"frame{frame:D5}.png"));
+
+    /// <summary>Reads and compiles a control file.</summary>
+    /// <param name="store">The store.</param>
+    /// <returns>The job.</returns>
+    /// <exception cref="ControlFileException">A line is wrong: the message names the file, the line and the key.</exception>
+    public static RenderJob Read(ControlStore store)
+    {
+        ArgumentNullException.ThrowIfNull(store);
+        return Compile(store.Read(), store.Path);
+    }
+
+    /// <summary>
+    /// Compiles a parsed control file: the header's generator, size, frame rate and quality, then every setting read
+    /// for its form, then the whole scene validated once, so the result never depends on the order of the settings.
+    /// </summary>
+    /// <param name="file">The parsed file.</param>
+    /// <param name="path">The control file's full path (relative paths start from its folder).</param>
+    /// <returns>The job.</returns>
+    /// <exception cref="ControlFileException">A line is wrong: the message names the file, the line and the key.</exception>
+    public static RenderJob Compile(ControlFile file, string path)
+    {
+        ArgumentNullException.ThrowIfNull(file);
+        ArgumentNullException.ThrowIfNull(path);
+        string folder = System.IO.Path.GetDirectoryName(System.IO.Path.GetFullPath(path)) ?? ".";
+        ControlLine generatorLine = file.Header[0], outputLine = file.Header[1], sizeLine = file.Header[2], fpsLine = file.Header[3], qualityLine = file.Header[4];
+
+        string[] size = sizeLine.Text.Split((char[]?)null, StringSplitOptions.RemoveEmptyEntries);
+        if (size.Length != 2 || !int.TryParse(size[0], NumberStyles.None, CultureInfo.InvariantCulture, out int width)
+            || !int.TryParse(size[1], NumberStyles.None, CultureInfo.InvariantCulture, out int height) || width < 1 || height < 1)
+        {
+            throw ControlFileException.At(path, sizeLine.Line, $"expected 'width height' as two whole numbers >= 1, not '{sizeLine.Text}'");
+        }
+
+        if (!double.TryParse(fpsLine.Text, NumberStyles.Float, CultureInfo.InvariantCulture, out double fps) || !(fps > 0) || !double.IsFinite(fps))
+        {
+            throw ControlFileException.At(path, fpsLine.Line, $"expected frames per second (a number > 0), not '{fpsLine.Text}'");
+        }
+
+        var values = new ParameterValues();
+        if (Parameters.Quality.TryApply(values, qualityLine.Text) is string qualityError)
+        {
+            throw ControlFileException.At(path, qualityLine.Line, qualityError);
+        }
+
+        values.Render = values.Render with { Width = width, Height = height };
+        var lines = new Dictionary<Parameter, ControlSetting>();
+        foreach (ControlSetting setting in file.Settings)
+        {
+            Parameter parameter = Parameters.ByKey(setting.Key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
+                ? p
+                : throw ControlFileException.At(path, setting.Line, UnknownKey(setting.Key));
+            if (lines.TryGetValue(parameter, out ControlSetting earlier))
+            {
+                throw ControlFileException.At(path, setting.Line, $"{setting.Key}: given twice (also on line {earlier.Line})");
+            }
+
+            lines[parameter] = setting;
+            if (parameter.TryApply(values, setting.Value) is string error)
+            {
+                throw ControlFileException.At(path, setting.Line, $"{setting.Key}: {error}");
+            }
+        }
+
+        ISceneGenerator generator = SceneGenerators.Find(generatorLine.Text)
+            ?? throw ControlFileException.At(path, generatorLine.Line, $"unknown scene generator '{generatorLine.Text}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))})");
+
+        if (Parameters.Validate(values) is { } problem)
+        {
+            int line = lines.TryGetValue(problem.Parameter, out ControlSetting at) ? at.Line
+                : problem.Parameter == Parameters.Width ? sizeLine.Line
+                : lines.Count > 0 ? lines.Values.Max(s => s.Line) : qualityLine.Line;
+            throw ControlFileException.At(path, line, $"{problem.Parameter.Key}: {problem.Message}");
+        }
+
+        // Textures are named relative to the control file, so every machine of a farm finds the same files.
+        values.Scene = values.Scene with
+        {
+            SkyTexture = values.Scene.SkyTexture is string sky ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, sky)) : null,
+            DiscTexture = values.Scene.DiscTexture is string disc ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, disc)) : null,
+        };
+        string output = System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, outputLine.Text));
+        return new RenderJob(path, generator, output, fps, values);
+    }
+
+    /// <summary>The message for a key no control file may set.</summary>
+    /// <param name="key">The key.</param>
+    /// <returns>The message.</returns>
+    public static string UnknownKey(string key) =>
+        Parameters.ByKey(key) is { } p && (p.Use & ParameterUse.Path) != 0
+            ? $"'{key}' is set for each frame by the camera path, not by a setting (settings: {string.Join(", ", Parameters.ControlFileKeys())})"
+            : $"unknown setting '{key}' (known: {string.Join(", ", Parameters.ControlFileKeys())})";
+
+    /// <summary>The PNG of a frame.</summary>
+    /// <param name="frame">The frame.</param>
+    /// <returns>Its path.</returns>
+    public string FramePath(int frame) => FramePath(OutputFolder, frame);
+
+    /// <summary>The scene and render settings of one frame.</summary>
+    /// <param name="frame">The frame.</param>
+    /// <param name="threads">Render threads (0: all cores).</param>
+    /// <returns>The scene and settings.</returns>
+    /// <exception cref="ControlFileException">The frame is beyond the path, or its scene is invalid.</exception>
+    public (SceneDescription Scene, RenderSettings Settings) Frame(int frame, int threads = 0)
+    {
+        int count = Generator.FrameCount(Fps);
+        if (frame < 0 || frame >= count)
+        {
+            throw new ControlFileException(string.Create(CultureInfo.InvariantCulture, $"{Path}: frame {frame} is beyond {Generator.Name}'s path (frames 0 to {count - 1} at {Fps} fps)"));
+        }
+
+        var values = new ParameterValues { Scene = Generator.Frame(_base.Scene, frame, Fps), Render = _base.Render with { Threads = threads } };
+        if (Parameters.Validate(values) is { } problem)
+        {
+            throw ControlFileException.At(Path, 1, string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {problem.Parameter.Key}: {problem.Message}"));
+        }
+
+        return (values.Scene, values.Render);
+    }
+
+    /// <summary>Checks every frame's scene before anything is claimed.</summary>
+    /// <param name="frames">The frames.</param>
+    /// <exception cref="ControlFileException">A frame is beyond the path or its scene is invalid.</exception>
+    public void ValidateFrames(IEnumerable<int> frames)
+    {
+        ArgumentNullException.ThrowIfNull(frames);
+        foreach (int frame in frames)
+        {
+            Frame(frame);
+        }
+    }
+
+    /// <summary>Checks that the output folder can be written, creating it if needed.</summary>
+    /// <exception cref="OutputFolderException">It cannot.</exception>
+    public void CheckOutputFolder()
+    {
+        try
+        {
+            Directory.CreateDirectory(OutputFolder);
+            string probe = System.IO.Path.Combine(OutputFolder, ".graviray-write-test-" + Guid.NewGuid().ToString("N"));
+            File.WriteAllBytes(probe, []);
+            File.Delete(probe);
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+        {
+            throw new OutputFolderException($"output folder {OutputFolder} is not writable: {e.Message}", e);
+        }
+    }
+}
+
+/// <summary>
+/// The frame callback of a render farm worker: renders a claimed frame of a <see cref="RenderJob"/> and writes its
+/// PNG (temporary file, then rename) before the queue marks it finished.
+/// </summary>
+/// <param name="job">The job.</param>
+/// <param name="threads">Render threads (0: all cores).</param>
+/// <param name="textures">Loads the textures a scene needs.</param>
+/// <param name="faults">A test's fault hook.</param>
+public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, IFaultHook faults) : IFrameProcessor
+{
+    /// <summary>Gets the report of the last frame rendered.</summary>
+    public RenderReport? LastReport { get; private set; }
+
+    /// <inheritdoc />
+    public string Process(int frame, CancellationToken cancel)
+    {
+        ArgumentNullException.ThrowIfNull(job);
+        (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
+        (Texture? sky, Texture? disc) = textures(scene);
+        Frame image = new FrameRenderer(scene, settings, sky, disc).Render(cancel);
+        faults.Reached("rendered");
+        string path = job.FramePath(frame);
+        FrameImage.SavePng(image, path, faults);
+        faults.Reached("png-written");
+        RenderReport r = image.Report;
+        LastReport = r;
+        return string.Create(CultureInfo.InvariantCulture,
+            $"done in {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays ({r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s), {r.Undetermined} undetermined -> {path}");
+    }
+}
+
+/// <summary>The control file's output folder cannot be written; nothing was claimed.</summary>
+public sealed class OutputFolderException : IOException
+{
+    /// <summary>Creates the exception.</summary>
+    public OutputFolderException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    public OutputFolderException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public OutputFolderException(string message, Exception innerException)
+        : base(message, innerException)
+    {
+    }
+}
