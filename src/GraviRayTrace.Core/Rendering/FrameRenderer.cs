@@ -151,7 +151,11 @@ public sealed class FrameRenderer
     /// <param name="x">Horizontal position.</param>
     /// <param name="y">Vertical position.</param>
     /// <returns>The colour.</returns>
-    public Rgb Sample(double x, double y) => new Pass(this, []).Sample(x, y);
+    public Rgb Sample(double x, double y)
+    {
+        long rays = 0;
+        return new Pass(this, []).Sample(x, y, ref rays);
+    }
 
     /// <summary>Runs a row operation over all rows in tiles of <see cref="TileRows"/>, on the settings' threads.</summary>
     private void ForRows<TOperation>(int rows, TOperation operation, CancellationToken cancel)
@@ -208,7 +212,10 @@ public sealed class FrameRenderer
         }
     }
 
-    /// <summary>What one render counts, and its image: made per render, so renders never share counts.</summary>
+    /// <summary>
+    /// What one render counts, and its image: made per render, so renders never share counts. Rays are counted in a
+    /// local per row and added once per row, so the threads do not contend for one counter on every ray.
+    /// </summary>
     private sealed class Pass(FrameRenderer renderer, Rgb[] pixels)
     {
         private long _rays;
@@ -228,11 +235,13 @@ public sealed class FrameRenderer
 
         public long Undetermined => Interlocked.Read(ref _undetermined);
 
-        public Rgb Sample(double x, double y)
+        public void AddRays(long rays) => Interlocked.Add(ref _rays, rays);
+
+        public Rgb Sample(double x, double y, ref long rays)
         {
             PixelRay ray = renderer._camera.RayThrough(x, y);
             RayResult result = RayTracer.Trace(ray.Start, renderer._bounds, renderer._trace);
-            Interlocked.Increment(ref _rays);
+            rays++;
             Rgb colour = renderer._shader.Shade(ray, result);
             if (result.Outcome == RayOutcome.Undetermined || !colour.IsFinite)
             {
@@ -244,14 +253,14 @@ public sealed class FrameRenderer
             return colour;
         }
 
-        public Rgb Supersample(int x, int y, int n)
+        public Rgb Supersample(int x, int y, int n, ref long rays)
         {
             Rgb sum = Rgb.Black;
             for (int j = 0; j < n; j++)
             {
                 for (int i = 0; i < n; i++)
                 {
-                    sum += Sample(x + ((i + 0.5) / n), y + ((j + 0.5) / n));
+                    sum += Sample(x + ((i + 0.5) / n), y + ((j + 0.5) / n), ref rays);
                 }
             }
 
@@ -265,13 +274,17 @@ public sealed class FrameRenderer
         public void Invoke(int y)
         {
             int w = pass.Width;
+            Rgb[] pixels = pass.Pixels;
+            long rays = 0;
             for (int x = 0; x < w; x++)
             {
                 if (marked is null || marked[(y * w) + x])
                 {
-                    pass.Pixels[(y * w) + x] = pass.Supersample(x, y, n);
+                    pixels[(y * w) + x] = pass.Supersample(x, y, n, ref rays);
                 }
             }
+
+            pass.AddRays(rays);
         }
     }
 
@@ -280,10 +293,13 @@ public sealed class FrameRenderer
     {
         public void Invoke(int j)
         {
+            long rays = 0;
             for (int i = 0; i < nx; i++)
             {
-                nodes[(j * nx) + i] = pass.Sample((i * Block) + 0.5, (j * Block) + 0.5);
+                nodes[(j * nx) + i] = pass.Sample((i * Block) + 0.5, (j * Block) + 0.5, ref rays);
             }
+
+            pass.AddRays(rays);
         }
     }
 
@@ -296,6 +312,8 @@ public sealed class FrameRenderer
         public void Invoke(int bj)
         {
             int w = pass.Width, h = pass.Height;
+            Rgb[] pixels = pass.Pixels;
+            long rays = 0;
             for (int bi = 0; bi < nx; bi++)
             {
                 Rgb c00 = nodes[(bj * nx) + bi];
@@ -324,10 +342,12 @@ public sealed class FrameRenderer
                     for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
                     {
                         int x = (bi * Block) + dx, y = (bj * Block) + dy;
-                        pass.Pixels[(y * w) + x] = dx == 0 && dy == 0 ? c00 : pass.Sample(x + 0.5, y + 0.5);
+                        pixels[(y * w) + x] = dx == 0 && dy == 0 ? c00 : pass.Sample(x + 0.5, y + 0.5, ref rays);
                     }
                 }
             }
+
+            pass.AddRays(rays);
         }
 
         /// <summary>Low: the block in its corner's colour.</summary>

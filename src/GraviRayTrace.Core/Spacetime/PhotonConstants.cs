@@ -23,6 +23,8 @@ public readonly struct PhotonConstants
         Lambda = lambda;
         Eta = eta;
         double a2 = spin * spin;
+        A2 = a2;
+        Lambda2 = lambda * lambda;
         double lma = lambda - spin;
         U2 = a2 - eta - (lambda * lambda);
         U3 = 2 * (eta + (lma * lma));
@@ -37,6 +39,12 @@ public readonly struct PhotonConstants
 
     /// <summary>Gets eta = Q/E^2.</summary>
     public double Eta { get; }
+
+    /// <summary>Gets a^2.</summary>
+    public double A2 { get; }
+
+    /// <summary>Gets lambda^2.</summary>
+    public double Lambda2 { get; }
 
     /// <summary>Gets the u^2 coefficient of U(u).</summary>
     public double U2 { get; }
@@ -89,9 +97,8 @@ public readonly struct PhotonConstants
     public double PolarPotential(double cos, double inverseSin2)
     {
         double c2 = cos * cos;
-        double lambda2 = Lambda * Lambda;
-        double lambdaTerm = lambda2 == 0 ? 0 : lambda2 * c2 * inverseSin2;
-        return Eta + (Spin * Spin * c2) - lambdaTerm;
+        double lambdaTerm = Lambda2 == 0 ? 0 : Lambda2 * c2 * inverseSin2;
+        return Eta + (A2 * c2) - lambdaTerm;
     }
 
     /// <summary>
@@ -104,9 +111,8 @@ public readonly struct PhotonConstants
     /// <returns>dp_theta / d lambda_M.</returns>
     public double PolarForce(double sin, double cos, double inverseSin2)
     {
-        double lambda2 = Lambda * Lambda;
-        double lambdaForce = lambda2 == 0 ? 0 : lambda2 * cos * inverseSin2 / sin;
-        return (-(Spin * Spin) * sin * cos) + lambdaForce;
+        double lambdaForce = Lambda2 == 0 ? 0 : Lambda2 * cos * inverseSin2 / sin;
+        return (-A2 * sin * cos) + lambdaForce;
     }
 
     /// <summary>
