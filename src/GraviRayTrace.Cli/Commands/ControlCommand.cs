@@ -33,7 +33,7 @@ public sealed class ControlCommand : Command
         var width = new Option<int>("--width") { Description = "Frame width.", DefaultValueFactory = _ => 1600 };
         var height = new Option<int>("--height") { Description = "Frame height.", DefaultValueFactory = _ => 1200 };
         var fps = new Option<double>("--fps") { Description = "Frames per second of the camera path.", DefaultValueFactory = _ => 25.0 };
-        var quality = new Option<QualityMode>("--quality") { Description = "Low, Medium, High or UltraHigh.", DefaultValueFactory = _ => QualityMode.High };
+        var quality = new Option<string>(Parameters.Quality.Flag) { Description = Parameters.Quality.Help, DefaultValueFactory = _ => QualityMode.High.ToString(), HelpName = Parameters.Quality.ValueName };
         var frames = new Option<string?>("--frames") { Description = "Frames to render, e.g. 0-99 or 0-5681:57 (default: the whole path).", HelpName = "LIST" };
         var set = new Option<string[]>("--set") { Description = "Scene settings key=value (" + string.Join(", ", Parameters.ControlFileKeys()) + "; see the README's parameter table); repeatable, in any order.", AllowMultipleArgumentsPerToken = true };
         var command = new Command("init", "Write a new control file (never overwrites one).") { control, generator, output, width, height, fps, quality, frames, set };
@@ -43,9 +43,9 @@ public sealed class ControlCommand : Command
             string name = parse.GetValue(generator)!;
             ISceneGenerator scene = SceneGenerators.Find(name) ?? throw new UsageException($"--generator: unknown scene generator '{name}'");
             double rate = parse.GetValue(fps);
-            if (!(rate > 0))
+            if (!(rate > 0 && rate <= 1000))
             {
-                throw new UsageException("--fps: must be > 0");
+                throw new UsageException("--fps: must be a number of frames per second above 0 and at most 1000");
             }
 
             SortedSet<int> list;
@@ -72,6 +72,11 @@ public sealed class ControlCommand : Command
                 }
 
                 string key = pair[..equals].Trim(), value = pair[(equals + 1)..].Trim();
+                if (!ControlFile.IsLineText(pair))
+                {
+                    throw new UsageException($"--set {key}: a value cannot hold a line break or control character");
+                }
+
                 Parameter parameter = Parameters.ByKey(key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
                     ? p
                     : throw new UsageException("--set: " + RenderJob.UnknownKey(key));
@@ -88,7 +93,12 @@ public sealed class ControlCommand : Command
                 settings.Add(new(key, value));
             }
 
-            values.Render = values.Render with { Width = parse.GetValue(width), Height = parse.GetValue(height), Quality = parse.GetValue(quality) };
+            if (Parameters.Quality.TryApply(values, parse.GetValue(quality)!) is string qualityError)
+            {
+                throw new UsageException("--quality: " + qualityError);
+            }
+
+            values.Render = values.Render with { Width = parse.GetValue(width), Height = parse.GetValue(height) };
             if (Parameters.Validate(values) is { } problem)
             {
                 string where = given.ContainsKey(problem.Parameter) ? "--set " + problem.Parameter.Key
@@ -97,8 +107,14 @@ public sealed class ControlCommand : Command
                 throw new UsageException($"{where}: {problem.Message}");
             }
 
+            string folderName = parse.GetValue(output)!;
+            if (!ControlFile.IsLineText(folderName) || folderName.Trim().Length == 0)
+            {
+                throw new UsageException("--output: a folder name without line breaks or control characters");
+            }
+
             ControlFile content = ControlFile.Create(
-                [name, parse.GetValue(output)!, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), parse.GetValue(quality).ToString()],
+                [name, folderName, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), values.Render.Quality.ToString()],
                 settings,
                 list);
             try
@@ -123,7 +139,7 @@ public sealed class ControlCommand : Command
             }
 
             new ControlStore(file.FullName).Create(content);
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {parse.GetValue(quality)}"));
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
             return GravirayCli.ExitOk;
         });
         return command;
@@ -209,19 +225,18 @@ public sealed class ControlCommand : Command
             DateTimeOffset now = DateTimeOffset.UtcNow;
             int count = store.Update(file =>
             {
-                ControlFile next = file;
-                int changed = 0;
+                // One pass and one copy: linear in the frames, however many are reset.
+                var changes = new List<KeyValuePair<int, FrameEntry>>();
                 foreach ((int frame, FrameEntry entry) in file.Frames)
                 {
                     bool pick = chosen is not null ? chosen.Contains(frame) : entry.IsStale(now);
                     if (pick && entry.Status != FrameStatus.Pending)
                     {
-                        next = next.With(frame, FrameEntry.Pending);
-                        changed++;
+                        changes.Add(new(frame, FrameEntry.Pending));
                     }
                 }
 
-                return (changed > 0 ? next : null, changed);
+                return (changes.Count > 0 ? file.WithFrames(changes) : null, changes.Count);
             });
             parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{count} frames returned to pending"));
             return GravirayCli.ExitOk;

@@ -77,6 +77,16 @@ public sealed class PlotRaysCommand : Command
             throw new UsageException("--rays: must be from 1 to 1000");
         }
 
+        if (!(double.IsFinite(settings.BetaMax) && settings.BetaMax > 0))
+        {
+            throw new UsageException("--beta-max: must be a finite number of M above 0");
+        }
+
+        if (parse.GetValue(ExtentOption) is double extentValue && !(double.IsFinite(extentValue) && extentValue >= 0))
+        {
+            throw new UsageException("--extent: must be a finite number of M, 0 for the default");
+        }
+
         if (new Tracing.RayRequest(settings.Spin, settings.Distance, settings.Inclination, 0, 0).Validate(Tracing.TraceSettings.Default) is { Field: "distance" or "inclination" } problem)
         {
             throw new UsageException($"--{problem.Field}: {problem.Message}");

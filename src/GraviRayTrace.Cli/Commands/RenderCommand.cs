@@ -68,14 +68,20 @@ public sealed class RenderCommand : Command
         FileInfo control = parse.GetValue(ControlArgument)!;
         string worker = parse.GetValue(WorkerOption)!;
         double lease = parse.GetValue(LeaseOption);
-        if (!(lease >= 1) || !double.IsFinite(lease))
+        if (WorkerOptions.CheckLease(lease) is string leaseError)
         {
-            throw new UsageException("--lease: must be at least 1 second");
+            throw new UsageException("--lease: " + leaseError);
         }
 
-        if (worker.Length == 0 || worker.Any(char.IsWhiteSpace))
+        if (WorkerOptions.CheckName(worker) is string nameError)
         {
-            throw new UsageException("--worker: a name without spaces");
+            throw new UsageException("--worker: " + nameError);
+        }
+
+        double lockTimeout = parse.GetValue(LockTimeoutOption);
+        if (!(lockTimeout >= 0 && lockTimeout <= 86_400))
+        {
+            throw new UsageException("--lock-timeout: must be 0 to 86400 seconds");
         }
 
         int threads = parse.GetValue(ThreadsOption);
@@ -86,7 +92,7 @@ public sealed class RenderCommand : Command
 
         SortedSet<int>? frames = Frames(parse);
         IFaultHook faults = EnvironmentFaultHook.FromEnvironment();
-        var store = new ControlStore(control.FullName) { LockTimeout = TimeSpan.FromSeconds(parse.GetValue(LockTimeoutOption)), Faults = faults };
+        var store = new ControlStore(control.FullName) { LockTimeout = TimeSpan.FromSeconds(lockTimeout), Faults = faults };
         var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), parse.GetValue(WaitOption), frames);
 
         using var cancel = new CancellationTokenSource();
@@ -104,7 +110,15 @@ public sealed class RenderCommand : Command
             RenderJob job = RenderJob.Read(store);
             job.CheckOutputFolder();
             ControlFile file = store.Read();
+            if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)
+            {
+                throw new UsageException($"--frames: not in {store.Path}: {string.Join(", ", missing.Take(20))}{(missing.Length > 20 ? $" and {missing.Length - 20} more" : string.Empty)}");
+            }
+
             job.ValidateFrames(file.Frames.Keys.Where(f => frames is null || frames.Contains(f)));
+
+            // Textures are loaded before a claim: a bad texture stops this worker with nothing changed on disk.
+            Textures.For(job.BaseScene);
             var processor = new FrameRenderProcessor(job, threads, Textures.For, faults);
             if (GravirayCli.Interactive)
             {

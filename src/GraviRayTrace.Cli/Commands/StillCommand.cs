@@ -99,6 +99,11 @@ public sealed class StillCommand : Command
         SceneDescription scene = values.Scene;
         RenderSettings settings = values.Render;
         FileInfo target = parse.GetValue(OutputOption)!;
+        if (Directory.Exists(target.FullName))
+        {
+            throw new UsageException($"--output: {target.FullName} is a folder; name the PNG file to write");
+        }
+
         if (target.Directory is { Exists: false } folder)
         {
             throw new UsageException($"--output: folder does not exist: {folder.FullName}");

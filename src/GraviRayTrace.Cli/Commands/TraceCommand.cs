@@ -170,6 +170,16 @@ public sealed class TraceCommand : Command
             throw new UsageException("--path: only for a single ray (--alpha, --beta)");
         }
 
+        if (path is not null && Directory.Exists(path.FullName))
+        {
+            throw new UsageException($"--path: {path.FullName} is a folder; name the CSV file to write");
+        }
+
+        if (path is not null && path.Directory is { Exists: false } pathFolder)
+        {
+            throw new UsageException($"--path: folder does not exist: {pathFolder.FullName}");
+        }
+
         if (input is not null)
         {
             if (!input.Exists)

@@ -115,6 +115,14 @@ public sealed record ControlFile
             throw new ArgumentException($"a control file has {HeaderLines} header lines", nameof(header));
         }
 
+        foreach (string text in header.Concat(settings.SelectMany(kv => new[] { kv.Key, kv.Value })))
+        {
+            if (!IsLineText(text))
+            {
+                throw new ArgumentException($"a control file's line cannot hold a line break or control character: '{text}'", nameof(header));
+            }
+        }
+
         return new ControlFile
         {
             Header = header.Select(h => new ControlLine(0, h)).ToArray(),
@@ -164,8 +172,10 @@ public sealed record ControlFile
                 continue;
             }
 
+            // A setting is `identifier=value`; anything else (a frame line whose worker name holds '=', say) is a frame
+            // line, so every line the writer writes reads back as what it was.
             int equals = line.IndexOf('=', StringComparison.Ordinal);
-            if (equals >= 0)
+            if (equals > 0 && IsKey(line.AsSpan(0, equals).Trim()))
             {
                 if (frames.Count > 0)
                 {
@@ -219,6 +229,26 @@ public sealed record ControlFile
         return text.ToString();
     }
 
+    /// <summary>The same file with many frames' entries replaced, in one copy (linear in the file's frames).</summary>
+    /// <param name="changes">The frames and their new entries.</param>
+    /// <returns>The new file.</returns>
+    public ControlFile WithFrames(IEnumerable<KeyValuePair<int, FrameEntry>> changes)
+    {
+        ArgumentNullException.ThrowIfNull(changes);
+        var frames = new SortedDictionary<int, FrameEntry>((IDictionary<int, FrameEntry>)Frames.ToDictionary());
+        foreach ((int frame, FrameEntry entry) in changes)
+        {
+            frames[frame] = entry;
+        }
+
+        return this with { Frames = frames };
+    }
+
+    /// <summary>Whether text may stand in a line of the file: no line breaks or other control characters.</summary>
+    /// <param name="text">The text.</param>
+    /// <returns>True when it may.</returns>
+    public static bool IsLineText(string text) => text is not null && !text.Any(char.IsControl);
+
     /// <summary>The same file with one frame's entry replaced.</summary>
     /// <param name="frame">The frame.</param>
     /// <param name="entry">Its new entry.</param>
@@ -227,6 +257,24 @@ public sealed record ControlFile
     {
         var frames = new SortedDictionary<int, FrameEntry>((IDictionary<int, FrameEntry>)Frames.ToDictionary()) { [frame] = entry };
         return this with { Frames = frames };
+    }
+
+    private static bool IsKey(ReadOnlySpan<char> key)
+    {
+        if (key.Length == 0 || !char.IsAsciiLetter(key[0]))
+        {
+            return false;
+        }
+
+        foreach (char c in key)
+        {
+            if (!char.IsAsciiLetterOrDigit(c))
+            {
+                return false;
+            }
+        }
+
+        return true;
     }
 
     private static (int Frame, FrameEntry Entry) ParseFrame(string line, string path, int number)

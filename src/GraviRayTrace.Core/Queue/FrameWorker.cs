@@ -15,12 +15,46 @@ namespace GraviRayTrace.Queue;
 /// <param name="Poll">How often to look again with <paramref name="Wait"/>.</param>
 public sealed record WorkerOptions(string Name, TimeSpan Lease, bool Wait = false, IReadOnlySet<int>? Frames = null, TimeSpan? Poll = null)
 {
+    /// <summary>The longest name a worker may have.</summary>
+    public const int MaxNameLength = 64;
+
+    /// <summary>The shortest lease.</summary>
+    public static readonly TimeSpan MinLease = TimeSpan.FromSeconds(1);
+
+    /// <summary>The longest lease: a day (renewed every third of it, and a timer's period must stay representable).</summary>
+    public static readonly TimeSpan MaxLease = TimeSpan.FromDays(1);
+
     /// <summary>Gets the default lease.</summary>
     public static TimeSpan DefaultLease => TimeSpan.FromMinutes(5);
 
-    /// <summary>A worker name from the machine and process: host:pid.</summary>
+    /// <summary>A worker name from the machine and process: host:pid, with any character a name may not hold made '_'.</summary>
     /// <returns>The name.</returns>
-    public static string DefaultName() => string.Create(CultureInfo.InvariantCulture, $"{Environment.MachineName.Replace(' ', '_')}:{Environment.ProcessId}");
+    public static string DefaultName()
+    {
+        string host = new(Environment.MachineName.Select(c => IsNameChar(c) ? c : '_').Take(MaxNameLength - 12).ToArray());
+        return string.Create(CultureInfo.InvariantCulture, $"{(host.Length > 0 ? host : "host")}:{Environment.ProcessId}");
+    }
+
+    /// <summary>
+    /// The one rule for worker names: 1 to 64 of A-Z, a-z, 0-9 and . _ : @ + -. A name is a field of a frame line, so
+    /// it may hold no space, '=' (which would make the line a setting) or anything else the line format gives meaning.
+    /// </summary>
+    /// <param name="name">The name.</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckName(string name) =>
+        name is { Length: > 0 and <= MaxNameLength } && name.All(IsNameChar)
+            ? null
+            : $"a worker name is 1 to {MaxNameLength} of the characters A-Z a-z 0-9 . _ : @ + -, not '{name}'";
+
+    /// <summary>The one rule for leases.</summary>
+    /// <param name="seconds">The lease in seconds.</param>
+    /// <returns>Null when valid, else the message.</returns>
+    public static string? CheckLease(double seconds) =>
+        double.IsFinite(seconds) && seconds >= MinLease.TotalSeconds && seconds <= MaxLease.TotalSeconds
+            ? null
+            : FormattableString.Invariant($"a lease is {MinLease.TotalSeconds} to {MaxLease.TotalSeconds} seconds");
+
+    private static bool IsNameChar(char c) => char.IsAsciiLetterOrDigit(c) || c is '.' or '_' or ':' or '@' or '+' or '-';
 }
 
 /// <summary>What a worker tells its host (the console, a test).</summary>
@@ -60,8 +94,15 @@ public interface IFrameProcessor
 /// lapsed), <see cref="Renew"/> the lease every third of it while a <see cref="IFrameProcessor"/> works on it,
 /// then <see cref="Finish"/> it, or <see cref="Release"/> it when the work failed or was cancelled.
 /// </summary>
+/// <remarks>
+/// Invariant: this worker changes a frame's line only while the line is its own claim, the holder and lease expiry
+/// it last wrote (<see cref="Claim"/> and <see cref="Renew"/> remember the expiry). A frame reset or taken over by
+/// another worker meanwhile is left as it is. Every lease is computed after the lock is taken, so time spent
+/// waiting for the lock never shortens it, and is stored to the millisecond the file keeps.
+/// </remarks>
 public sealed class FrameWorker
 {
+    private readonly Dictionary<int, DateTimeOffset> _held = [];
     private readonly ControlStore _store;
     private readonly WorkerOptions _options;
     private readonly IWorkerLog _log;
@@ -75,9 +116,9 @@ public sealed class FrameWorker
         _store = store ?? throw new ArgumentNullException(nameof(store));
         _options = options ?? throw new ArgumentNullException(nameof(options));
         _log = log ?? throw new ArgumentNullException(nameof(log));
-        if (_options.Name.Any(char.IsWhiteSpace) || _options.Name.Length == 0)
+        if ((WorkerOptions.CheckName(_options.Name) ?? WorkerOptions.CheckLease(_options.Lease.TotalSeconds)) is string problem)
         {
-            throw new ArgumentException("a worker name must be non-empty without spaces", nameof(options));
+            throw new ArgumentException(problem, nameof(options));
         }
     }
 
@@ -126,9 +167,15 @@ public sealed class FrameWorker
                 throw;
             }
 
-            Finish(n);
-            _log.Finished(n, summary);
-            done.Add(n);
+            if (Finish(n))
+            {
+                _log.Finished(n, summary);
+                done.Add(n);
+            }
+            else
+            {
+                _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {n}: rendered, but its line was reset or taken over meanwhile; left as it is"));
+            }
         }
 
         return done;
@@ -138,9 +185,9 @@ public sealed class FrameWorker
     /// <returns>The frame (or null), whether others hold frames, and the counts for the log.</returns>
     public (int? Frame, bool OthersBusy, int Remaining, int Total) Claim()
     {
-        DateTimeOffset now = DateTimeOffset.UtcNow;
         return _store.Update(file =>
         {
+            DateTimeOffset now = DateTimeOffset.UtcNow; // under the lock: waiting for it does not eat into the lease
             IEnumerable<KeyValuePair<int, FrameEntry>> mine = file.Frames.Where(f => _options.Frames is null || _options.Frames.Contains(f.Key));
             int total = 0, remaining = 0;
             bool othersBusy = false;
@@ -162,7 +209,13 @@ public sealed class FrameWorker
                 return ((ControlFile?)null, ((int?)null, othersBusy, remaining, total));
             }
 
-            return (file.With(n, new FrameEntry(FrameStatus.Processing, _options.Name, now + _options.Lease)), ((int?)n, othersBusy, remaining, total));
+            DateTimeOffset expiry = Expiry(now);
+            lock (_held)
+            {
+                _held[n] = expiry;
+            }
+
+            return (file.With(n, new FrameEntry(FrameStatus.Processing, _options.Name, expiry)), ((int?)n, othersBusy, remaining, total));
         });
     }
 
@@ -172,27 +225,44 @@ public sealed class FrameWorker
     {
         try
         {
-            _store.Update(f => f.Frames.TryGetValue(frame, out FrameEntry e) && e.Status == FrameStatus.Processing && e.Holder == _options.Name
-                ? (f.With(frame, e with { LeaseExpiry = DateTimeOffset.UtcNow + _options.Lease }), true)
-                : ((ControlFile?)null, false));
+            _store.Update(f =>
+            {
+                if (!Holds(f, frame))
+                {
+                    return ((ControlFile?)null, false);
+                }
+
+                DateTimeOffset expiry = Expiry(DateTimeOffset.UtcNow);
+                lock (_held)
+                {
+                    _held[frame] = expiry;
+                }
+
+                return (f.With(frame, f.Frames[frame] with { LeaseExpiry = expiry }), true);
+            });
         }
-        catch (Exception e) when (e is IOException or ControlLockTimeoutException or ControlFileException)
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
         {
             // A missed renewal is retried at the next tick; the lease has two more thirds to run.
             _log.Info($"lease renewal for frame {frame} failed: {e.Message}");
         }
     }
 
-    /// <summary>Marks a frame finished, once its result is in place.</summary>
+    /// <summary>Marks a frame finished, once its result is in place, if its line is still this worker's claim.</summary>
     /// <param name="frame">The frame.</param>
-    public void Finish(int frame)
+    /// <returns>False when the line was reset or taken over meanwhile (it is left as it is).</returns>
+    public bool Finish(int frame)
     {
-        // If our lease lapsed and another worker took the frame, its result will be the same bytes; either of us may
-        // mark it.
-        _store.Update(f => f.Frames.TryGetValue(frame, out FrameEntry e) && e.Status != FrameStatus.Finished
+        bool finished = _store.Update(f => Holds(f, frame)
             ? (f.With(frame, new FrameEntry(FrameStatus.Finished)), true)
             : ((ControlFile?)null, false));
         _store.Faults.Reached("finished");
+        lock (_held)
+        {
+            _held.Remove(frame);
+        }
+
+        return finished;
     }
 
     /// <summary>Hands a frame this worker holds back to pending; a failure is logged (its lease will lapse).</summary>
@@ -201,13 +271,40 @@ public sealed class FrameWorker
     {
         try
         {
-            _store.Update(f => f.Frames.TryGetValue(frame, out FrameEntry e) && e.Status == FrameStatus.Processing && e.Holder == _options.Name
+            _store.Update(f => Holds(f, frame)
                 ? (f.With(frame, FrameEntry.Pending), true)
                 : ((ControlFile?)null, false));
         }
-        catch (Exception e) when (e is IOException or ControlLockTimeoutException or ControlFileException)
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
         {
             _log.Info($"could not hand frame {frame} back ({e.Message}); its lease will lapse");
         }
+
+        lock (_held)
+        {
+            _held.Remove(frame);
+        }
+    }
+
+    /// <summary>Whether a frame's line is this worker's claim as it last wrote it: holder and lease expiry.</summary>
+    private bool Holds(ControlFile file, int frame)
+    {
+        DateTimeOffset mine;
+        lock (_held)
+        {
+            if (!_held.TryGetValue(frame, out mine))
+            {
+                return false;
+            }
+        }
+
+        return file.Frames.TryGetValue(frame, out FrameEntry e) && e.Status == FrameStatus.Processing && e.Holder == _options.Name && e.LeaseExpiry == mine;
+    }
+
+    /// <summary>A lease's expiry from now, to the millisecond the control file keeps (so it compares equal when read back).</summary>
+    private DateTimeOffset Expiry(DateTimeOffset now)
+    {
+        DateTimeOffset expiry = now + _options.Lease;
+        return new DateTimeOffset(expiry.Ticks - (expiry.Ticks % TimeSpan.TicksPerMillisecond), TimeSpan.Zero);
     }
 }

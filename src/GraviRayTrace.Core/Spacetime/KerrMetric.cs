@@ -1,4 +1,5 @@
 using System;
+using System.Runtime.CompilerServices;
 
 namespace GraviRayTrace.Spacetime;
 
@@ -61,6 +62,7 @@ public readonly struct KerrMetric
     /// <summary>Δ / r² = 1 - 2u + a² u², with u = 1/r (finite at infinity).</summary>
     /// <param name="u">1/r.</param>
     /// <returns>Δ / r².</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public double DeltaOverR2(double u) => 1 - (2 * u) + (A2 * u * u);
 
     /// <summary>A = (r² + a²)² - a² Δ sin²θ.</summary>

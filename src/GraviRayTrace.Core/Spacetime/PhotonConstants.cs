@@ -1,4 +1,5 @@
 using System;
+using System.Runtime.CompilerServices;
 
 namespace GraviRayTrace.Spacetime;
 
@@ -94,6 +95,7 @@ public readonly struct PhotonConstants
     /// <param name="cos">cos theta.</param>
     /// <param name="inverseSin2">1 / sin^2 theta.</param>
     /// <returns>The polar potential.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public double PolarPotential(double cos, double inverseSin2)
     {
         double c2 = cos * cos;
@@ -109,6 +111,7 @@ public readonly struct PhotonConstants
     /// <param name="cos">cos theta.</param>
     /// <param name="inverseSin2">1 / sin^2 theta.</param>
     /// <returns>dp_theta / d lambda_M.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public double PolarForce(double sin, double cos, double inverseSin2)
     {
         double lambdaForce = Lambda2 == 0 ? 0 : Lambda2 * cos * inverseSin2 / sin;

@@ -1,0 +1,97 @@
+using System;
+using System.IO;
+using Xunit;
+
+namespace GraviRayTrace.Cli.Tests.Commands;
+
+/// <summary>Inputs that used to stop the farm, crash a worker or be accepted: each a clear exit 2 that changes nothing.</summary>
+public sealed class HostileInputTests : IDisposable
+{
+    // CRLF, a comment and a byte-order mark: a file nobody should see rewritten by a failed worker.
+    private const string Control = "\uFEFFDefaultPath\r\nframes\r\n16 12\r\n25\r\nLow\r\n# keep me\r\nskyTexture=missing-sky.png\r\n0 1\r\n57 1\r\n";
+
+    private readonly string _folder = Directory.CreateTempSubdirectory("graviray-hostile-").FullName;
+
+    public void Dispose() => Directory.Delete(_folder, recursive: true);
+
+    private string Path0 => Path.Combine(_folder, "x.control");
+
+    [Theory]
+    [InlineData("--worker", "a=b")]
+    [InlineData("--worker", "two words")]
+    [InlineData("--lease", "1e9")]
+    [InlineData("--lease", "1e300")]
+    [InlineData("--lease", "NaN")]
+    [InlineData("--lock-timeout", "NaN")]
+    [InlineData("--lock-timeout", "1e300")]
+    [InlineData("--frames", "9")]
+    public void BadRenderOptionsExitWithTwoAndLeaveTheControlFileAsItWas(string option, string value)
+    {
+        File.WriteAllText(Path0, Control.Replace("skyTexture=missing-sky.png\r\n", string.Empty, StringComparison.Ordinal));
+        byte[] before = File.ReadAllBytes(Path0);
+        CliRun run = CliRunner.Run("render", Path0, option, value);
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains(option, run.Error);
+        Assert.Equal(before, File.ReadAllBytes(Path0));
+    }
+
+    [Fact]
+    public void MissingFramesAreNamed()
+    {
+        File.WriteAllText(Path0, Control.Replace("skyTexture=missing-sky.png\r\n", string.Empty, StringComparison.Ordinal));
+        CliRun run = CliRunner.Run("render", Path0, "--frames", "0,9,10");
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains("9, 10", run.Error);
+    }
+
+    [Fact]
+    public void ABadTextureStopsTheWorkerBeforeItClaimsAndTheFileKeepsEveryByte()
+    {
+        File.WriteAllText(Path0, Control);
+        byte[] before = File.ReadAllBytes(Path0);
+        CliRun run = CliRunner.Run("render", Path0);
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains("missing-sky.png", run.Error);
+        Assert.Equal(before, File.ReadAllBytes(Path0));
+    }
+
+    [Theory]
+    [InlineData("--fps", "Infinity")]
+    [InlineData("--fps", "NaN")]
+    [InlineData("--quality", "7")]
+    [InlineData("--set", "spin=0.5\n0 3")]
+    [InlineData("--width", "0")]
+    public void BadControlInitOptionsExitWithTwoAndWriteNothing(string option, string value)
+    {
+        CliRun run = CliRunner.Run("control", "init", Path0, "--frames", "0-3", option, value);
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains(option, run.Error);
+        Assert.DoesNotContain(":0:", run.Error); // no line of a file that does not exist
+        Assert.False(File.Exists(Path0));
+    }
+
+    [Theory]
+    [InlineData("still", "--quality", "7")]
+    [InlineData("plot-rays", "--beta-max", "NaN")]
+    [InlineData("plot-rays", "--extent", "NaN")]
+    public void BadNumbersAreRefused(string command, string option, string value)
+    {
+        CliRun run = CliRunner.Run(command, "--output", Path.Combine(_folder, "out.png"), option, value);
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains(option, run.Error);
+        Assert.Empty(Directory.GetFiles(_folder));
+    }
+
+    [Fact]
+    public void AnOutputThatIsAFolderIsABadOptionNotAnInternalError()
+    {
+        CliRun still = CliRunner.Run("still", "--output", _folder, "--width", "8", "--height", "6");
+        Assert.Equal(2, still.ExitCode);
+        Assert.Contains("--output", still.Error);
+        Assert.DoesNotContain(".tmp", still.Error);
+
+        CliRun trace = CliRunner.Run("trace", "--alpha", "3", "--beta", "2", "--path", Path.Combine(_folder, "none", "x.csv"));
+        Assert.Equal(2, trace.ExitCode);
+        Assert.Contains("--path", trace.Error);
+    }
+}

@@ -1,0 +1,130 @@
+using System;
+using System.Collections.Generic;
+using System.IO;
+using System.Linq;
+using System.Threading;
+using System.Threading.Tasks;
+using GraviRayTrace.Queue;
+using Xunit;
+
+namespace GraviRayTrace.Tests.Queue;
+
+/// <summary>The lease protocol alone, with a frame callback that renders nothing.</summary>
+public sealed class FrameWorkerTests : IDisposable
+{
+    private readonly string _folder = Directory.CreateTempSubdirectory("graviray-worker-").FullName;
+
+    public void Dispose() => Directory.Delete(_folder, recursive: true);
+
+    [Fact]
+    public void AFrameResetWhileItRendersIsNotMarkedFinishedAfterwards()
+    {
+        ControlStore store = Store("0 1\n1 1\n");
+        var log = new Log();
+
+        // While frame 0 first "renders", someone runs control reset --frames 0: the worker must leave the line alone.
+        int renders = 0;
+        var processor = new Callback(frame =>
+        {
+            if (frame == 0 && renders++ == 0)
+            {
+                store.Update(f => (f.With(0, FrameEntry.Pending), true));
+            }
+        });
+        IReadOnlyList<int> done = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(60)), log).Run(processor, CancellationToken.None);
+
+        // It rendered 0, lost it to the reset, then took 0 again and 1: each finished once, under its own claim.
+        Assert.Equal(new[] { 1, 0 }.Order(), done.Order());
+        Assert.Contains(log.Lines, l => l.Contains("frame 0: rendered, but its line was reset", StringComparison.Ordinal));
+        Assert.All(store.Read().Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
+    }
+
+    [Fact]
+    public void AFrameTakenOverByAnotherWorkerIsLeftToIt()
+    {
+        ControlStore store = Store("0 1\n");
+        var processor = new Callback(_ => store.Update(f => (f.With(0, new FrameEntry(FrameStatus.Processing, "other", DateTimeOffset.UtcNow.AddHours(1))), true)));
+        IReadOnlyList<int> done = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(60)), new Log()).Run(processor, CancellationToken.None);
+        Assert.Empty(done);
+        Assert.Equal("other", store.Read().Frames[0].Holder);
+    }
+
+    [Fact]
+    public async Task TheLeaseStartsWhenTheLockIsTakenNotBeforeTheWait()
+    {
+        ControlStore store = Store("0 1\n");
+        DateTimeOffset released;
+        using (var held = new FileStream(store.Path + ".lock", FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None))
+        {
+            var worker = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(2)), new Log());
+            Task<(int? Frame, bool OthersBusy, int Remaining, int Total)> claim = Task.Run(worker.Claim);
+            await Task.Delay(2500); // longer than the lease: a lease computed before the wait would already be over
+            released = DateTimeOffset.UtcNow;
+            held.Dispose();
+            Assert.Equal(0, (await claim).Frame);
+        }
+
+        DateTimeOffset expiry = store.Read().Frames[0].LeaseExpiry!.Value;
+        Assert.True(expiry >= released.AddSeconds(1.9), $"lease expiry {expiry:O} is not 2 s after the lock was free at {released:O}");
+    }
+
+    [Theory]
+    [InlineData("a=b")]
+    [InlineData("two words")]
+    [InlineData("")]
+    [InlineData("tab\there")]
+    public void WorkerNamesThatWouldBreakTheLineAreRefused(string name)
+    {
+        ControlStore store = Store("0 1\n");
+        Assert.Throws<ArgumentException>(() => new FrameWorker(store, new WorkerOptions(name, TimeSpan.FromSeconds(60)), new Log()));
+        Assert.Null(WorkerOptions.CheckName(WorkerOptions.DefaultName()));
+    }
+
+    [Fact]
+    public void AFrameLineWhoseHolderHoldsAnEqualsSignStillReadsAsAFrame()
+    {
+        // Written by an older build: it must parse, round-trip, and be repairable by control reset.
+        string text = "DefaultPath\nframes\n160 120\n25\nLow\nspin=0.5\n0 2 a=b 2026-12-13T06:00:00.000Z\n1 1\n";
+        ControlFile file = ControlFile.Parse(text, "c");
+        Assert.Equal("a=b", file.Frames[0].Holder);
+        Assert.Single(file.Settings);
+        Assert.Equal(text, file.Format());
+    }
+
+    [Fact]
+    public void ResettingManyFramesCopiesTheFileOnce()
+    {
+        var frames = Enumerable.Range(0, 5).ToDictionary(f => f, _ => new FrameEntry(FrameStatus.Finished));
+        ControlFile file = ControlFile.Parse("DefaultPath\nframes\n160 120\n25\nLow\n" + string.Concat(frames.Keys.Select(f => $"{f} 3\n")), "c");
+        ControlFile reset = file.WithFrames(frames.Keys.Select(f => new KeyValuePair<int, FrameEntry>(f, FrameEntry.Pending)));
+        Assert.All(reset.Frames.Values, e => Assert.Equal(FrameEntry.Pending, e));
+        Assert.All(file.Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status)); // the original is unchanged
+    }
+
+    private ControlStore Store(string frames)
+    {
+        string path = Path.Combine(_folder, Guid.NewGuid().ToString("N") + ".control");
+        File.WriteAllText(path, "DefaultPath\nframes\n160 120\n25\nLow\n" + frames);
+        return new ControlStore(path) { LockTimeout = TimeSpan.FromSeconds(20) };
+    }
+
+    private sealed class Callback(Action<int> work) : IFrameProcessor
+    {
+        public string Process(int frame, CancellationToken cancel)
+        {
+            work(frame);
+            return "ok";
+        }
+    }
+
+    private sealed class Log : IWorkerLog
+    {
+        public List<string> Lines { get; } = [];
+
+        public void Claimed(int frame, int remaining, int total) => Lines.Add($"claimed {frame}");
+
+        public void Finished(int frame, string summary) => Lines.Add($"frame {frame}: {summary}");
+
+        public void Info(string message) => Lines.Add(message);
+    }
+}
