@@ -1,5 +1,6 @@
 using System;
 using System.IO;
+using System.Linq;
 using GraviRayTrace.Cli.Commands;
 using GraviRayTrace.Scenes;
 using SixLabors.ImageSharp;
@@ -78,6 +79,23 @@ public sealed class StillCommandTests : IDisposable
         Assert.Equal(2, run.ExitCode);
         Assert.Contains(named, run.Error);
         Assert.Empty(Directory.GetFiles(_folder));
+    }
+
+    [Fact]
+    public void AnUndeterminedPixelIsPrintedWithTheTraceCommandThatReproducesIt()
+    {
+        string output = Path.Combine(_folder, "bad.png");
+        CliRun run = CliRunner.Run("still", "--output", output, "--width", "4", "--height", "3", "--quality", "Low", "--max-steps", "3");
+        Assert.True(run.ExitCode == 0, run.Error);
+        string line = run.Output.Split('\n').First(l => l.Contains("re-trace it with: ", StringComparison.Ordinal));
+        string command = line[(line.IndexOf("re-trace it with: ", StringComparison.Ordinal) + "re-trace it with: ".Length)..].Trim();
+        Assert.StartsWith("graviray trace --spin 0.9 --distance 30 --inclination 80 --alpha ", command);
+
+        // The printed command, with the same step budget, is the same ray: undetermined the same way.
+        string[] args = [.. command.Split(' ').Skip(1), "--max-steps", "3"];
+        CliRun trace = CliRunner.Run(args);
+        Assert.True(trace.ExitCode == 0, trace.Error);
+        Assert.Contains("\"outcome\":\"undetermined\"", trace.Output);
     }
 
     [Fact]
