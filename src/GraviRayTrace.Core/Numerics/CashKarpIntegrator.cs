@@ -198,10 +198,12 @@ public ref struct CashKarpIntegrator<TSystem, TState>
 
             RejectedSteps++;
 
-            // NaN or infinite error (a stage left the domain): shrink as hard as allowed.
+            // NaN or infinite error (a stage left the domain): shrink as hard as allowed. A NaN step (from a NaN cap or
+            // state) fails at once: "not at least the minimum" is true for NaN, where "below the minimum" is not, and
+            // the loop must end whatever the input.
             double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
             hTry *= Math.Max(StepControl.MaxShrink, shrink);
-            if (hTry < _control.MinStep)
+            if (!(hTry >= _control.MinStep))
             {
                 hTaken = 0;
                 h = hTry;

@@ -187,7 +187,7 @@ public static class Parameters
 
     /// <summary>Gets the camera's radius.</summary>
     public static Parameter<double> Distance { get; } = Number(
-        "distance", "--distance", "M", "outside the horizon, finite", "The camera's Boyer-Lindquist radius r (2015: ViewDistance).", ParameterUse.Still | ParameterUse.Path,
+        "distance", "--distance", "M", "outside the horizon, at most 1e12", "The camera's Boyer-Lindquist radius r (2015: ViewDistance).", ParameterUse.Still | ParameterUse.Path,
         v => v.Scene.ViewDistance, (v, x) => v.Scene = v.Scene with { ViewDistance = x }, x => x > 0 ? null : "must be a finite radius > 0", "--view-distance");
 
     /// <summary>Gets the camera's polar angle.</summary>
@@ -197,13 +197,13 @@ public static class Parameters
 
     /// <summary>Gets the camera's azimuth.</summary>
     public static Parameter<double> ViewAngle { get; } = Number(
-        "viewAngle", "--view-angle", "degrees", "any", "The camera's azimuth (2015: ViewAngle).", ParameterUse.Still | ParameterUse.Path,
-        v => v.Scene.ViewAngle, (v, x) => v.Scene = v.Scene with { ViewAngle = x }, _ => null);
+        "viewAngle", "--view-angle", "degrees", "-1e6 to 1e6", "The camera's azimuth (2015: ViewAngle).", ParameterUse.Still | ParameterUse.Path,
+        v => v.Scene.ViewAngle, (v, x) => v.Scene = v.Scene with { ViewAngle = x }, CheckAngle);
 
     /// <summary>Gets the camera's roll.</summary>
     public static Parameter<double> CameraTilt { get; } = Number(
-        "cameraTilt", "--camera-tilt", "degrees", "any", "Roll of the camera about its line of sight (2015: CameraTilt).", ParameterUse.Still | ParameterUse.Path,
-        v => v.Scene.CameraTilt, (v, x) => v.Scene = v.Scene with { CameraTilt = x }, _ => null);
+        "cameraTilt", "--camera-tilt", "degrees", "-1e6 to 1e6", "Roll of the camera about its line of sight (2015: CameraTilt).", ParameterUse.Still | ParameterUse.Path,
+        v => v.Scene.CameraTilt, (v, x) => v.Scene = v.Scene with { CameraTilt = x }, CheckAngle);
 
     /// <summary>Gets the camera's sideways look.</summary>
     public static Parameter<double> CameraYaw { get; } = Number(
@@ -238,8 +238,8 @@ public static class Parameters
 
     /// <summary>Gets the disc's outer radius.</summary>
     public static Parameter<double> DiscOuter { get; } = Number(
-        "discOuter", "--disc-outer", "M", ">= 0", "Disc outer radius.", ParameterUse.Still | ParameterUse.ControlFile,
-        v => v.Scene.DiscOuter, (v, x) => v.Scene = v.Scene with { DiscOuter = x }, x => x >= 0 ? null : "must be a finite radius >= 0");
+        "discOuter", "--disc-outer", "M", ">= 0, at most 1e12", "Disc outer radius.", ParameterUse.Still | ParameterUse.ControlFile,
+        v => v.Scene.DiscOuter, (v, x) => v.Scene = v.Scene with { DiscOuter = x }, x => x >= 0 && x <= RayRequest.MaxDistance ? null : "must be a finite radius from 0 to 1e12");
 
     /// <summary>Gets the disc's sense of rotation.</summary>
     public static Parameter<bool> CounterRotating { get; } = new(
@@ -387,6 +387,9 @@ public static class Parameters
 
         return text.ToString();
     }
+
+    /// <summary>Angles of any number of turns, up to a million degrees: beyond that, reducing them to a turn loses the digits a pixel needs.</summary>
+    private static string? CheckAngle(double degrees) => Math.Abs(degrees) <= 1e6 ? null : "must be a number of degrees from -1e6 to 1e6";
 
     private static string Escape(string text) => text.Replace("|", "\\|", StringComparison.Ordinal);
 

@@ -141,8 +141,15 @@ public readonly record struct RayRequest(
     public static string? CheckDistance(double spin, double distance, in TraceSettings settings)
     {
         double stop = RayTracer.StopRadius(spin, settings);
-        return double.IsFinite(distance) && distance > stop
+        return double.IsFinite(distance) && distance > stop && distance <= MaxDistance
             ? null
-            : FormattableString.Invariant($"distance must be a finite radius outside the horizon (r+ = {Kerr.OuterHorizon(spin):R}; the tracer stops at {stop:R})");
+            : FormattableString.Invariant($"distance must be a radius outside the horizon (r+ = {Kerr.OuterHorizon(spin):R}; the tracer stops at {stop:R}) and at most {MaxDistance:R}");
     }
+
+    /// <summary>
+    /// The farthest observer: at 1e12 M the camera's metric terms ((r^2 + a^2)^2 ~ 1e48) and the constants of an
+    /// 80-degree field (b^2 ~ 1e24) stay far inside double range with full precision, where at about 1e77 (r^2 + a^2)^2
+    /// overflows and every pixel's constants become NaN.
+    /// </summary>
+    public const double MaxDistance = 1e12;
 }

@@ -82,6 +82,20 @@ public sealed class HostileInputTests : IDisposable
         Assert.Empty(Directory.GetFiles(_folder));
     }
 
+    [Theory]
+    [InlineData("--view-distance", "1.2e77")]
+    [InlineData("--distance", "1e13")]
+    [InlineData("--view-angle", "1e300")]
+    [InlineData("--camera-tilt", "-1e7")]
+    [InlineData("--disc-outer", "1e300")]
+    public void SceneNumbersBeyondExactArithmeticAreRefusedNotTracedForever(string option, string value)
+    {
+        CliRun run = CliRunner.Run("still", "--output", Path.Combine(_folder, "far.png"), "--width", "4", "--height", "4", option, value);
+        Assert.Equal(2, run.ExitCode);
+        Assert.StartsWith("error: " + option + ":", run.Error);
+        Assert.Empty(Directory.GetFiles(_folder));
+    }
+
     [Fact]
     public void AnOutputThatIsAFolderIsABadOptionNotAnInternalError()
     {

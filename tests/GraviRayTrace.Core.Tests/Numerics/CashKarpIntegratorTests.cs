@@ -94,6 +94,19 @@ public class CashKarpIntegratorTests
         Assert.True(integrator.RejectedSteps > 0);
     }
 
+    [Theory]
+    [InlineData(double.NaN)]
+    [InlineData(double.NegativeInfinity)]
+    public void ANaNStepCapFailsAtOnceInsteadOfLoopingForever(double cap)
+    {
+        // NaN * 0.1 is NaN and "NaN < minimum" is false: a shrink loop guarded that way never ended.
+        var integrator = new CashKarpIntegrator<HarmonicOscillator, Vec2>(new HarmonicOscillator(), new StepControl(1e-9, 1e-9, 1e-18, 1));
+        integrator.Reset(Vec2.Of(0, 1));
+        double h = 0.1;
+        Assert.False(integrator.TryAdvance(ref h, cap, out _));
+        Assert.True(integrator.RejectedSteps < 100);
+    }
+
     [Fact]
     public void AStateOfTheWrongSizeIsRefused()
     {
