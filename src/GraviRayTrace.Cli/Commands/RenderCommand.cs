@@ -119,6 +119,12 @@ public sealed class RenderCommand : Command
 
             // Textures are loaded before a claim: a bad texture stops this worker with nothing changed on disk.
             Textures.For(job.BaseScene);
+
+            // Temporary files of workers killed mid-write, by holder and age (never a live worker's).
+            foreach (string stale in AtomicFile.RemoveStale(store.Folder).Concat(AtomicFile.RemoveStale(job.OutputFolder)))
+            {
+                output.WriteLine($"removed a killed worker's temporary file {stale}");
+            }
             var processor = new FrameRenderProcessor(job, threads, Textures.For, faults);
             if (GravirayCli.Interactive)
             {

@@ -1,5 +1,7 @@
 using System;
+using System.Collections.Generic;
 using System.IO;
+using System.Linq;
 using System.Text;
 
 namespace GraviRayTrace.IO;
@@ -10,8 +12,64 @@ namespace GraviRayTrace.IO;
 /// the target (an atomic replace on NTFS, ext4, NFS and SMB). On failure the target is untouched
 /// and the temporary file is removed.
 /// </summary>
+/// <remarks>
+/// A temporary file is named <c>.{target}.{host}~{pid}.{guid}.tmp</c>, so that a worker killed mid-write leaves a
+/// file that says whose it was: <see cref="RemoveStale"/> removes it at once when it was this host's and that
+/// process is gone, and otherwise only after <see cref="StaleAge"/>, far longer than any write takes.
+/// </remarks>
 public static class AtomicFile
 {
+    /// <summary>The age after which another host's temporary file is taken as abandoned.</summary>
+    public static readonly TimeSpan StaleAge = TimeSpan.FromHours(6);
+
+    private const string Suffix = ".tmp";
+
+    private static readonly string s_holder = string.Concat(
+        Environment.MachineName.Select(c => char.IsAsciiLetterOrDigit(c) || c is '-' or '_' ? c : '_')) + "~" + Environment.ProcessId.ToString(System.Globalization.CultureInfo.InvariantCulture);
+
+    /// <summary>
+    /// Removes the abandoned temporary files of killed writers in a folder: this host's whose process is gone, and
+    /// anyone's older than <see cref="StaleAge"/>. A live writer's file is never touched: its process is alive, and
+    /// it is renamed or removed within one write.
+    /// </summary>
+    /// <param name="folder">The folder.</param>
+    /// <returns>The files removed.</returns>
+    public static IReadOnlyList<string> RemoveStale(string folder)
+    {
+        var removed = new List<string>();
+        if (!Directory.Exists(folder))
+        {
+            return removed;
+        }
+
+        string host = s_holder[..s_holder.LastIndexOf('~')];
+        foreach (string file in Directory.EnumerateFiles(folder, ".*" + Suffix))
+        {
+            // .{target}.{host}~{pid}.{32 hex}.tmp
+            string[] parts = Path.GetFileName(file)[..^Suffix.Length].Split('.');
+            if (parts.Length < 4 || parts[^1].Length != 32 || !parts[^1].All(char.IsAsciiHexDigit) || parts[^2].LastIndexOf('~') is not (> 0 and int tilde))
+            {
+                continue; // not one of ours
+            }
+
+            string owner = parts[^2][..tilde];
+            bool deadHere = owner == host && int.TryParse(parts[^2][(tilde + 1)..], out int pid) && !IsAlive(pid);
+            try
+            {
+                if (deadHere || DateTime.UtcNow - File.GetLastWriteTimeUtc(file) > StaleAge)
+                {
+                    File.Delete(file);
+                    removed.Add(file);
+                }
+            }
+            catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+            {
+                // Another worker removed it first, or it is not ours to remove: either way, leave it.
+            }
+        }
+
+        return removed;
+    }
     /// <summary>Writes bytes produced by <paramref name="write"/> to <paramref name="path"/> atomically.</summary>
     /// <param name="path">The target file.</param>
     /// <param name="write">Writes the content to the given stream.</param>
@@ -22,7 +80,7 @@ public static class AtomicFile
         faults ??= NoFaults.Instance;
         string full = Path.GetFullPath(path);
         string folder = Path.GetDirectoryName(full) ?? ".";
-        string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + Guid.NewGuid().ToString("N") + ".tmp");
+        string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + s_holder + "." + Guid.NewGuid().ToString("N") + Suffix);
         try
         {
             using (var stream = new FileStream(temp, FileMode.CreateNew, FileAccess.Write, FileShare.None, 1 << 16))
@@ -50,6 +108,23 @@ public static class AtomicFile
     {
         byte[] bytes = new UTF8Encoding(false).GetBytes(text);
         Write(path, s => s.Write(bytes), faults);
+    }
+
+    private static bool IsAlive(int pid)
+    {
+        try
+        {
+            using var process = System.Diagnostics.Process.GetProcessById(pid);
+            return !process.HasExited;
+        }
+        catch (ArgumentException)
+        {
+            return false; // no such process
+        }
+        catch (InvalidOperationException)
+        {
+            return false;
+        }
     }
 
     private static void TryDelete(string path)

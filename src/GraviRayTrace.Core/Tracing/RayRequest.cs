@@ -143,7 +143,7 @@ public readonly record struct RayRequest(
         double stop = RayTracer.StopRadius(spin, settings);
         return double.IsFinite(distance) && distance > stop && distance <= MaxDistance
             ? null
-            : FormattableString.Invariant($"distance must be a radius outside the horizon (r+ = {Kerr.OuterHorizon(spin):R}; the tracer stops at {stop:R}) and at most {MaxDistance:R}");
+            : FormattableString.Invariant($"distance must be a radius outside the horizon (r+ = {Kerr.OuterHorizon(spin):R}; the tracer stops at {stop:R}) and at most {MaxDistance:0e0}");
     }
 
     /// <summary>

@@ -135,6 +135,10 @@ public sealed partial class WorkerProcessTests : IDisposable
         ControlFile done = Read();
         Assert.All(done.Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
         Assert.Equal(Still(4000, "48x36", "Low"), File.ReadAllBytes(FramePng(4000)));
+
+        // The dead workers' temporary files (killed at temp-written) were removed by the workers after them.
+        string[] left = Directory.GetFiles(_folder, "*.tmp", SearchOption.AllDirectories);
+        Assert.True(left.Length == 0, "temporary files left: " + string.Join(", ", left.Select(Path.GetFileName)));
     }
 
     [Fact]

@@ -1,0 +1,54 @@
+using System;
+using System.IO;
+using System.Linq;
+using GraviRayTrace.IO;
+using Xunit;
+
+namespace GraviRayTrace.Tests.IO;
+
+public sealed class AtomicFileTests : IDisposable
+{
+    private readonly string _folder = Directory.CreateTempSubdirectory("graviray-atomic-").FullName;
+
+    public void Dispose() => Directory.Delete(_folder, recursive: true);
+
+    [Fact]
+    public void AbandonedTemporariesAreRemovedByHolderAndAgeAndLiveOnesKept()
+    {
+        string host = string.Concat(Environment.MachineName.Select(c => char.IsAsciiLetterOrDigit(c) || c is '-' or '_' ? c : '_'));
+        string guid = new('a', 32);
+        string deadHere = Touch($".film.control.{host}~{int.MaxValue - 7}.{guid}.tmp");
+        string liveHere = Touch($".film.control.{host}~{Environment.ProcessId}.{guid}.tmp");
+        string freshElsewhere = Touch($".frame00001.png.other-pc~17.{guid}.tmp");
+        string oldElsewhere = Touch($".frame00002.png.other-pc~17.{guid}.tmp");
+        File.SetLastWriteTimeUtc(oldElsewhere, DateTime.UtcNow - AtomicFile.StaleAge - TimeSpan.FromMinutes(1));
+        string notOurs = Touch(".notes.tmp");
+
+        string[] removed = AtomicFile.RemoveStale(_folder).Select(Path.GetFileName).Order().ToArray()!;
+
+        Assert.Equal(new[] { Path.GetFileName(deadHere), Path.GetFileName(oldElsewhere) }.Order(), removed);
+        Assert.True(File.Exists(liveHere));
+        Assert.True(File.Exists(freshElsewhere));
+        Assert.True(File.Exists(notOurs));
+    }
+
+    [Fact]
+    public void AWriteLeavesNoTemporaryAndNamesItsHolder()
+    {
+        string target = Path.Combine(_folder, "x.txt");
+        AtomicFile.WriteAllText(target, "hello");
+        Assert.Equal("hello", File.ReadAllText(target));
+        Assert.Equal(new[] { "x.txt" }, Directory.GetFiles(_folder).Select(Path.GetFileName));
+
+        // A write that fails half-way removes its temporary too.
+        Assert.Throws<InvalidOperationException>(() => AtomicFile.Write(target, _ => throw new InvalidOperationException()));
+        Assert.Equal(new[] { "x.txt" }, Directory.GetFiles(_folder).Select(Path.GetFileName));
+    }
+
+    private string Touch(string name)
+    {
+        string path = Path.Combine(_folder, name);
+        File.WriteAllText(path, "partial");
+        return path;
+    }
+}
