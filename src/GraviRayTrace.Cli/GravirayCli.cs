@@ -68,6 +68,11 @@ public static class GravirayCli
             error.WriteLine("error: " + e.Message);
             return ExitBadInput;
         }
+        catch (GraviRayTrace.Queue.ControlFileException e)
+        {
+            error.WriteLine("error: " + e.Message);
+            return ExitBadInput;
+        }
         catch (GraviRayTrace.Queue.ControlLockTimeoutException e)
         {
             error.WriteLine("error: " + e.Message);

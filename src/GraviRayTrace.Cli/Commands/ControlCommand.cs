@@ -36,7 +36,8 @@ public sealed class ControlCommand : Command
         var quality = new Option<string>(Parameters.Quality.Flag) { Description = Parameters.Quality.Help, DefaultValueFactory = _ => QualityMode.High.ToString(), HelpName = Parameters.Quality.ValueName };
         var frames = new Option<string?>("--frames") { Description = "Frames to render, e.g. 0-99 or 0-5681:57 (default: the whole path).", HelpName = "LIST" };
         var set = new Option<string[]>("--set") { Description = "Scene settings key=value (" + string.Join(", ", Parameters.ControlFileKeys()) + "; see the README's parameter table); repeatable, in any order.", AllowMultipleArgumentsPerToken = true };
-        var command = new Command("init", "Write a new control file (never overwrites one).") { control, generator, output, width, height, fps, quality, frames, set };
+        var allowOutside = new Option<bool>("--allow-outside") { Description = "Let the file name an output folder or textures outside its own folder (workers then need render --allow-outside too)." };
+        var command = new Command("init", "Write a new control file (never overwrites one).") { control, generator, output, width, height, fps, quality, frames, set, allowOutside };
         command.SetAction(parse =>
         {
             FileInfo file = parse.GetValue(control)!;
@@ -113,6 +114,23 @@ public sealed class ControlCommand : Command
                 throw new UsageException("--output: a folder name without line breaks or control characters");
             }
 
+            if (!parse.GetValue(allowOutside))
+            {
+                string controlFolder = file.DirectoryName ?? ".";
+                if (RenderJob.OutsideProblem(controlFolder, Path.GetFullPath(Path.Combine(controlFolder, folderName)), isFolder: true) is string outputProblem)
+                {
+                    throw new UsageException("--output: the output folder " + outputProblem);
+                }
+
+                foreach ((string key, string value) in settings.Where(kv => kv.Key == Parameters.SkyTexture.Key || kv.Key == Parameters.DiscTexture.Key))
+                {
+                    if (RenderJob.OutsideProblem(controlFolder, Path.GetFullPath(Path.Combine(controlFolder, value)), isFolder: false) is string textureProblem)
+                    {
+                        throw new UsageException($"--set {key}: {textureProblem}");
+                    }
+                }
+            }
+
             ControlFile content = ControlFile.Create(
                 [name, folderName, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), values.Render.Quality.ToString()],
                 settings,
@@ -120,7 +138,7 @@ public sealed class ControlCommand : Command
             try
             {
                 // The file must read back as written and every frame must be one the workers can render.
-                RenderJob job = RenderJob.Compile(ControlFile.Parse(content.Format(), file.FullName), file.FullName);
+                RenderJob job = RenderJob.Compile(ControlFile.Parse(content.Format(), file.FullName), file.FullName, parse.GetValue(allowOutside));
                 job.ValidateFrames(list);
             }
             catch (ControlFileException e)

@@ -30,7 +30,7 @@ public sealed class RenderCommand : Command
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
         Arguments.Add(ControlArgument);
-        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption })
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, AllowOutsideOption })
         {
             Options.Add(option);
         }
@@ -58,6 +58,9 @@ public sealed class RenderCommand : Command
 
     /// <summary>Gets --threads.</summary>
     public Option<int> ThreadsOption { get; } = new(Parameters.Threads.Flag) { Description = Parameters.Threads.Help, DefaultValueFactory = _ => 0 };
+
+    /// <summary>Gets --allow-outside.</summary>
+    public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "Trust the control file to name an output folder and textures outside its own folder, or through symbolic links (off: see the README's trust model)." };
 
     /// <summary>Gets --lock-timeout.</summary>
     public Option<double> LockTimeoutOption { get; } = new("--lock-timeout") { Description = "Seconds to keep trying for the control file's lock before giving up.", DefaultValueFactory = _ => 60.0 };
@@ -107,7 +110,7 @@ public sealed class RenderCommand : Command
         try
         {
             // The control file is compiled once; every frame this worker may render is checked before it claims any.
-            RenderJob job = RenderJob.Read(store);
+            RenderJob job = RenderJob.Read(store, parse.GetValue(AllowOutsideOption));
             job.CheckOutputFolder();
             ControlFile file = store.Read();
             if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)

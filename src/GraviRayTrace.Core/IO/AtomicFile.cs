@@ -91,6 +91,7 @@ public static class AtomicFile
             }
 
             faults.Reached("temp-written");
+            KeepMode(full, temp);
             File.Move(temp, full, overwrite: true);
         }
         catch
@@ -108,6 +109,27 @@ public static class AtomicFile
     {
         byte[] bytes = new UTF8Encoding(false).GetBytes(text);
         Write(path, s => s.Write(bytes), faults);
+    }
+
+    /// <summary>
+    /// Gives the new file the replaced file's permissions, so that a worker with umask 077 does not leave a shared
+    /// control file only it can write. (Its owner becomes the writer's: only root may give a file away.)
+    /// </summary>
+    private static void KeepMode(string target, string temp)
+    {
+        if (OperatingSystem.IsWindows() || !File.Exists(target))
+        {
+            return;
+        }
+
+        try
+        {
+            File.SetUnixFileMode(temp, File.GetUnixFileMode(target));
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+        {
+            // The replace itself decides: a file we may not read the mode of we may well not replace either.
+        }
     }
 
     private static bool IsAlive(int pid)

@@ -55,12 +55,13 @@ public sealed class RenderJob
 
     /// <summary>Reads and compiles a control file.</summary>
     /// <param name="store">The store.</param>
+    /// <param name="allowOutside">Let the file name an output folder and textures outside its own folder.</param>
     /// <returns>The job.</returns>
     /// <exception cref="ControlFileException">A line is wrong: the message names the file, the line and the key.</exception>
-    public static RenderJob Read(ControlStore store)
+    public static RenderJob Read(ControlStore store, bool allowOutside = false)
     {
         ArgumentNullException.ThrowIfNull(store);
-        return Compile(store.Read(), store.Path);
+        return Compile(store.Read(), store.Path, allowOutside);
     }
 
     /// <summary>
@@ -69,9 +70,14 @@ public sealed class RenderJob
     /// </summary>
     /// <param name="file">The parsed file.</param>
     /// <param name="path">The control file's full path (relative paths start from its folder).</param>
+    /// <param name="allowOutside">
+    /// Let the file name an output folder and textures outside its own folder (or through a symbolic link). Off by
+    /// default: whoever can write a shared control file could otherwise make every worker write PNGs anywhere it may
+    /// write, or publish any image it may read as a texture.
+    /// </param>
     /// <returns>The job.</returns>
     /// <exception cref="ControlFileException">A line is wrong: the message names the file, the line and the key.</exception>
-    public static RenderJob Compile(ControlFile file, string path)
+    public static RenderJob Compile(ControlFile file, string path, bool allowOutside = false)
     {
         ArgumentNullException.ThrowIfNull(file);
         ArgumentNullException.ThrowIfNull(path);
@@ -133,7 +139,44 @@ public sealed class RenderJob
             DiscTexture = values.Scene.DiscTexture is string disc ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, disc)) : null,
         };
         string output = System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, outputLine.Text));
+        if (!allowOutside)
+        {
+            Confine(path, folder, output, outputLine.Line, "the output folder", isFolder: true);
+            foreach (Parameter texture in new Parameter[] { Parameters.SkyTexture, Parameters.DiscTexture })
+            {
+                if (lines.TryGetValue(texture, out ControlSetting at))
+                {
+                    Confine(path, folder, System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, at.Value)), at.Line, texture.Key, isFolder: false);
+                }
+            }
+        }
+
         return new RenderJob(path, generator, output, fps, values);
+    }
+
+    /// <summary>Whether a path a control file names lies outside the control file's folder, or is a symbolic link.</summary>
+    /// <param name="folder">The control file's folder.</param>
+    /// <param name="target">The full path named.</param>
+    /// <param name="isFolder">True for the output folder, false for a texture file.</param>
+    /// <returns>Null when it is inside and not a link, else the message (which says nothing of whether it exists).</returns>
+    public static string? OutsideProblem(string folder, string target, bool isFolder)
+    {
+        ArgumentNullException.ThrowIfNull(folder);
+        ArgumentNullException.ThrowIfNull(target);
+        string relative = System.IO.Path.GetRelativePath(folder, target);
+        bool outside = relative == ".." || relative.StartsWith(".." + System.IO.Path.DirectorySeparatorChar, StringComparison.Ordinal) || System.IO.Path.IsPathRooted(relative);
+        FileSystemInfo info = isFolder ? new DirectoryInfo(target) : new FileInfo(target);
+        return outside || (info.Exists && info.LinkTarget is not null)
+            ? "must be inside the control file's folder and not a symbolic link (--allow-outside lets a trusted control file name others)"
+            : null;
+    }
+
+    private static void Confine(string controlPath, string folder, string target, int line, string what, bool isFolder)
+    {
+        if (OutsideProblem(folder, target, isFolder) is string problem)
+        {
+            throw ControlFileException.At(controlPath, line, $"{what} {problem}");
+        }
     }
 
     /// <summary>The message for a key no control file may set.</summary>

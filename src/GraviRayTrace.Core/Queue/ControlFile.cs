@@ -102,6 +102,9 @@ public sealed record ControlFile
     /// <summary>Gets the frames by number.</summary>
     public IReadOnlyDictionary<int, FrameEntry> Frames { get; init; } = new SortedDictionary<int, FrameEntry>();
 
+    /// <summary>Gets the text as it was read, so <see cref="Format"/> changes only the frame lines that changed.</summary>
+    private Layout? Original { get; init; }
+
     /// <summary>A control file from header texts, settings and frames (for <c>control init</c> and tests).</summary>
     /// <param name="header">The five header lines' texts.</param>
     /// <param name="settings">key=value settings.</param>
@@ -139,12 +142,16 @@ public sealed record ControlFile
     public static ControlFile Parse(string text, string path)
     {
         ArgumentNullException.ThrowIfNull(text);
-        if (text.Length > 0 && text[0] == '\uFEFF')
+        bool bom = text.Length > 0 && text[0] == '\uFEFF';
+        if (bom)
         {
             text = text[1..];
         }
 
-        string[] lines = text.Replace("\r\n", "\n", StringComparison.Ordinal).Split('\n');
+        // Raw lines keep their own '\r', so a rewrite reproduces LF, CRLF or a mix exactly.
+        string[] raw = text.Split('\n');
+        string[] lines = raw.Select(l => l.EndsWith('\r') ? l[..^1] : l).ToArray();
+        var frameAt = new Dictionary<int, int>();
         var header = new List<ControlLine>();
         int i = 0;
         for (; i < lines.Length && header.Count < HeaderLines; i++)
@@ -191,15 +198,27 @@ public sealed record ControlFile
             {
                 throw ControlFileException.At(path, number, $"frame {frame} is listed twice");
             }
+
+            frameAt[i] = frame;
         }
 
-        return new ControlFile { Header = header, Settings = settings, Frames = frames };
+        var original = new Layout(bom, raw, frameAt, new Dictionary<int, FrameEntry>(frames), text.Contains("\r\n", StringComparison.Ordinal) ? "\r" : string.Empty);
+        return new ControlFile { Header = header, Settings = settings, Frames = frames, Original = original };
     }
 
-    /// <summary>The file's text: the same format, LF line ends, no byte-order mark.</summary>
+    /// <summary>
+    /// The file's text. A file that was read keeps every line as it was (comments, blank lines, line ends,
+    /// byte-order mark) but for the frame lines whose entry changed; new frames follow the last frame line. A file
+    /// made in code is written in the plain form: LF line ends, no byte-order mark.
+    /// </summary>
     /// <returns>The text.</returns>
     public string Format()
     {
+        if (Original is Layout layout)
+        {
+            return FormatOver(layout);
+        }
+
         var text = new StringBuilder();
         foreach (ControlLine line in Header)
         {
@@ -213,20 +232,79 @@ public sealed record ControlFile
 
         foreach ((int frame, FrameEntry entry) in Frames)
         {
-            text.Append(frame.ToString(CultureInfo.InvariantCulture)).Append(' ').Append((int)entry.Status);
-            if (entry.Status == FrameStatus.Processing && entry.Holder is not null)
-            {
-                text.Append(' ').Append(entry.Holder);
-                if (entry.LeaseExpiry is DateTimeOffset expiry)
-                {
-                    text.Append(' ').Append(expiry.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss.fff'Z'", CultureInfo.InvariantCulture));
-                }
-            }
-
+            AppendFrame(text, frame, entry);
             text.Append('\n');
         }
 
         return text.ToString();
+    }
+
+    private static void AppendFrame(StringBuilder text, int frame, FrameEntry entry)
+    {
+        text.Append(frame.ToString(CultureInfo.InvariantCulture)).Append(' ').Append((int)entry.Status);
+        if (entry.Status == FrameStatus.Processing && entry.Holder is not null)
+        {
+            text.Append(' ').Append(entry.Holder);
+            if (entry.LeaseExpiry is DateTimeOffset expiry)
+            {
+                text.Append(' ').Append(expiry.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss.fff'Z'", CultureInfo.InvariantCulture));
+            }
+        }
+    }
+
+    /// <summary>The original text with changed frame lines replaced and new frames after the last frame line: linear.</summary>
+    private string FormatOver(Layout layout)
+    {
+        int lastFrameLine = layout.FrameAt.Count > 0 ? layout.FrameAt.Keys.Max() : -1;
+        int insertAfter = lastFrameLine >= 0 ? lastFrameLine : LastContentLine(layout.Raw);
+        var lines = new List<string>(layout.Raw.Length + 8);
+        var line = new StringBuilder();
+        for (int i = 0; i < layout.Raw.Length; i++)
+        {
+            string raw = layout.Raw[i];
+            if (!layout.FrameAt.TryGetValue(i, out int frame))
+            {
+                lines.Add(raw);
+            }
+            else if (Frames.TryGetValue(frame, out FrameEntry entry))
+            {
+                // An unchanged frame line keeps its bytes; a changed one keeps its line end.
+                lines.Add(entry == layout.Entries[frame] ? raw : Frame(line, frame, entry, raw.EndsWith('\r') ? "\r" : string.Empty));
+            }
+
+            if (i == insertAfter)
+            {
+                foreach ((int added, FrameEntry entry) in Frames)
+                {
+                    if (!layout.Entries.ContainsKey(added))
+                    {
+                        lines.Add(Frame(line, added, entry, layout.CarriageReturn));
+                    }
+                }
+            }
+        }
+
+        return (layout.Bom ? "\uFEFF" : string.Empty) + string.Join('\n', lines);
+
+        static string Frame(StringBuilder line, int frame, FrameEntry entry, string end)
+        {
+            line.Clear();
+            AppendFrame(line, frame, entry);
+            return line.Append(end).ToString();
+        }
+    }
+
+    private static int LastContentLine(string[] raw)
+    {
+        for (int i = raw.Length - 1; i >= 0; i--)
+        {
+            if (raw[i].TrimEnd('\r').Length > 0)
+            {
+                return i;
+            }
+        }
+
+        return raw.Length - 1;
     }
 
     /// <summary>The same file with many frames' entries replaced, in one copy (linear in the file's frames).</summary>
@@ -258,6 +336,9 @@ public sealed record ControlFile
         var frames = new SortedDictionary<int, FrameEntry>((IDictionary<int, FrameEntry>)Frames.ToDictionary()) { [frame] = entry };
         return this with { Frames = frames };
     }
+
+    /// <summary>The text as read: raw lines (each with its own '\r'), which are frame lines, and their entries then.</summary>
+    private sealed record Layout(bool Bom, string[] Raw, Dictionary<int, int> FrameAt, Dictionary<int, FrameEntry> Entries, string CarriageReturn);
 
     private static bool IsKey(ReadOnlySpan<char> key)
     {

@@ -122,6 +122,12 @@ public sealed class ControlStore
 
     private FileStream AcquireLock()
     {
+        // A lock file planted as a symbolic link would make every worker create or open whatever it points at.
+        if (new FileInfo(_lockPath).LinkTarget is not null)
+        {
+            throw new ControlFileException($"{_lockPath}: the lock file is a symbolic link; remove it (workers create the lock file themselves)");
+        }
+
         var watch = Stopwatch.StartNew();
         TimeSpan delay = TimeSpan.FromMilliseconds(10);
         while (true)

@@ -97,6 +97,17 @@ public sealed class HostileInputTests : IDisposable
     }
 
     [Fact]
+    public void ControlInitKeepsTheOutputInsideTheControlFilesFolderUnlessAllowed()
+    {
+        CliRun refused = CliRunner.Run("control", "init", Path0, "--frames", "0-3", "--output", "../frames");
+        Assert.Equal(2, refused.ExitCode);
+        Assert.StartsWith("error: --output: the output folder must be inside", refused.Error);
+        Assert.False(File.Exists(Path0));
+        CliRun allowed = CliRunner.Run("control", "init", Path0, "--frames", "0-3", "--output", "../frames", "--allow-outside");
+        Assert.True(allowed.ExitCode == 0, allowed.Error);
+    }
+
+    [Fact]
     public void AnOutputThatIsAFolderIsABadOptionNotAnInternalError()
     {
         CliRun still = CliRunner.Run("still", "--output", _folder, "--width", "8", "--height", "6");

@@ -65,6 +65,38 @@ public sealed class ControlFileTests : IDisposable
     }
 
     [Fact]
+    public void ARewriteChangesOnlyTheFrameLinesThatChanged()
+    {
+        // Comments, blank lines, CRLF, the byte-order mark and untouched lines (spacing included) stay as they were.
+        string text = "\uFEFF# film\r\nDefaultPath\r\nframes\r\n160 120\r\n25\r\nLow\r\n\r\n# settings\r\nspin=0.5\r\n0  1\r\n1 1\r\n# tail\r\n";
+        ControlFile file = ControlFile.Parse(text, "c");
+        string changed = file.With(1, new FrameEntry(FrameStatus.Finished)).Format();
+        Assert.Equal(text.Replace("1 1\r\n", "1 3\r\n", StringComparison.Ordinal), changed);
+        Assert.Equal(text, file.Format());
+
+        // A new frame goes after the last frame line, with the file's line end.
+        string added = file.WithFrames([new(7, FrameEntry.Pending)]).Format();
+        Assert.Equal(text.Replace("1 1\r\n", "1 1\r\n7 1\r\n", StringComparison.Ordinal), added);
+    }
+
+    [Fact]
+    public void AnUpdateKeepsTheFilesPermissions()
+    {
+        if (OperatingSystem.IsWindows())
+        {
+            return;
+        }
+
+        string path = Path.Combine(_folder, "m.control");
+        File.WriteAllText(path, "DefaultPath\nframes\n160 120\n25\nLow\n0 1\n");
+        const UnixFileMode Shared = UnixFileMode.UserRead | UnixFileMode.UserWrite | UnixFileMode.GroupRead | UnixFileMode.GroupWrite | UnixFileMode.OtherRead;
+        File.SetUnixFileMode(path, Shared);
+        new ControlStore(path).Update(f => (f.With(0, new FrameEntry(FrameStatus.Finished)), 0));
+        Assert.Equal(Shared, File.GetUnixFileMode(path));
+        Assert.Contains("0 3", File.ReadAllText(path));
+    }
+
+    [Fact]
     public void FrameListsExpandRangesAndSteps()
     {
         Assert.True(FrameList.TryParse("1-9:4,150,3", out var frames, out _));
