@@ -70,7 +70,10 @@ public sealed class ControlStore
     /// <summary>Gets or sets how long to try for the lock before giving up.</summary>
     public TimeSpan LockTimeout { get; set; } = TimeSpan.FromSeconds(60);
 
-    /// <summary>Reads the control file (no lock needed: it is only ever replaced whole).</summary>
+    /// <summary>
+    /// Reads the control file (no lock needed: it is only ever replaced whole). It is opened sharing read, write and
+    /// delete, so a reader never stands in the way of a worker replacing the file.
+    /// </summary>
     /// <returns>The parsed file.</returns>
     public ControlFile Read()
     {
@@ -79,7 +82,31 @@ public sealed class ControlStore
             throw new ControlFileException($"{Path}: control file not found");
         }
 
-        return ControlFile.Parse(File.ReadAllText(Path, Encoding.UTF8), Path);
+        return ControlFile.Parse(ReadBounded(Path), Path);
+    }
+
+    /// <summary>The most a control file may hold: 64 MiB, some 1.5 million frame lines.</summary>
+    public const int MaxBytes = 64 << 20;
+
+    /// <summary>Reads at most <see cref="MaxBytes"/> (a control file linked to /dev/zero must not take all memory).</summary>
+    private static string ReadBounded(string path)
+    {
+        using var stream = new FileStream(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete, 1 << 16);
+        var buffer = new MemoryStream();
+        byte[] chunk = new byte[1 << 16];
+        int read;
+        while ((read = stream.Read(chunk, 0, chunk.Length)) > 0)
+        {
+            if (buffer.Length + read > MaxBytes)
+            {
+                throw new ControlFileException($"{path}: larger than {MaxBytes >> 20} MiB: not a control file");
+            }
+
+            buffer.Write(chunk, 0, read);
+        }
+
+        // Decoded without stripping a byte-order mark: it stays U+FEFF, which the parser notes and a rewrite keeps.
+        return new UTF8Encoding(false).GetString(buffer.GetBuffer(), 0, (int)buffer.Length);
     }
 
     /// <summary>

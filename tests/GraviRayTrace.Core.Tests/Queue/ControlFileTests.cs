@@ -97,6 +97,30 @@ public sealed class ControlFileTests : IDisposable
     }
 
     [Fact]
+    public void AnOversizedControlFileIsRefusedNotReadIntoMemory()
+    {
+        string path = Path.Combine(_folder, "huge.control");
+        using (var stream = new FileStream(path, FileMode.CreateNew))
+        {
+            stream.SetLength(ControlStore.MaxBytes + 1L); // a sparse file: as /dev/zero would read, without the memory
+        }
+
+        ControlFileException e = Assert.Throws<ControlFileException>(() => new ControlStore(path).Read());
+        Assert.Contains("larger than", e.Message);
+    }
+
+    [Fact]
+    public void ARewriteThroughTheStoreKeepsTheByteOrderMark()
+    {
+        string path = Path.Combine(_folder, "bom.control");
+        File.WriteAllText(path, "\uFEFFDefaultPath\nframes\n160 120\n25\nLow\n0 1\n", new System.Text.UTF8Encoding(false));
+        new ControlStore(path).Update(f => (f.With(0, new FrameEntry(FrameStatus.Finished)), 0));
+        byte[] bytes = File.ReadAllBytes(path);
+        Assert.Equal(new byte[] { 0xEF, 0xBB, 0xBF, (byte)'D' }, bytes[..4]);
+        Assert.EndsWith("0 3\n", File.ReadAllText(path));
+    }
+
+    [Fact]
     public void FrameListsExpandRangesAndSteps()
     {
         Assert.True(FrameList.TryParse("1-9:4,150,3", out var frames, out _));
