@@ -102,7 +102,8 @@ public sealed class ControlCommand : Command
             values.Render = values.Render with { Width = parse.GetValue(width), Height = parse.GetValue(height) };
             if (Parameters.Validate(values) is { } problem)
             {
-                string where = given.ContainsKey(problem.Parameter) ? "--set " + problem.Parameter.Key
+                Parameter? named = problem.Related.Prepend(problem.Parameter).FirstOrDefault(given.ContainsKey);
+                string where = named is not null ? "--set " + named.Key
                     : problem.Parameter == Parameters.Width || problem.Parameter == Parameters.Height ? "--width/--height"
                     : problem.Parameter.Key;
                 throw new UsageException($"{where}: {problem.Message}");

@@ -126,9 +126,11 @@ public sealed class RenderJob
 
         if (Parameters.Validate(values) is { } problem)
         {
-            int line = lines.TryGetValue(problem.Parameter, out ControlSetting at) ? at.Line
-                : problem.Parameter == Parameters.Width ? sizeLine.Line
-                : lines.Count > 0 ? lines.Values.Max(s => s.Line) : qualityLine.Line;
+            // The line of the parameter at fault, else of the first other parameter of its rule that the file gives.
+            ControlSetting? given = problem.Related.Prepend(problem.Parameter)
+                .Select(p => lines.TryGetValue(p, out ControlSetting at) ? at : (ControlSetting?)null)
+                .FirstOrDefault(s => s is not null);
+            int line = given?.Line ?? (problem.Parameter == Parameters.Width ? sizeLine.Line : qualityLine.Line);
             throw ControlFileException.At(path, line, $"{problem.Parameter.Key}: {problem.Message}");
         }
 

@@ -39,7 +39,8 @@ public sealed class ParameterValues
 /// <summary>A parameter that failed its check: which one, and why (without the place it was given).</summary>
 /// <param name="Parameter">The parameter.</param>
 /// <param name="Message">What is wrong.</param>
-public sealed record ParameterProblem(Parameter Parameter, string Message);
+/// <param name="Related">The other parameters of a rule that joins several (to point at one the user gave).</param>
+public sealed record ParameterProblem(Parameter Parameter, string Message, params Parameter[] Related);
 
 /// <summary>
 /// One scene or render parameter: its name, control-file key, CLI flag and aliases, unit, default, range check and
@@ -345,22 +346,22 @@ public static class Parameters
         SceneDescription scene = values.Scene;
         if (RayRequest.CheckDistance(scene.Spin, scene.ViewDistance, TraceSettings.Default) is string distance)
         {
-            return new ParameterProblem(Distance, distance);
+            return new ParameterProblem(Distance, distance, Spin);
         }
 
         if (scene.FieldOfView is null && !(scene.HalfFieldOfView < Math.PI / 2))
         {
-            return new ParameterProblem(CameraAperture, "must give a field of view below 180 degrees (0.02 * distance / aperture < pi/2)");
+            return new ParameterProblem(CameraAperture, "must give a field of view below 180 degrees (0.02 * distance / aperture < pi/2)", Distance, FieldOfView);
         }
 
         if ((scene.Effects & Effects.Disc) != 0 && scene.EffectiveDiscInner >= scene.DiscOuter)
         {
-            return new ParameterProblem(DiscInner, FormattableString.Invariant($"the disc's inner radius ({scene.EffectiveDiscInner:R}) must be below its outer radius ({scene.DiscOuter:R})"));
+            return new ParameterProblem(DiscInner, FormattableString.Invariant($"the disc's inner radius ({scene.EffectiveDiscInner:R}) must be below its outer radius ({scene.DiscOuter:R})"), DiscOuter, Spin, CounterRotating, EffectList);
         }
 
         if ((long)values.Render.Width * values.Render.Height > RenderSettings.MaxPixels)
         {
-            return new ParameterProblem(Width, FormattableString.Invariant($"width x height must be at most {RenderSettings.MaxPixels} pixels"));
+            return new ParameterProblem(Width, FormattableString.Invariant($"width x height must be at most {RenderSettings.MaxPixels} pixels"), Height);
         }
 
         return null;

@@ -62,6 +62,14 @@ public class ParametersTests
     }
 
     [Fact]
+    public void ARuleBetweenKeysPointsAtTheKeyTheFileGives()
+    {
+        // The inner edge is the default ISCO, the outer edge is given: the error stands on the outer edge's line.
+        ControlFileException e = Assert.Throws<ControlFileException>(() => Compile(["spin=0.9", "threshold=0.1", "discOuter=2"]));
+        Assert.StartsWith("x.control:8: discInner:", e.Message);
+    }
+
+    [Fact]
     public void AKeyGivenTwiceIsAnErrorNotALastWins()
     {
         ControlFileException e = Assert.Throws<ControlFileException>(() => Compile(["spin=0.5", "spin=0.6"]));
