@@ -92,7 +92,7 @@ public static class AtomicFile
 
             faults.Reached("temp-written");
             KeepMode(full, temp);
-            File.Move(temp, full, overwrite: true);
+            Replace(temp, full);
         }
         catch
         {
@@ -109,6 +109,45 @@ public static class AtomicFile
     {
         byte[] bytes = new UTF8Encoding(false).GetBytes(text);
         Write(path, s => s.Write(bytes), faults);
+    }
+
+    /// <summary>
+    /// Renames the temporary file over the target. On Windows a rename over a file another process has open is
+    /// refused whatever share mode that process used (File.Move, "Access is denied"), while File.Replace succeeds
+    /// when the reader shares delete, as every reader of ours does; and an antivirus or backup scanner may hold
+    /// the target for a moment, so the replace is retried for up to ten seconds with backoff.
+    /// </summary>
+    private static void Replace(string temp, string target)
+    {
+        if (!OperatingSystem.IsWindows())
+        {
+            File.Move(temp, target, overwrite: true);
+            return;
+        }
+
+        TimeSpan delay = TimeSpan.FromMilliseconds(10);
+        var watch = System.Diagnostics.Stopwatch.StartNew();
+        while (true)
+        {
+            try
+            {
+                if (File.Exists(target))
+                {
+                    File.Replace(temp, target, destinationBackupFileName: null, ignoreMetadataErrors: true);
+                }
+                else
+                {
+                    File.Move(temp, target);
+                }
+
+                return;
+            }
+            catch (Exception e) when ((e is UnauthorizedAccessException or IOException) && watch.Elapsed < TimeSpan.FromSeconds(10))
+            {
+                System.Threading.Thread.Sleep(delay);
+                delay = TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * 2, 500));
+            }
+        }
     }
 
     /// <summary>
