@@ -256,13 +256,9 @@ public sealed class RenderJob
 /// <param name="faults">A test's fault hook.</param>
 public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, IFaultHook faults) : IFrameProcessor
 {
-    /// <summary>Gets the report of the last frame rendered.</summary>
-    public RenderReport? LastReport { get; private set; }
-
     /// <inheritdoc />
     public string Process(int frame, CancellationToken cancel)
     {
-        ArgumentNullException.ThrowIfNull(job);
         (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
         (Texture? sky, Texture? disc) = textures(scene);
         Frame image = new FrameRenderer(scene, settings, sky, disc).Render(cancel);
@@ -271,7 +267,6 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         FrameImage.SavePng(image, path, faults);
         faults.Reached("png-written");
         RenderReport r = image.Report;
-        LastReport = r;
         return string.Create(CultureInfo.InvariantCulture,
             $"done in {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays ({r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s), {r.Undetermined} undetermined -> {path}");
     }

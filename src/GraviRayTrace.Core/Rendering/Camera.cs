@@ -64,6 +64,8 @@ public sealed class Camera
         _inclination = Math.Clamp(scene.ViewInclination, MinimumPolarAngle, 180 - MinimumPolarAngle);
         (double s, double c) = DetMath.SinCosPi(_inclination / 180);
         Metric = new KerrMetric(scene.Spin);
+        HasDisc = (scene.Effects & Effects.Disc) != 0;
+        DiscInner = scene.EffectiveDiscInner;
         _sin = s;
         _zamo = Metric.Zamo(scene.ViewDistance, s, c);
         _sqrtSigma = Math.Sqrt(_zamo.Sigma);
@@ -75,6 +77,12 @@ public sealed class Camera
 
     /// <summary>Gets the metric of the scene's hole (made once per frame).</summary>
     public KerrMetric Metric { get; }
+
+    /// <summary>Gets a value indicating whether the scene shows the disc.</summary>
+    public bool HasDisc { get; }
+
+    /// <summary>Gets the disc's inner radius (the scene's, else the ISCO of the disc's sense of rotation).</summary>
+    public double DiscInner { get; }
 
     /// <summary>Gets the camera's azimuth in radians (ViewAngle).</summary>
     public double Azimuth => _scene.ViewAngle * (Math.PI / 180);
@@ -108,27 +116,11 @@ public sealed class Camera
     /// <summary>The horizon and disc that end this scene's rays, made once per frame.</summary>
     /// <param name="settings">The integrator settings.</param>
     /// <returns>The bounds.</returns>
-    public TraceBounds Bounds(in TraceSettings settings)
-    {
-        bool disc = (_scene.Effects & Effects.Disc) != 0;
-        double inner = _scene.DiscInner ?? Metric.Isco(prograde: !_scene.CounterRotatingDisc);
-        return new TraceBounds(Metric, settings, disc, inner, _scene.DiscOuter);
-    }
+    public TraceBounds Bounds(in TraceSettings settings) => new(Metric, settings, HasDisc, DiscInner, _scene.DiscOuter);
 
     /// <summary>The <c>trace</c> contract's request for a pixel's ray, which traces it bit for bit as the renderer did.</summary>
     /// <param name="ray">The pixel's ray.</param>
     /// <returns>The request.</returns>
-    public RayRequest RequestFor(in PixelRay ray)
-    {
-        bool disc = (_scene.Effects & Effects.Disc) != 0;
-        return new RayRequest(
-            _scene.Spin,
-            _scene.ViewDistance,
-            _inclination,
-            ray.Alpha,
-            ray.Beta,
-            disc ? _scene.DiscInner ?? Metric.Isco(prograde: !_scene.CounterRotatingDisc) : null,
-            disc ? _scene.DiscOuter : null,
-            _scene.Tolerance);
-    }
+    public RayRequest RequestFor(in PixelRay ray) =>
+        new(_scene.Spin, _scene.ViewDistance, _inclination, ray.Alpha, ray.Beta, HasDisc ? DiscInner : null, HasDisc ? _scene.DiscOuter : null, _scene.Tolerance);
 }

@@ -52,7 +52,7 @@ public sealed class Shader
         _sky = sky;
         _disc = disc;
         _azimuth = camera.Azimuth;
-        _inner = scene.DiscInner ?? camera.Metric.Isco(prograde: !scene.CounterRotatingDisc);
+        _inner = camera.DiscInner;
         _outer = scene.DiscOuter;
         _temperature = scene.DiscTemperature;
         _white = _blackbody.Colour(WhitePoint);

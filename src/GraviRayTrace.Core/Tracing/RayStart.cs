@@ -31,7 +31,7 @@ public readonly struct TraceBounds
     public TraceBounds(in KerrMetric metric, in TraceSettings settings, bool hasDisc, double discInner, double discOuter)
     {
         Metric = metric;
-        StopRadius = metric.OuterHorizon * (1 + settings.HorizonMargin);
+        StopRadius = RayTracer.StopRadius(metric, settings);
         UStop = 1 / StopRadius;
         HasDisc = hasDisc;
         DiscInner = discInner;

@@ -31,8 +31,15 @@ public static class RayTracer
     /// <param name="spin">a.</param>
     /// <param name="settings">The settings.</param>
     /// <returns>r+ (1 + margin).</returns>
-    public static double StopRadius(double spin, in TraceSettings settings) =>
-        Kerr.OuterHorizon(spin) * (1 + settings.HorizonMargin);
+    public static double StopRadius(double spin, in TraceSettings settings) => StopRadiusOf(Kerr.OuterHorizon(spin), settings);
+
+    /// <summary>The radius at which a ray counts as fallen in, from a metric made once per frame.</summary>
+    /// <param name="metric">The metric (its horizon is cached).</param>
+    /// <param name="settings">The settings.</param>
+    /// <returns>r+ (1 + margin).</returns>
+    public static double StopRadius(in KerrMetric metric, in TraceSettings settings) => StopRadiusOf(metric.OuterHorizon, settings);
+
+    private static double StopRadiusOf(double outerHorizon, in TraceSettings settings) => outerHorizon * (1 + settings.HorizonMargin);
 
     /// <summary>Traces a ray of the <c>trace</c> contract (validate it first with <see cref="RayRequest.Validate"/>).</summary>
     /// <param name="request">The ray.</param>
