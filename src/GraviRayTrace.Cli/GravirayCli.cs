@@ -18,8 +18,22 @@ public static class GravirayCli
     /// <summary>Bad input: options, files or values. Nothing on disk was changed.</summary>
     public const int ExitBadInput = 2;
 
+    /// <summary>render: the worker went on to the end, but frames it may render are marked failed (see control status).</summary>
+    public const int ExitFramesFailed = 3;
+
     /// <summary>Gets or sets a value indicating whether output goes to a terminal (live progress) rather than a log.</summary>
     public static bool Interactive { get; set; }
+
+    /// <summary>
+    /// The byte stream under standard output, for a command that writes a file there ("-o -"): the stream under
+    /// <paramref name="output"/> when it is a stream writer, as Program's is.
+    /// </summary>
+    /// <param name="output">The command's output writer (flushed by the caller).</param>
+    /// <returns>The stream.</returns>
+    /// <exception cref="UsageException">The output is text only (it cannot carry a PNG).</exception>
+    public static Stream BinaryOutput(TextWriter output) => output is StreamWriter writer
+        ? writer.BaseStream
+        : throw new UsageException("--output: standard output here takes text only; name a file");
 
     /// <summary>Builds the root command with every subcommand.</summary>
     /// <returns>The root command.</returns>
@@ -70,6 +84,12 @@ public static class GravirayCli
         }
         catch (GraviRayTrace.Queue.ControlFileException e)
         {
+            error.WriteLine("error: " + e.Message);
+            return ExitBadInput;
+        }
+        catch (GraviRayTrace.IO.FileProblemException e)
+        {
+            // A path that is not a regular file (a folder, a link, a device) where one is read or written.
             error.WriteLine("error: " + e.Message);
             return ExitBadInput;
         }

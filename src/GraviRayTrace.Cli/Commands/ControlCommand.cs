@@ -152,10 +152,7 @@ public sealed class ControlCommand : Command
                 throw new UsageException($"{file.FullName} exists already; remove it or choose another name");
             }
 
-            if (file.Directory is { Exists: false } folder)
-            {
-                throw new UsageException($"folder does not exist: {folder.FullName}");
-            }
+            OutputFiles.Check("CONTROL_FILE", file);
 
             new ControlStore(file.FullName).Create(content);
             parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
@@ -178,7 +175,13 @@ public sealed class ControlCommand : Command
             int finished = file.Frames.Count(f => f.Value.Status == FrameStatus.Finished);
             var processing = file.Frames.Where(f => f.Value.Status == FrameStatus.Processing).ToList();
             int stale = processing.Count(f => f.Value.IsStale(now));
-            output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{store.Path}: {file.Frames.Count} frames: {pending} pending, {processing.Count} processing ({stale} stale), {finished} finished"));
+            var failed = file.Frames.Where(f => f.Value.Status == FrameStatus.Failed).ToList();
+            output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{store.Path}: {file.Frames.Count} frames: {pending} pending, {processing.Count} processing ({stale} stale), {finished} finished, {failed.Count} failed"));
+            foreach ((int frame, FrameEntry entry) in failed)
+            {
+                output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"  frame {frame}: failed on {entry.Holder} at {entry.FailedAt?.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}: {entry.Reason} (control reset --failed returns it)"));
+            }
+
             foreach ((int frame, FrameEntry entry) in processing)
             {
                 string lease = entry.LeaseExpiry is DateTimeOffset expiry
@@ -223,14 +226,15 @@ public sealed class ControlCommand : Command
         Argument<FileInfo> control = ControlArgument();
         var frames = new Option<string?>("--frames") { Description = "Return these frames to pending (any state), e.g. 10-20.", HelpName = "LIST" };
         var stale = new Option<bool>("--stale") { Description = "Return every processing frame whose lease has lapsed to pending." };
-        var command = new Command("reset", "Return chosen or stale frames to pending.") { control, frames, stale };
+        var failedOption = new Option<bool>("--failed") { Description = "Return every failed frame to pending (once its cause is fixed)." };
+        var command = new Command("reset", "Return chosen, stale or failed frames to pending.") { control, frames, stale, failedOption };
         command.SetAction(parse =>
         {
             string? list = parse.GetValue(frames);
-            bool staleOnly = parse.GetValue(stale);
-            if ((list is null) == !staleOnly)
+            bool staleOnly = parse.GetValue(stale), failedOnly = parse.GetValue(failedOption);
+            if ((list is not null ? 1 : 0) + (staleOnly ? 1 : 0) + (failedOnly ? 1 : 0) != 1)
             {
-                throw new UsageException("give --frames LIST or --stale");
+                throw new UsageException("give one of --frames LIST, --stale or --failed");
             }
 
             SortedSet<int>? chosen = null;
@@ -248,7 +252,7 @@ public sealed class ControlCommand : Command
                 var changes = new List<KeyValuePair<int, FrameEntry>>();
                 foreach ((int frame, FrameEntry entry) in file.Frames)
                 {
-                    bool pick = chosen is not null ? chosen.Contains(frame) : entry.IsStale(now);
+                    bool pick = chosen is not null ? chosen.Contains(frame) : failedOnly ? entry.Status == FrameStatus.Failed : entry.IsStale(now);
                     if (pick && entry.Status != FrameStatus.Pending)
                     {
                         changes.Add(new(frame, FrameEntry.Pending));

@@ -93,10 +93,8 @@ public sealed class PlotRaysCommand : Command
         }
 
         FileInfo png = parse.GetValue(OutputOption)!;
-        if (png.Directory is { Exists: false } folder)
-        {
-            throw new UsageException($"--output: folder does not exist: {folder.FullName}");
-        }
+        OutputFiles.Check("--output", png);
+        OutputFiles.Check("--output (the CSV beside it)", new FileInfo(Path.ChangeExtension(png.FullName, ".csv")));
 
         var rays = RayFan.Trace(settings);
         double extent = parse.GetValue(ExtentOption) is double e && e > 0 ? e : System.Math.Min(60, 1.2 * settings.Distance);

@@ -129,6 +129,7 @@ public sealed class RenderCommand : Command
                 output.WriteLine($"removed a killed worker's temporary file {stale}");
             }
             var processor = new FrameRenderProcessor(job, threads, Textures.For, faults);
+            FrameWorker? runner = null;
             if (GravirayCli.Interactive)
             {
                 IReadOnlyList<int> done = [];
@@ -138,18 +139,21 @@ public sealed class RenderCommand : Command
                     .Start(context =>
                     {
                         var log = new ProgressLog(context.AddTask("frames"));
-                        done = new FrameWorker(store, options, log).Run(processor, cancel.Token);
+                        runner = new FrameWorker(store, options, log);
+                        done = runner.Run(processor, cancel.Token);
                     });
                 AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {done.Count} frames"));
             }
             else
             {
                 var log = new LineLog(output, worker);
-                IReadOnlyList<int> done = new FrameWorker(store, options, log).Run(processor, cancel.Token);
+                runner = new FrameWorker(store, options, log);
+                IReadOnlyList<int> done = runner.Run(processor, cancel.Token);
                 log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {done.Count} frames"));
             }
 
-            return GravirayCli.ExitOk;
+            // The film is not whole while frames are marked failed: say so to a scheduler too.
+            return runner is { FailedCount: > 0 } ? GravirayCli.ExitFramesFailed : GravirayCli.ExitOk;
         }
         catch (OperationCanceledException)
         {

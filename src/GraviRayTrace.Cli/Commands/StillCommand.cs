@@ -36,7 +36,7 @@ public sealed class StillCommand : Command
     public ParameterOptions SceneOptions { get; } = new(ParameterUse.Still);
 
     /// <summary>Gets --output.</summary>
-    public Option<FileInfo> OutputOption { get; } = new("--output", "-o") { Description = "PNG file to write (written to a temporary file, then renamed into place).", DefaultValueFactory = _ => new FileInfo("still.png"), HelpName = "FILE.png" };
+    public Option<FileInfo> OutputOption { get; } = new("--output", "-o") { Description = "PNG file to write: written to a temporary file, then renamed into place; only a regular file is replaced (never a folder, link, FIFO or device). '-' writes the PNG to standard output (the report goes to standard error).", DefaultValueFactory = _ => new FileInfo("still.png"), HelpName = "FILE.png" };
 
     /// <summary>Gets --scene.</summary>
     public Option<string?> SceneOption { get; } = new("--scene") { Description = "Take the camera from a scene generator's path (for example DefaultPath); needs --frame and --fps." };
@@ -99,23 +99,33 @@ public sealed class StillCommand : Command
         SceneDescription scene = values.Scene;
         RenderSettings settings = values.Render;
         FileInfo target = parse.GetValue(OutputOption)!;
-        if (Directory.Exists(target.FullName))
+        bool toStandardOutput = OutputFiles.IsStandardOutput(target);
+        if (!toStandardOutput)
         {
-            throw new UsageException($"--output: {target.FullName} is a folder; name the PNG file to write");
-        }
-
-        if (target.Directory is { Exists: false } folder)
-        {
-            throw new UsageException($"--output: folder does not exist: {folder.FullName}");
+            OutputFiles.Check("--output", target);
         }
 
         (Texture? sky, Texture? disc) = LoadTextures(scene);
         var renderer = new FrameRenderer(scene, settings, sky, disc);
         Frame frame = renderer.Render();
-        FrameImage.SavePng(frame, target.FullName);
+        string written;
+        if (toStandardOutput)
+        {
+            // The PNG is standard output, so the report goes to standard error.
+            output.Flush();
+            FrameImage.WritePng(frame, GravirayCli.BinaryOutput(output));
+            output = parse.InvocationConfiguration.Error;
+            written = "standard output";
+        }
+        else
+        {
+            FrameImage.SavePng(frame, target.FullName);
+            written = target.FullName;
+        }
+
         RenderReport report = frame.Report;
         output.WriteLine(string.Create(CultureInfo.InvariantCulture,
-            $"{target.FullName}: {settings.Width}x{settings.Height} {settings.Quality}, {EffectNames.Format(scene.Effects)}; {report.Rays} rays ({report.RaysPerPixel:F2} per pixel), {report.Undetermined} undetermined, {report.Elapsed.TotalSeconds:F2} s ({report.Rays / report.Elapsed.TotalSeconds:F0} rays/s)"));
+            $"{written}: {settings.Width}x{settings.Height} {settings.Quality}, {EffectNames.Format(scene.Effects)}; {report.Rays} rays ({report.RaysPerPixel:F2} per pixel), {report.Undetermined} undetermined, {report.Elapsed.TotalSeconds:F2} s ({report.Rays / report.Elapsed.TotalSeconds:F0} rays/s)"));
         foreach (BadPixel bad in report.BadPixels)
         {
             output.WriteLine($"undetermined pixel ({bad.X}, {bad.Y}), drawn magenta; re-trace it with: {TraceCommand.CommandLine(bad.Request)}");

@@ -1,5 +1,7 @@
+using System;
 using System.CommandLine;
 using System.IO;
+using GraviRayTrace.IO;
 using GraviRayTrace.Rendering;
 
 namespace GraviRayTrace.Cli.Commands;
@@ -18,10 +20,12 @@ public sealed class TextureCommand : Command
         sky.SetAction(parse =>
         {
             FileInfo catalogue = parse.GetValue(CatalogueOption)!;
-            if (!catalogue.Exists)
+            if (FileKinds.InputProblem(catalogue.FullName) is string problem)
             {
-                throw new UsageException($"--catalogue: file not found: {catalogue.FullName}");
+                throw new UsageException($"--catalogue: {catalogue.FullName} {problem}");
             }
+
+            OutputFiles.Check("--output", parse.GetValue(SkyOutputOption)!);
 
             int width = parse.GetValue(SkyWidthOption);
             if (width < 16 || width > 16384 || width % 2 != 0)
@@ -29,7 +33,7 @@ public sealed class TextureCommand : Command
                 throw new UsageException("--width: must be an even number from 16 to 16384");
             }
 
-            Texture texture = TextureGenerators.Sky(TextureGenerators.ReadCatalogue(catalogue.FullName), width);
+            Texture texture = TextureGenerators.Sky(ReadCatalogue(catalogue.FullName), width);
             texture.SavePng(parse.GetValue(SkyOutputOption)!.FullName);
             return GravirayCli.ExitOk;
         });
@@ -41,6 +45,7 @@ public sealed class TextureCommand : Command
         disc.SetAction(parse =>
         {
             int width = parse.GetValue(DiscWidthOption), height = parse.GetValue(DiscHeightOption);
+            OutputFiles.Check("--output", parse.GetValue(DiscOutputOption)!);
             if (width < 4 || height < 4 || width > 16384 || height > 16384)
             {
                 throw new UsageException("--width/--height: must be from 4 to 16384");
@@ -52,6 +57,22 @@ public sealed class TextureCommand : Command
 
         Subcommands.Add(sky);
         Subcommands.Add(disc);
+    }
+
+    private static System.Collections.Generic.IReadOnlyList<Star> ReadCatalogue(string path)
+    {
+        try
+        {
+            return TextureGenerators.ReadCatalogue(path);
+        }
+        catch (FormatException e)
+        {
+            throw new UsageException("--catalogue: " + e.Message, e);
+        }
+        catch (FileProblemException e)
+        {
+            throw new UsageException("--catalogue: " + e.Message, e);
+        }
     }
 
     /// <summary>Gets --catalogue.</summary>

@@ -170,14 +170,9 @@ public sealed class TraceCommand : Command
             throw new UsageException("--path: only for a single ray (--alpha, --beta)");
         }
 
-        if (path is not null && Directory.Exists(path.FullName))
+        if (path is not null)
         {
-            throw new UsageException($"--path: {path.FullName} is a folder; name the CSV file to write");
-        }
-
-        if (path is not null && path.Directory is { Exists: false } pathFolder)
-        {
-            throw new UsageException($"--path: folder does not exist: {pathFolder.FullName}");
+            OutputFiles.Check("--path", path);
         }
 
         if (input is not null)

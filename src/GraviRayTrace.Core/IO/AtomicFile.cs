@@ -74,11 +74,18 @@ public static class AtomicFile
     /// <param name="path">The target file.</param>
     /// <param name="write">Writes the content to the given stream.</param>
     /// <param name="faults">A test's fault hook (null: none).</param>
+    /// <exception cref="FileProblemException">Something other than a regular file is at the path (a folder, a symbolic
+    /// link, a FIFO, a device): it is never replaced.</exception>
     public static void Write(string path, Action<Stream> write, IFaultHook? faults = null)
     {
         ArgumentNullException.ThrowIfNull(write);
         faults ??= NoFaults.Instance;
         string full = Path.GetFullPath(path);
+        if (FileKinds.OutputProblem(full) is string problem)
+        {
+            throw new FileProblemException(full, problem);
+        }
+
         string folder = Path.GetDirectoryName(full) ?? ".";
         string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + s_holder + "." + Guid.NewGuid().ToString("N") + Suffix);
         try

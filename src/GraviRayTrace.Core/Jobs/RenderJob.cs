@@ -260,11 +260,26 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
     public string Process(int frame, CancellationToken cancel)
     {
         (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
+        string path = job.FramePath(frame);
+
+        // Checked before the render, so no time is spent on a frame that cannot be written, and again by the write.
+        if (FileKinds.OutputProblem(path) is string problem)
+        {
+            throw new FrameFailedException($"{path} {problem}");
+        }
+
         (Texture? sky, Texture? disc) = textures(scene);
         Frame image = new FrameRenderer(scene, settings, sky, disc).Render(cancel);
         faults.Reached("rendered");
-        string path = job.FramePath(frame);
-        FrameImage.SavePng(image, path, faults);
+        try
+        {
+            FrameImage.SavePng(image, path, faults);
+        }
+        catch (FileProblemException e)
+        {
+            throw new FrameFailedException(e.Message, e);
+        }
+
         faults.Reached("png-written");
         RenderReport r = image.Report;
         return string.Create(CultureInfo.InvariantCulture,

@@ -17,16 +17,40 @@ public enum FrameStatus
 
     /// <summary>Its PNG is written in full.</summary>
     Finished = 3,
+
+    /// <summary>
+    /// It cannot be rendered as the files stand (a folder where its PNG goes, say): no worker takes it again until
+    /// <c>control reset</c> returns it to pending. Not a 2015 code: a 2015 reader skips it as not pending.
+    /// </summary>
+    Failed = 4,
 }
 
-/// <summary>One frame line: <c>{frame} {status}</c>, or <c>{frame} 2 {worker} {lease expiry}</c> while claimed.</summary>
+/// <summary>
+/// One frame line: <c>{frame} {status}</c>; <c>{frame} 2 {worker} {lease expiry}</c> while claimed;
+/// <c>{frame} 4 {worker} {time} {reason}</c> when it failed.
+/// </summary>
 /// <param name="Status">The state.</param>
-/// <param name="Holder">The worker holding it (processing only; null in a 2015 file).</param>
+/// <param name="Holder">The worker holding it (processing; null in a 2015 file) or that failed it.</param>
 /// <param name="LeaseExpiry">When the claim lapses (processing only; null in a 2015 file: such a claim never lapses by itself).</param>
-public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null)
+/// <param name="FailedAt">When it failed (failed only).</param>
+/// <param name="Reason">Why it failed (failed only): one line of text.</param>
+public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? FailedAt = null, string? Reason = null)
 {
     /// <summary>Gets a pending frame.</summary>
     public static FrameEntry Pending => new(FrameStatus.Pending);
+
+    /// <summary>A failed frame, its reason made one line (control characters become spaces, runs of them one).</summary>
+    /// <param name="worker">The worker that failed it.</param>
+    /// <param name="at">When.</param>
+    /// <param name="reason">Why.</param>
+    /// <returns>The entry.</returns>
+    public static FrameEntry Failure(string worker, DateTimeOffset at, string reason)
+    {
+        string line = string.Join(' ', (reason ?? string.Empty).Split((char[]?)null, StringSplitOptions.RemoveEmptyEntries)
+            .Select(w => new string(w.Select(c => char.IsControl(c) ? ' ' : c).ToArray()).Trim()).Where(w => w.Length > 0));
+        at = new DateTimeOffset(at.UtcTicks - (at.UtcTicks % TimeSpan.TicksPerMillisecond), TimeSpan.Zero);
+        return new FrameEntry(FrameStatus.Failed, worker, null, at, line.Length > 0 ? line : "unknown");
+    }
 
     /// <summary>Whether a processing frame's lease has lapsed at <paramref name="now"/>.</summary>
     /// <param name="now">The time.</param>
@@ -247,10 +271,17 @@ public sealed record ControlFile
             text.Append(' ').Append(entry.Holder);
             if (entry.LeaseExpiry is DateTimeOffset expiry)
             {
-                text.Append(' ').Append(expiry.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss.fff'Z'", CultureInfo.InvariantCulture));
+                text.Append(' ').Append(Time(expiry));
             }
         }
+        else if (entry.Status == FrameStatus.Failed)
+        {
+            text.Append(' ').Append(entry.Holder ?? "unknown").Append(' ').Append(Time(entry.FailedAt ?? DateTimeOffset.UnixEpoch))
+                .Append(' ').Append(entry.Reason ?? "unknown");
+        }
     }
+
+    private static string Time(DateTimeOffset time) => time.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss.fff'Z'", CultureInfo.InvariantCulture);
 
     /// <summary>The original text with changed frame lines replaced and new frames after the last frame line: linear.</summary>
     private string FormatOver(Layout layout)
@@ -361,10 +392,15 @@ public sealed record ControlFile
     private static (int Frame, FrameEntry Entry) ParseFrame(string line, string path, int number)
     {
         string[] parts = line.Split((char[]?)null, StringSplitOptions.RemoveEmptyEntries);
+        if (parts.Length >= 5 && parts[1] == "4")
+        {
+            return ParseFailed(line, path, number);
+        }
+
         if (parts.Length is not (2 or 4) || !int.TryParse(parts[0], NumberStyles.None, CultureInfo.InvariantCulture, out int frame)
             || !int.TryParse(parts[1], NumberStyles.None, CultureInfo.InvariantCulture, out int code) || code is < 1 or > 3)
         {
-            throw ControlFileException.At(path, number, $"expected a frame line '{{frame}} {{1|2|3}}' or '{{frame}} 2 {{worker}} {{lease expiry}}', not '{line}'");
+            throw ControlFileException.At(path, number, $"expected a frame line '{{frame}} {{1|2|3}}', '{{frame}} 2 {{worker}} {{lease expiry}}' or '{{frame}} 4 {{worker}} {{time}} {{reason}}', not '{line}'");
         }
 
         var status = (FrameStatus)code;
@@ -380,5 +416,36 @@ public sealed record ControlFile
         }
 
         return (frame, new FrameEntry(status, parts[2], expiry));
+    }
+
+    /// <summary><c>{frame} 4 {worker} {time} {reason}</c>: the reason is the rest of the line, spaces and all.</summary>
+    private static (int Frame, FrameEntry Entry) ParseFailed(string line, string path, int number)
+    {
+        int at = 0;
+        var fields = new string[4];
+        for (int f = 0; f < 4; f++)
+        {
+            while (at < line.Length && char.IsWhiteSpace(line[at]))
+            {
+                at++;
+            }
+
+            int start = at;
+            while (at < line.Length && !char.IsWhiteSpace(line[at]))
+            {
+                at++;
+            }
+
+            fields[f] = line[start..at];
+        }
+
+        string reason = line[at..].Trim();
+        if (!int.TryParse(fields[0], NumberStyles.None, CultureInfo.InvariantCulture, out int frame) || reason.Length == 0
+            || !DateTimeOffset.TryParse(fields[3], CultureInfo.InvariantCulture, DateTimeStyles.AssumeUniversal | DateTimeStyles.AdjustToUniversal, out DateTimeOffset failedAt))
+        {
+            throw ControlFileException.At(path, number, $"expected '{{frame}} 4 {{worker}} {{time, UTC ISO 8601}} {{reason}}', not '{line}'");
+        }
+
+        return (frame, new FrameEntry(FrameStatus.Failed, fields[2], null, failedAt, reason));
     }
 }

@@ -88,25 +88,24 @@ public sealed class ControlStore
     /// <summary>The most a control file may hold: 64 MiB, some 1.5 million frame lines.</summary>
     public const int MaxBytes = 64 << 20;
 
-    /// <summary>Reads at most <see cref="MaxBytes"/> (a control file linked to /dev/zero must not take all memory).</summary>
+    /// <summary>
+    /// Reads at most <see cref="MaxBytes"/> of a regular file (a control file that is a FIFO must not hang a worker,
+    /// one linked to /dev/zero must not take all memory).
+    /// </summary>
     private static string ReadBounded(string path)
     {
-        using var stream = new FileStream(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete, 1 << 16);
-        var buffer = new MemoryStream();
-        byte[] chunk = new byte[1 << 16];
-        int read;
-        while ((read = stream.Read(chunk, 0, chunk.Length)) > 0)
+        byte[] bytes;
+        try
         {
-            if (buffer.Length + read > MaxBytes)
-            {
-                throw new ControlFileException($"{path}: larger than {MaxBytes >> 20} MiB: not a control file");
-            }
-
-            buffer.Write(chunk, 0, read);
+            bytes = FileKinds.ReadBounded(path, MaxBytes);
+        }
+        catch (FileProblemException e)
+        {
+            throw new ControlFileException($"{path}: {e.Problem}: not a control file", e);
         }
 
         // Decoded without stripping a byte-order mark: it stays U+FEFF, which the parser notes and a rewrite keeps.
-        return new UTF8Encoding(false).GetString(buffer.GetBuffer(), 0, (int)buffer.Length);
+        return new UTF8Encoding(false).GetString(bytes);
     }
 
     /// <summary>

@@ -76,12 +76,40 @@ public interface IWorkerLog
     void Info(string message);
 }
 
+/// <summary>
+/// Thrown by a <see cref="IFrameProcessor"/> when this frame cannot be done as the files stand (its output path is a
+/// folder, say): the worker marks it failed with the reason and goes on with the other frames.
+/// </summary>
+public sealed class FrameFailedException : Exception
+{
+    /// <summary>Creates the exception.</summary>
+    public FrameFailedException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">Why the frame failed: one line, kept in the control file.</param>
+    public FrameFailedException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">Why the frame failed.</param>
+    /// <param name="innerException">The cause.</param>
+    public FrameFailedException(string message, Exception innerException)
+        : base(message, innerException)
+    {
+    }
+}
+
 /// <summary>Does the work of one claimed frame; the queue knows nothing of what that is.</summary>
 public interface IFrameProcessor
 {
     /// <summary>
     /// Processes a claimed frame, leaving its result in place before returning (the frame is marked finished only
-    /// after). Throws to hand the frame back; OperationCanceledException when cancelled.
+    /// after). Throws <see cref="FrameFailedException"/> when the frame cannot be done, to mark it failed and go on;
+    /// anything else hands the frame back and stops the worker; OperationCanceledException when cancelled.
     /// </summary>
     /// <param name="frame">The frame.</param>
     /// <param name="cancel">Cancels the work.</param>
@@ -133,6 +161,7 @@ public sealed class FrameWorker
         while (!cancel.IsCancellationRequested)
         {
             (int? frame, bool othersBusy, int remaining, int total) = Claim();
+            int failed = FailedCount;
             if (frame is not int n)
             {
                 if (othersBusy && _options.Wait)
@@ -142,7 +171,9 @@ public sealed class FrameWorker
                     continue;
                 }
 
-                _log.Info(othersBusy ? "nothing to claim; other workers are finishing the rest" : "every frame is finished");
+                _log.Info(othersBusy ? "nothing to claim; other workers are finishing the rest"
+                    : failed > 0 ? string.Create(CultureInfo.InvariantCulture, $"every frame is finished but {failed} failed (see control status; control reset --failed returns them)")
+                    : "every frame is finished");
                 break;
             }
 
@@ -154,6 +185,11 @@ public sealed class FrameWorker
                 using var renewal = new Timer(_ => Renew(n), null, _options.Lease / 3, _options.Lease / 3);
                 summary = processor.Process(n, cancel);
                 renewal.Change(Timeout.Infinite, Timeout.Infinite);
+            }
+            catch (FrameFailedException e)
+            {
+                Fail(n, e.Message);
+                continue;
             }
             catch (OperationCanceledException)
             {
@@ -192,10 +228,12 @@ public sealed class FrameWorker
             int total = 0, remaining = 0;
             bool othersBusy = false;
             int? pick = null;
+            int failed = 0;
             foreach ((int frame, FrameEntry entry) in mine)
             {
                 total++;
-                remaining += entry.Status == FrameStatus.Finished ? 0 : 1;
+                failed += entry.Status == FrameStatus.Failed ? 1 : 0;
+                remaining += entry.Status is FrameStatus.Finished or FrameStatus.Failed ? 0 : 1;
                 bool free = entry.Status == FrameStatus.Pending || entry.IsStale(now);
                 othersBusy |= entry.Status == FrameStatus.Processing && !entry.IsStale(now);
                 if (free && pick is null)
@@ -204,6 +242,7 @@ public sealed class FrameWorker
                 }
             }
 
+            FailedCount = failed;
             if (pick is not int n)
             {
                 return ((ControlFile?)null, ((int?)null, othersBusy, remaining, total));
@@ -263,6 +302,37 @@ public sealed class FrameWorker
         }
 
         return finished;
+    }
+
+    /// <summary>Gets how many of this worker's frames were failed at the last <see cref="Claim"/>.</summary>
+    public int FailedCount { get; private set; }
+
+    /// <summary>
+    /// Marks a frame this worker holds failed with the reason, so that no worker takes it again until it is reset;
+    /// a failure to write that is logged (the lease lapses and another worker meets the same problem).
+    /// </summary>
+    /// <param name="frame">The frame.</param>
+    /// <param name="reason">Why.</param>
+    public void Fail(int frame, string reason)
+    {
+        try
+        {
+            bool marked = _store.Update(f => Holds(f, frame)
+                ? (f.With(frame, FrameEntry.Failure(_options.Name, DateTimeOffset.UtcNow, reason)), true)
+                : ((ControlFile?)null, false));
+            _log.Info(marked
+                ? string.Create(CultureInfo.InvariantCulture, $"frame {frame} failed: {reason}; marked failed, going on")
+                : string.Create(CultureInfo.InvariantCulture, $"frame {frame} failed: {reason}; its line was reset or taken over meanwhile, left as it is"));
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
+        {
+            _log.Info($"frame {frame} failed ({reason}) but could not be marked so ({e.Message}); its lease will lapse");
+        }
+
+        lock (_held)
+        {
+            _held.Remove(frame);
+        }
     }
 
     /// <summary>Hands a frame this worker holds back to pending; a failure is logged (its lease will lapse).</summary>

@@ -1,4 +1,5 @@
 using System;
+using System.IO;
 using GraviRayTrace.IO;
 using SixLabors.ImageSharp;
 using SixLabors.ImageSharp.PixelFormats;
@@ -38,5 +39,15 @@ public static class FrameImage
     {
         using Image<Rgb24> image = ToImage(frame);
         AtomicFile.Write(path, stream => image.SaveAsPng(stream), faults);
+    }
+
+    /// <summary>Writes the frame as PNG to a stream (standard output, say).</summary>
+    /// <param name="frame">The frame.</param>
+    /// <param name="stream">Where to write.</param>
+    public static void WritePng(Frame frame, Stream stream)
+    {
+        using Image<Rgb24> image = ToImage(frame);
+        image.SaveAsPng(stream);
+        stream.Flush();
     }
 }

@@ -1,6 +1,10 @@
 using System;
 using System.IO;
+using GraviRayTrace.IO;
 using SixLabors.ImageSharp;
+using SixLabors.ImageSharp.Formats.Jpeg;
+using SixLabors.ImageSharp.Formats.Png;
+using SixLabors.ImageSharp.Memory;
 using SixLabors.ImageSharp.PixelFormats;
 
 namespace GraviRayTrace.Rendering;
@@ -69,23 +73,68 @@ public sealed class Texture
     /// <summary>Gets the height in texels.</summary>
     public int Height { get; }
 
-    /// <summary>Loads a PNG, JPEG or other image ImageSharp reads, after checking its size from the header.</summary>
+    /// <summary>The most bytes a texture file may hold: read in full before decoding.</summary>
+    public const long MaxFileBytes = 256L << 20;
+
+    /// <summary>
+    /// The most memory ImageSharp may take for any one buffer while decoding a texture: a 64-megapixel RGBA image
+    /// fits (256 MiB), a decompression bomb does not.
+    /// </summary>
+    public const int MaxDecodeMegabytes = 320;
+
+    // PNG and JPEG only: a GIF or TIFF decodes every frame, and a tiny file can ask for gigabytes.
+    private static readonly Configuration s_decoding = new(new PngConfigurationModule(), new JpegConfigurationModule())
+    {
+        MemoryAllocator = MemoryAllocator.Create(new MemoryAllocatorOptions { AllocationLimitMegabytes = MaxDecodeMegabytes }),
+    };
+
+    /// <summary>
+    /// Loads a PNG or JPEG texture: a regular file (through any links) of at most <see cref="MaxFileBytes"/>,
+    /// whole (a PNG's chunks run to IEND, a JPEG's data to its end marker), of at most <see cref="MaxPixels"/>
+    /// by its header, decoded within <see cref="MaxDecodeMegabytes"/> per buffer. Only the first image of a
+    /// file is read.
+    /// </summary>
     /// <param name="path">The file.</param>
     /// <returns>The texture.</returns>
-    /// <exception cref="TextureException">Missing, unreadable, corrupt or oversized file.</exception>
+    /// <exception cref="TextureException">Missing, not a regular file, corrupt, truncated, another format or too large.</exception>
     public static Texture Load(string path)
     {
-        if (!File.Exists(path))
+        ArgumentNullException.ThrowIfNull(path);
+        if (path.Length == 0)
         {
-            throw new TextureException($"texture not found: {path}");
+            throw new TextureException("texture path is empty");
+        }
+
+        byte[] bytes;
+        try
+        {
+            bytes = FileKinds.ReadBounded(path, MaxFileBytes);
+        }
+        catch (FileProblemException e)
+        {
+            throw new TextureException($"texture {e.Problem}: {path}", e);
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+        {
+            throw new TextureException($"texture cannot be read: {path} ({e.Message})", e);
+        }
+
+        if (WholenessProblem(bytes) is string problem)
+        {
+            throw new TextureException($"{problem}: {path}");
         }
 
         try
         {
-            IImageInfo? info = Image.Identify(path);
+            IImageInfo? info = Image.Identify(s_decoding, new MemoryStream(bytes, writable: false));
             if (info is null)
             {
-                throw new TextureException($"not an image ImageSharp can read: {path}");
+                throw new TextureException($"not a PNG or JPEG image: {path}");
+            }
+
+            if (info.Width < 1 || info.Height < 1)
+            {
+                throw new TextureException($"corrupt image: {path} claims {info.Width} x {info.Height} pixels");
             }
 
             if ((long)info.Width * info.Height > MaxPixels)
@@ -93,23 +142,69 @@ public sealed class Texture
                 throw new TextureException($"texture too large: {path} is {info.Width} x {info.Height}, more than {MaxPixels} pixels");
             }
 
-            using Image<Rgb24> image = Image.Load<Rgb24>(path);
-            byte[] bytes = new byte[3L * image.Width * image.Height];
-            image.CopyPixelDataTo(bytes);
-            return new Texture(image.Width, image.Height, bytes);
+            using Image<Rgb24> image = Image.Load<Rgb24>(s_decoding, new MemoryStream(bytes, writable: false));
+            byte[] texels = new byte[3L * image.Width * image.Height];
+            image.CopyPixelDataTo(texels);
+            return new Texture(image.Width, image.Height, texels);
         }
-        catch (UnknownImageFormatException e)
+        catch (TextureException)
         {
-            throw new TextureException($"not an image ImageSharp can read: {path} ({e.Message})", e);
+            throw;
         }
-        catch (InvalidImageContentException e)
+        catch (InvalidMemoryOperationException e)
         {
+            throw new TextureException($"texture too large to decode within {MaxDecodeMegabytes} MiB: {path}", e);
+        }
+        catch (Exception e) when (e is not OutOfMemoryException)
+        {
+            // A decoder's failure on hostile data may be any exception (bad zlib data, an index out of range): each
+            // means this file cannot be a texture, never a fault of the renderer.
             throw new TextureException($"corrupt image: {path} ({e.Message})", e);
         }
-        catch (ImageFormatException e)
+    }
+
+    /// <summary>
+    /// Why the bytes are not a whole PNG or JPEG, or null. ImageSharp 2.1 decodes a truncated file without
+    /// complaint and leaves the missing rows black, so the container is checked first: a PNG's signature and
+    /// chunks up to IEND, each within the file (their CRCs are checked by the decoder); a JPEG's start marker and an
+    /// end-of-image marker after its first scan.
+    /// </summary>
+    /// <param name="bytes">The file's bytes.</param>
+    /// <returns>The problem, or null.</returns>
+    public static string? WholenessProblem(ReadOnlySpan<byte> bytes)
+    {
+        ReadOnlySpan<byte> png = [0x89, (byte)'P', (byte)'N', (byte)'G', 0x0D, 0x0A, 0x1A, 0x0A];
+        if (bytes.StartsWith(png))
         {
-            throw new TextureException($"corrupt image: {path} ({e.Message})", e);
+            long at = png.Length;
+            while (at + 12 <= bytes.Length)
+            {
+                long length = System.Buffers.Binary.BinaryPrimitives.ReadUInt32BigEndian(bytes[(int)at..]);
+                ReadOnlySpan<byte> type = bytes.Slice((int)at + 4, 4);
+                at += 12 + length;
+                if (at > bytes.Length)
+                {
+                    return "truncated PNG (a chunk runs past the end of the file)";
+                }
+
+                if (type.SequenceEqual("IEND"u8))
+                {
+                    return null;
+                }
+            }
+
+            return "truncated PNG (no IEND chunk)";
         }
+
+        if (bytes.Length >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF)
+        {
+            ReadOnlySpan<byte> startOfScan = [0xFF, 0xDA];
+            ReadOnlySpan<byte> endOfImage = [0xFF, 0xD9];
+            int scan = bytes.IndexOf(startOfScan);
+            return scan >= 0 && bytes[scan..].LastIndexOf(endOfImage) > 0 ? null : "truncated JPEG (no end-of-image marker after its scan)";
+        }
+
+        return "not a PNG or JPEG image";
     }
 
     /// <summary>Bilinear sample at texel coordinates (x wraps, y clamps).</summary>

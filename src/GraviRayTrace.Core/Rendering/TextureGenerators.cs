@@ -1,7 +1,6 @@
 using System;
 using System.Collections.Generic;
 using System.Globalization;
-using System.IO;
 using GraviRayTrace.Numerics;
 
 namespace GraviRayTrace.Rendering;
@@ -19,15 +18,22 @@ public readonly record struct Star(double RightAscension, double Declination, do
 /// </summary>
 public static class TextureGenerators
 {
+    /// <summary>The most bytes a catalogue may hold (the shipped one is about 1.5 MB).</summary>
+    public const long MaxCatalogueBytes = 64L << 20;
+
     /// <summary>Reads the catalogue CSV (hip, ra, dec, mag, bv; lines starting with # are comments).</summary>
-    /// <param name="path">The file.</param>
+    /// <param name="path">The file: a regular file of at most <see cref="MaxCatalogueBytes"/>.</param>
     /// <returns>The stars.</returns>
+    /// <exception cref="FormatException">A line is not a star.</exception>
+    /// <exception cref="IO.FileProblemException">Not a regular file, or too large.</exception>
     public static IReadOnlyList<Star> ReadCatalogue(string path)
     {
         var stars = new List<Star>();
         int number = 0;
-        foreach (string line in File.ReadLines(path))
+        string text = new System.Text.UTF8Encoding(false).GetString(IO.FileKinds.ReadBounded(path, MaxCatalogueBytes));
+        foreach (string raw in text.Split('\n'))
         {
+            string line = raw.TrimEnd('\r');
             number++;
             if (line.Length == 0 || line[0] == '#' || line.StartsWith("hip,", StringComparison.Ordinal))
             {

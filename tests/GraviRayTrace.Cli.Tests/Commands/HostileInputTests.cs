@@ -16,6 +16,15 @@ public sealed class HostileInputTests : IDisposable
 
     private string Path0 => Path.Combine(_folder, "x.control");
 
+    /// <summary>A FIFO made with mkfifo(1) (.NET has no API for one).</summary>
+    private static string MakeFifo(string path)
+    {
+        using System.Diagnostics.Process mkfifo = System.Diagnostics.Process.Start("mkfifo", path);
+        mkfifo.WaitForExit();
+        Assert.Equal(0, mkfifo.ExitCode);
+        return path;
+    }
+
     [Theory]
     [InlineData("--worker", "a=b")]
     [InlineData("--worker", "two words")]
@@ -118,5 +127,92 @@ public sealed class HostileInputTests : IDisposable
         CliRun trace = CliRunner.Run("trace", "--alpha", "3", "--beta", "2", "--path", Path.Combine(_folder, "none", "x.csv"));
         Assert.Equal(2, trace.ExitCode);
         Assert.Contains("--path", trace.Error);
+    }
+
+    [Fact]
+    public void DashWritesThePngToStandardOutputAndTheReportToStandardError()
+    {
+        (CliRun run, byte[] png) = CliRunner.RunBinary("still", "-o", "-", "--width", "8", "--height", "6", "--quality", "Low");
+        Assert.True(run.ExitCode == 0, run.Error);
+        Assert.Equal(new byte[] { 0x89, (byte)'P', (byte)'N', (byte)'G' }, png[..4]);
+        Assert.StartsWith("standard output: 8x6 Low", run.Error);
+        Assert.False(File.Exists("-"));
+        string here = Path.Combine(_folder, "still.png");
+        Assert.Equal(0, CliRunner.Run("still", "-o", here, "--width", "8", "--height", "6", "--quality", "Low").ExitCode);
+        Assert.Equal(File.ReadAllBytes(here), png); // the same bytes either way
+    }
+
+    [Fact]
+    public void AFifoALinkOrADeviceAtAnOutputPathIsRefusedAndLeftAsItIs()
+    {
+        string fifo = MakeFifo(Path.Combine(_folder, "out.png"));
+        string target = Path.Combine(_folder, "target.png");
+        File.WriteAllText(target, "keep");
+        string link = Path.Combine(_folder, "link.png");
+        File.CreateSymbolicLink(link, target);
+        foreach (string path in new[] { fifo, link, "/dev/null" })
+        {
+            CliRun run = CliRunner.Run("still", "-o", path, "--width", "4", "--height", "4", "--quality", "Low");
+            Assert.Equal(2, run.ExitCode);
+            Assert.StartsWith($"error: --output: {path} is a", run.Error);
+        }
+
+        Assert.Equal(GraviRayTrace.IO.FileKind.Special, GraviRayTrace.IO.FileKinds.Of(fifo, followLinks: false));
+        Assert.Equal(GraviRayTrace.IO.FileKind.Special, GraviRayTrace.IO.FileKinds.Of("/dev/null", followLinks: false));
+        Assert.Equal("keep", File.ReadAllText(target));
+
+        CliRun trace = CliRunner.Run("trace", "--alpha", "3", "--beta", "2", "--path", fifo);
+        Assert.Equal(2, trace.ExitCode);
+        Assert.StartsWith("error: --path:", trace.Error);
+    }
+
+    [Fact]
+    public async System.Threading.Tasks.Task AFifoAsControlFileOrCatalogueIsRefusedNotWaitedOn()
+    {
+        string fifo = MakeFifo(Path0);
+        System.Threading.Tasks.Task<CliRun[]> runs = System.Threading.Tasks.Task.Run(() => new[]
+        {
+            CliRunner.Run("control", "status", fifo),
+            CliRunner.Run("render", fifo),
+            CliRunner.Run("texture", "sky", "--catalogue", fifo, "--output", Path.Combine(_folder, "sky.png")),
+        });
+        Assert.True(await System.Threading.Tasks.Task.WhenAny(runs, System.Threading.Tasks.Task.Delay(TimeSpan.FromSeconds(60))) == runs, "a command waited on a FIFO");
+        Assert.All(await runs, r => Assert.Equal(2, r.ExitCode));
+        Assert.All(await runs, r => Assert.Contains("FIFO", r.Error));
+        Assert.False(File.Exists(Path.Combine(_folder, "sky.png")));
+    }
+
+    [Fact]
+    public void ACatalogueThatIsNotOneIsABadOption()
+    {
+        string sky = Path.Combine(_folder, "sky.png");
+        CliRun run = CliRunner.Run("texture", "sky", "--catalogue", "/etc/hostname", "--output", sky);
+        Assert.Equal(2, run.ExitCode);
+        Assert.StartsWith("error: --catalogue: /etc/hostname:1: expected hip,ra,dec,mag,bv", run.Error);
+        Assert.False(File.Exists(sky));
+    }
+
+    [Fact]
+    public void AFolderWhereAFramesPngGoesFailsThatFrameAndTheWorkerGoesOn()
+    {
+        File.WriteAllText(Path0, Control.Replace("skyTexture=missing-sky.png\r\n", string.Empty, StringComparison.Ordinal));
+        Directory.CreateDirectory(Path.Combine(_folder, "frames", "frame00057.png"));
+        CliRun run = CliRunner.Run("render", Path0, "--worker", "w1");
+        Assert.True(run.ExitCode == GravirayCli.ExitFramesFailed, run.Output + run.Error);
+        Assert.Contains("frame 57 failed:", run.Output);
+        Assert.True(File.Exists(Path.Combine(_folder, "frames", "frame00000.png")));
+        string text = File.ReadAllText(Path0);
+        Assert.Contains("\r\n0 3\r\n57 4 w1 ", text); // the file keeps its CRLF lines
+        Assert.Contains("frame00057.png is a folder", text);
+
+        CliRun status = CliRunner.Run("control", "status", Path0);
+        Assert.Contains("1 finished, 1 failed", status.Output);
+        Assert.Contains("frame 57: failed on w1", status.Output);
+
+        // Once the cause is gone, reset --failed returns it and the next worker finishes the film.
+        Directory.Delete(Path.Combine(_folder, "frames", "frame00057.png"));
+        Assert.Contains("1 frames returned", CliRunner.Run("control", "reset", Path0, "--failed").Output);
+        Assert.Equal(0, CliRunner.Run("render", Path0).ExitCode);
+        Assert.Contains("2 finished, 0 failed", CliRunner.Run("control", "status", Path0).Output);
     }
 }

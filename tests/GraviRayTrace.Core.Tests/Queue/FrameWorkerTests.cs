@@ -101,6 +101,43 @@ public sealed class FrameWorkerTests : IDisposable
         Assert.All(file.Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status)); // the original is unchanged
     }
 
+    [Fact]
+    public void AFrameThatCannotBeDoneIsMarkedFailedAndTheOthersGoOn()
+    {
+        ControlStore store = Store("0 1\n1 1\n2 1\n");
+        var processor = new Callback(frame =>
+        {
+            if (frame == 1)
+            {
+                throw new FrameFailedException("frames/frame00001.png is a folder;\nname the file");
+            }
+        });
+        var worker = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(60)), new Log());
+        IReadOnlyList<int> done = worker.Run(processor, CancellationToken.None);
+
+        Assert.Equal(new[] { 0, 2 }, done.Order());
+        Assert.Equal(1, worker.FailedCount);
+        FrameEntry failed = store.Read().Frames[1];
+        Assert.Equal(FrameStatus.Failed, failed.Status);
+        Assert.Equal("w", failed.Holder);
+        Assert.Equal("frames/frame00001.png is a folder; name the file", failed.Reason); // one line in the file
+        Assert.Equal(FrameStatus.Finished, store.Read().Frames[2].Status);
+    }
+
+    [Fact]
+    public void AFailedLineRoundTripsWithItsReasonAsWritten()
+    {
+        string text = "DefaultPath\nframes\n160 120\n25\nLow\n0 4 pc-7:12 2026-12-15T10:00:00.123Z it  has  spaces, a=b and 2 3\n1 3\n";
+        ControlFile file = ControlFile.Parse(text, "c");
+        Assert.Equal(new FrameEntry(FrameStatus.Failed, "pc-7:12", null, new DateTimeOffset(2026, 12, 15, 10, 0, 0, 123, TimeSpan.Zero), "it  has  spaces, a=b and 2 3"), file.Frames[0]);
+        Assert.Equal(text, file.Format());
+
+        ControlFile rewritten = file.With(1, FrameEntry.Failure("w", file.Frames[0].FailedAt!.Value, "x\r\n0 3"));
+        ControlFile again = ControlFile.Parse(rewritten.Format(), "c");
+        Assert.Equal(rewritten.Frames, again.Frames);
+        Assert.Equal("x 0 3", again.Frames[1].Reason);
+    }
+
     private ControlStore Store(string frames)
     {
         string path = Path.Combine(_folder, Guid.NewGuid().ToString("N") + ".control");

@@ -120,6 +120,91 @@ public sealed class TextureTests : IDisposable
         Assert.Contains("30000 x 30000", e.Message);
     }
 
+    /// <summary>A whole 16 x 8 grey RGB PNG, built chunk by chunk so that parts of it can be spoiled.</summary>
+    private static byte[] Png(int headerWidth = 16, byte[]? idat = null)
+    {
+        byte[] rows = new byte[8 * (1 + (3 * 16))];
+        for (int y = 0; y < 8; y++)
+        {
+            rows.AsSpan((y * 49) + 1, 48).Fill(0x80);
+        }
+
+        var compressed = new MemoryStream();
+        using (var z = new System.IO.Compression.ZLibStream(compressed, System.IO.Compression.CompressionLevel.Optimal, leaveOpen: true))
+        {
+            z.Write(rows);
+        }
+
+        var png = new MemoryStream();
+        png.Write([0x89, 0x50, 0x4E, 0x47, 0x0D, 0x0A, 0x1A, 0x0A]);
+        byte[] ihdr = new byte[13];
+        BinaryPrimitives.WriteInt32BigEndian(ihdr, headerWidth);
+        BinaryPrimitives.WriteInt32BigEndian(ihdr.AsSpan(4), 8);
+        ihdr[8] = 8;
+        ihdr[9] = 2;
+        WriteChunk(png, "IHDR", ihdr);
+        WriteChunk(png, "IDAT", idat ?? compressed.ToArray());
+        WriteChunk(png, "IEND", []);
+        return png.ToArray();
+    }
+
+    [Fact]
+    public void AWholePngLoads()
+    {
+        string path = Path.Combine(_folder, "good.png");
+        File.WriteAllBytes(path, Png());
+        Texture texture = Texture.Load(path);
+        Assert.Equal((16, 8), (texture.Width, texture.Height));
+        Assert.Equal(Srgb.ToLinear(0x80), texture.Texel(15, 7).R);
+    }
+
+    public static TheoryData<string, string> CorruptFiles => new()
+    {
+        { "truncated", "truncated PNG" },
+        { "bad-zlib", "corrupt image" },
+        { "width-0", "corrupt image" },
+        { "gif", "not a PNG or JPEG" },
+        { "truncated-jpeg", "truncated JPEG" },
+        { "empty", "not a PNG or JPEG" },
+    };
+
+    [Theory]
+    [MemberData(nameof(CorruptFiles))]
+    public void EveryCorruptTextureIsAClearErrorNotACrashOrAHalfBlackSky(string kind, string message)
+    {
+        byte[] good = Png();
+        byte[] bytes = kind switch
+        {
+            "truncated" => good[..(good.Length / 2)],
+            "bad-zlib" => Png(idat: [0x78, 0x9C, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF]),
+            "width-0" => Png(headerWidth: 0),
+
+            // A 940-byte GIF may declare 65535 x 65535 frames; only PNG and JPEG are decoded at all.
+            "gif" => [.. "GIF89a"u8, 0xFF, 0xFF, 0xFF, 0xFF, 0, 0, 0, (byte)';'],
+            "truncated-jpeg" => [0xFF, 0xD8, 0xFF, 0xE0, 0, 16, .. "JFIF"u8, 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 0xFF, 0xDA, 0, 8, 1, 2, 3],
+            _ => [],
+        };
+        string path = Path.Combine(_folder, kind + ".img");
+        File.WriteAllBytes(path, bytes);
+        TextureException e = Assert.Throws<TextureException>(() => Texture.Load(path));
+        Assert.Contains(message, e.Message);
+        Assert.Contains(path, e.Message);
+    }
+
+    [Fact]
+    public void LinksThatLeadNowhereAreMissingTexturesAndAFifoIsRefused()
+    {
+        string dangling = Path.Combine(_folder, "dangling.png");
+        File.CreateSymbolicLink(dangling, Path.Combine(_folder, "nothing.png"));
+        string loop = Path.Combine(_folder, "loop.png");
+        File.CreateSymbolicLink(loop, loop);
+        string fifo = GraviRayTrace.Tests.IO.FileKindTests.MakeFifo(Path.Combine(_folder, "fifo.png"));
+        Assert.Contains("not found", Assert.Throws<TextureException>(() => Texture.Load(dangling)).Message);
+        Assert.Contains("not found", Assert.Throws<TextureException>(() => Texture.Load(loop)).Message);
+        Assert.Contains("FIFO", Assert.Throws<TextureException>(() => Texture.Load(fifo)).Message);
+        Assert.Contains("empty", Assert.Throws<TextureException>(() => Texture.Load(string.Empty)).Message);
+    }
+
     private static void WriteChunk(Stream stream, string type, byte[] data)
     {
         byte[] length = new byte[4];

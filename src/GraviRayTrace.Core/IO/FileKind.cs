@@ -1,0 +1,299 @@
+using System;
+using System.IO;
+using System.Runtime.InteropServices;
+
+namespace GraviRayTrace.IO;
+
+/// <summary>What a path names, as the file system says (a symbolic link itself, or what it leads to).</summary>
+public enum FileKind
+{
+    /// <summary>Nothing, or a link that leads nowhere.</summary>
+    Missing,
+
+    /// <summary>A regular file: the only kind graviray reads or replaces.</summary>
+    Regular,
+
+    /// <summary>A folder.</summary>
+    Directory,
+
+    /// <summary>A symbolic link (asked without following links).</summary>
+    SymbolicLink,
+
+    /// <summary>A FIFO, a device, a socket: opening one may block forever or never end.</summary>
+    Special,
+
+    /// <summary>A chain of symbolic links that loops.</summary>
+    LinkLoop,
+}
+
+/// <summary>
+/// Tells regular files from everything else before graviray opens or replaces a path: a FIFO blocks an open
+/// forever, /dev/zero never ends, and a rename over /dev/null (as root) replaces the device.
+/// </summary>
+/// <remarks>
+/// .NET's file APIs cannot tell a FIFO or a device from an empty file on Unix (both read as length 0 and
+/// attributes Normal), so on Unix the kind comes from stat(2) and lstat(2) through the runtime's own native shim
+/// (libSystem.Native, the library .NET's FileStatus uses; its FileStatus struct is platform-neutral). Were the shim
+/// not there, the kind falls back to what .NET can see, and the bounded reads still stop a device that never ends.
+/// The check and the open are two steps, so a path swapped between them is not caught: the bounded read and the
+/// lock are what hold then.
+/// </remarks>
+public static class FileKinds
+{
+    private const int ModeTypeMask = 0xF000;
+    private const int ModeRegular = 0x8000;
+    private const int ModeDirectory = 0x4000;
+    private const int ModeLink = 0xA000;
+    private const int ErrnoLoopLinux = 40;
+    private const int ErrnoLoopMac = 62;
+
+    private static bool s_noShim;
+
+    /// <summary>What a path is.</summary>
+    /// <param name="path">The path.</param>
+    /// <param name="followLinks">True: what a symbolic link leads to; false: the link itself.</param>
+    /// <returns>The kind.</returns>
+    public static FileKind Of(string path, bool followLinks)
+    {
+        ArgumentNullException.ThrowIfNull(path);
+        if (OperatingSystem.IsWindows())
+        {
+            return OfWindows(path, followLinks);
+        }
+
+        if (!s_noShim)
+        {
+            try
+            {
+                int rc = followLinks ? Native.Stat(path, out Native.FileStatus status) : Native.LStat(path, out status);
+                if (rc != 0)
+                {
+                    int errno = Marshal.GetLastPInvokeError();
+                    return errno is ErrnoLoopLinux or ErrnoLoopMac ? FileKind.LinkLoop : FileKind.Missing;
+                }
+
+                return (status.Mode & ModeTypeMask) switch
+                {
+                    ModeRegular => FileKind.Regular,
+                    ModeDirectory => FileKind.Directory,
+                    ModeLink => FileKind.SymbolicLink,
+                    _ => FileKind.Special,
+                };
+            }
+            catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
+            {
+                s_noShim = true;
+            }
+        }
+
+        return OfManaged(path, followLinks);
+    }
+
+    /// <summary>
+    /// Why a path cannot be read as an input file, or null when it is a regular file (through any links).
+    /// </summary>
+    /// <param name="path">The path.</param>
+    /// <returns>The problem, phrased to follow the path ("not found", "is a folder", ...), or null.</returns>
+    public static string? InputProblem(string path) => Of(path, followLinks: true) switch
+    {
+        FileKind.Regular => null,
+        FileKind.Missing => Of(path, followLinks: false) == FileKind.SymbolicLink ? "not found (a symbolic link to nothing)" : "not found",
+        FileKind.Directory => "is a folder, not a file",
+        FileKind.LinkLoop => "not found (its symbolic links loop)",
+        _ => "is a FIFO, device or socket, not a regular file",
+    };
+
+    /// <summary>
+    /// Why graviray may not write a file at a path, or null when nothing is there or a regular file is (which it
+    /// replaces). Only regular files are replaced: never a device, a FIFO, a folder or a symbolic link.
+    /// </summary>
+    /// <param name="path">The path.</param>
+    /// <returns>The problem, phrased to follow the path, or null.</returns>
+    public static string? OutputProblem(string path)
+    {
+        ArgumentNullException.ThrowIfNull(path);
+        if (OperatingSystem.IsWindows() && IsWindowsDevice(path))
+        {
+            return "is a device name; graviray writes only regular files";
+        }
+
+        return Of(path, followLinks: false) switch
+        {
+            FileKind.Missing or FileKind.Regular => null,
+            FileKind.Directory => "is a folder; name the file to write",
+            FileKind.SymbolicLink or FileKind.LinkLoop => "is a symbolic link; graviray replaces only regular files (remove the link, or name its target)",
+            _ => "is a FIFO, device or socket; graviray writes only regular files",
+        };
+    }
+
+    /// <summary>
+    /// Reads a whole regular file of at most <paramref name="maxBytes"/>, sharing it with writers and with a replace
+    /// (FileShare.ReadWrite | Delete, so that on Windows a worker's File.Replace is not refused while we read).
+    /// </summary>
+    /// <param name="path">The file.</param>
+    /// <param name="maxBytes">The most it may hold.</param>
+    /// <returns>Its bytes.</returns>
+    /// <exception cref="FileProblemException">It is not a regular file, or is larger.</exception>
+    public static byte[] ReadBounded(string path, long maxBytes)
+    {
+        if (InputProblem(path) is string problem)
+        {
+            throw new FileProblemException(path, problem);
+        }
+
+        using var stream = new FileStream(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete, 1 << 16);
+        var buffer = new MemoryStream();
+        byte[] chunk = new byte[1 << 16];
+        int read;
+        while ((read = stream.Read(chunk, 0, chunk.Length)) > 0)
+        {
+            if (buffer.Length + read > maxBytes)
+            {
+                throw new FileProblemException(path, $"is larger than {Size(maxBytes)}");
+            }
+
+            buffer.Write(chunk, 0, read);
+        }
+
+        return buffer.ToArray();
+    }
+
+    private static string Size(long bytes) => bytes >= 1 << 20 ? $"{bytes >> 20} MiB" : $"{bytes} bytes";
+
+    /// <summary>CON, PRN, AUX, NUL, COM0-9, LPT0-9 (with any extension) and the \\.\ device namespace.</summary>
+    private static bool IsWindowsDevice(string path)
+    {
+        if (path.StartsWith(@"\\.\", StringComparison.Ordinal) || path.StartsWith(@"\\?\GLOBALROOT", StringComparison.OrdinalIgnoreCase))
+        {
+            return true;
+        }
+
+        string name = Path.GetFileName(path);
+        int dot = name.IndexOf('.', StringComparison.Ordinal);
+        string stem = (dot >= 0 ? name[..dot] : name).TrimEnd(' ').ToUpperInvariant();
+        return stem is "CON" or "PRN" or "AUX" or "NUL" or "CONIN$" or "CONOUT$"
+            || (stem.Length == 4 && (stem.StartsWith("COM", StringComparison.Ordinal) || stem.StartsWith("LPT", StringComparison.Ordinal)) && char.IsAsciiDigit(stem[3]));
+    }
+
+    private static FileKind OfWindows(string path, bool followLinks)
+    {
+        if (IsWindowsDevice(path))
+        {
+            return FileKind.Special;
+        }
+
+        return OfManaged(path, followLinks);
+    }
+
+    private static FileKind OfManaged(string path, bool followLinks)
+    {
+        var info = new FileInfo(path);
+        if (!info.Exists && !System.IO.Directory.Exists(path) && info.LinkTarget is null)
+        {
+            return FileKind.Missing;
+        }
+
+        if (info.LinkTarget is not null)
+        {
+            if (!followLinks)
+            {
+                return FileKind.SymbolicLink;
+            }
+
+            try
+            {
+                FileSystemInfo? target = info.ResolveLinkTarget(returnFinalTarget: true);
+                if (target is null || !target.Exists)
+                {
+                    return FileKind.Missing;
+                }
+
+                return target.Attributes.HasFlag(FileAttributes.Directory) ? FileKind.Directory : FileKind.Regular;
+            }
+            catch (IOException)
+            {
+                return FileKind.LinkLoop;
+            }
+        }
+
+        return info.Exists ? FileKind.Regular : FileKind.Directory;
+    }
+
+    private static class Native
+    {
+        [DllImport("libSystem.Native", EntryPoint = "SystemNative_Stat", SetLastError = true)]
+        public static extern int Stat([MarshalAs(UnmanagedType.LPUTF8Str)] string path, out FileStatus status);
+
+        [DllImport("libSystem.Native", EntryPoint = "SystemNative_LStat", SetLastError = true)]
+        public static extern int LStat([MarshalAs(UnmanagedType.LPUTF8Str)] string path, out FileStatus status);
+
+        /// <summary>System.Native's FileStatus (src/native/libs/System.Native/pal_io.h): the same on every platform.</summary>
+        [StructLayout(LayoutKind.Sequential)]
+        public struct FileStatus
+        {
+            public int Flags;
+            public int Mode;
+            public uint Uid;
+            public uint Gid;
+            public long Size;
+            public long ATime;
+            public long ATimeNsec;
+            public long MTime;
+            public long MTimeNsec;
+            public long CTime;
+            public long CTimeNsec;
+            public long BirthTime;
+            public long BirthTimeNsec;
+            public long Dev;
+            public long RDev;
+            public long Ino;
+            public uint UserFlags;
+        }
+    }
+}
+
+/// <summary>A path that is not what graviray may read or write: names the path and what it is.</summary>
+public sealed class FileProblemException : IOException
+{
+    /// <summary>Creates the exception.</summary>
+    public FileProblemException()
+    {
+        Path = string.Empty;
+        Problem = string.Empty;
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    public FileProblemException(string message)
+        : base(message)
+    {
+        Path = string.Empty;
+        Problem = message;
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public FileProblemException(string message, Exception innerException)
+        : base(message, innerException)
+    {
+        Path = string.Empty;
+        Problem = message;
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="path">The path.</param>
+    /// <param name="problem">What is wrong with it ("is a folder", ...).</param>
+    public FileProblemException(string path, string problem)
+        : base($"{path}: {problem}")
+    {
+        Path = path;
+        Problem = problem;
+    }
+
+    /// <summary>Gets the path.</summary>
+    public string Path { get; }
+
+    /// <summary>Gets what is wrong with it.</summary>
+    public string Problem { get; }
+}
