@@ -191,6 +191,19 @@ public sealed class ControlCommand : Command
             }
 
             output.WriteLine("ETA: " + Eta(store, file, finished, pending + processing.Count));
+
+            // The counts are shown whatever the settings say (so a broken file can be seen and repaired), but a file
+            // no worker can render is not reported as fine.
+            try
+            {
+                RenderJob.Compile(file, store.Path, allowOutside: true);
+            }
+            catch (ControlFileException e)
+            {
+                parse.InvocationConfiguration.Error.WriteLine("error: workers will refuse this file: " + e.Message);
+                return GravirayCli.ExitBadInput;
+            }
+
             return GravirayCli.ExitOk;
         });
         return command;

@@ -111,6 +111,11 @@ public sealed class RenderCommand : Command
         {
             // The control file is compiled once; every frame this worker may render is checked before it claims any.
             RenderJob job = RenderJob.Read(store, parse.GetValue(AllowOutsideOption));
+            if (job.Render.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
+            {
+                throw new UsageException($"{store.Path}:{job.SizeLine}: {memory}");
+            }
+
             job.CheckOutputFolder();
             ControlFile file = store.Read();
             if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)

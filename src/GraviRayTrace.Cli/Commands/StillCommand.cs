@@ -105,6 +105,11 @@ public sealed class StillCommand : Command
             OutputFiles.Check("--output", target);
         }
 
+        if (settings.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
+        {
+            throw new UsageException("--width/--height: " + memory);
+        }
+
         (Texture? sky, Texture? disc) = LoadTextures(scene);
         var renderer = new FrameRenderer(scene, settings, sky, disc);
         Frame frame = renderer.Render();

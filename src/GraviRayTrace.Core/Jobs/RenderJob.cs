@@ -47,6 +47,9 @@ public sealed class RenderJob
     /// <summary>Gets the render settings of every frame (threads: all cores).</summary>
     public RenderSettings Render => _base.Render;
 
+    /// <summary>Gets the line of the control file that gives the frame size (for messages).</summary>
+    public int SizeLine { get; private init; }
+
     /// <summary>The PNG file of a frame in an output folder.</summary>
     /// <param name="folder">The output folder.</param>
     /// <param name="frame">The frame.</param>
@@ -153,7 +156,7 @@ public sealed class RenderJob
             }
         }
 
-        return new RenderJob(path, generator, output, fps, values);
+        return new RenderJob(path, generator, output, fps, values) { SizeLine = sizeLine.Line };
     }
 
     /// <summary>Whether a path a control file names lies outside the control file's folder, or is a symbolic link.</summary>

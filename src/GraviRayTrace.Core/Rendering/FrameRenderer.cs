@@ -34,6 +34,18 @@ public sealed record RenderSettings(int Width, int Height, QualityMode Quality, 
     /// <summary>The most pixels a frame may have.</summary>
     public const long MaxPixels = 100_000_000;
 
+    /// <summary>
+    /// Bytes a render of a frame this size holds at its peak, with headroom: per pixel the linear colour (24 bytes),
+    /// High's edge mask (1), the 8-bit image the PNG is encoded from (3), and the block corners (under 1).
+    /// </summary>
+    public long BytesNeeded => 32L * Width * Height;
+
+    /// <summary>Why a frame this size cannot be rendered with <paramref name="availableBytes"/> of memory, or null.</summary>
+    /// <param name="availableBytes">The memory the process may use (GC's TotalAvailableMemoryBytes).</param>
+    /// <returns>The problem, or null.</returns>
+    public string? MemoryProblem(long availableBytes) => BytesNeeded <= availableBytes / 2 ? null : FormattableString.Invariant(
+        $"a {Width} x {Height} frame needs about {BytesNeeded / (1 << 20)} MiB to render, more than half of the {availableBytes / (1 << 20)} MiB this machine lets graviray use");
+
     /// <summary>The most threads a render may ask for.</summary>
     public const int MaxThreads = 1024;
 

@@ -215,4 +215,19 @@ public sealed class HostileInputTests : IDisposable
         Assert.Equal(0, CliRunner.Run("render", Path0).ExitCode);
         Assert.Contains("2 finished, 0 failed", CliRunner.Run("control", "status", Path0).Output);
     }
+
+    [Fact]
+    public void AFrameTooLargeToRenderIsRefusedByStatusAndRenderBeforeAnyClaim()
+    {
+        File.WriteAllText(Path0, "DefaultPath\nframes\n100000 100000\n25\nLow\n0 1\n");
+        byte[] before = File.ReadAllBytes(Path0);
+        CliRun status = CliRunner.Run("control", "status", Path0);
+        Assert.Equal(2, status.ExitCode);
+        Assert.Contains("1 pending", status.Output);
+        Assert.Contains("x.control:3: width: width x height must be at most", status.Error);
+        CliRun render = CliRunner.Run("render", Path0);
+        Assert.Equal(2, render.ExitCode);
+        Assert.Contains("x.control:3:", render.Error);
+        Assert.Equal(before, File.ReadAllBytes(Path0));
+    }
 }

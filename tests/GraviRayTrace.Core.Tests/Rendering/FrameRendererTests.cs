@@ -45,6 +45,15 @@ public class FrameRendererTests
     }
 
     [Fact]
+    public void AFrameNeedingMoreThanHalfTheMemoryIsRefusedBeforeItIsRendered()
+    {
+        var largest = new RenderSettings(10_000, 10_000, QualityMode.High); // RenderSettings.MaxPixels
+        Assert.Equal(3_200_000_000, largest.BytesNeeded);
+        Assert.Null(largest.MemoryProblem(8L << 30));
+        Assert.Contains("10000 x 10000 frame needs about 3051 MiB", largest.MemoryProblem(4L << 30));
+    }
+
+    [Fact]
     public void ANonRotatingHoleGivesAMirrorSymmetricImage()
     {
         // a = 0 with a disc whose colour depends on r only: left and right are mirror images.
