@@ -30,7 +30,7 @@ public sealed class RenderCommand : Command
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
         Arguments.Add(ControlArgument);
-        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, AllowOutsideOption })
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
         {
             Options.Add(option);
         }
@@ -61,6 +61,9 @@ public sealed class RenderCommand : Command
 
     /// <summary>Gets --allow-outside.</summary>
     public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "Trust the control file to name an output folder and textures outside its own folder, or through symbolic links (off: see the README's trust model)." };
+
+    /// <summary>Gets --owner-lock.</summary>
+    public Option<bool> OwnerLockOption { get; } = new("--owner-lock") { Description = "Always take CONTROL.lock.owner (a lock that needs no flock) as well. Workers do this by themselves when they find the share's locks do not exclude; see the README's \"Shares that do not lock\"." };
 
     /// <summary>Gets --lock-timeout.</summary>
     public Option<double> LockTimeoutOption { get; } = new("--lock-timeout") { Description = "Seconds to keep trying for the control file's lock before giving up.", DefaultValueFactory = _ => 60.0 };
@@ -95,7 +98,15 @@ public sealed class RenderCommand : Command
 
         SortedSet<int>? frames = Frames(parse);
         IFaultHook faults = EnvironmentFaultHook.FromEnvironment();
-        var store = new ControlStore(control.FullName) { LockTimeout = TimeSpan.FromSeconds(lockTimeout), Faults = faults };
+        TextWriter warnings = parse.InvocationConfiguration.Error;
+        var store = new ControlStore(control.FullName)
+        {
+            LockTimeout = TimeSpan.FromSeconds(lockTimeout),
+            Faults = faults,
+            AlwaysOwnerFile = parse.GetValue(OwnerLockOption),
+            Holder = worker,
+            Warning = message => warnings.WriteLine("warning: " + message),
+        };
         var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), parse.GetValue(WaitOption), frames);
 
         using var cancel = new CancellationTokenSource();

@@ -43,12 +43,18 @@ public sealed class ControlLockTimeoutException : Exception
 /// <para>Updates: under the lock, the control file is read, changed, written to a temporary file in the same folder,
 /// flushed and renamed over it (<see cref="AtomicFile"/>), so a reader sees the old file or the new one, never half,
 /// and a worker killed at any point leaves a file that parses.</para>
+/// <para>Shares where flock does not exclude: the first time a store takes its lock it opens the lock file a second
+/// time; if that open succeeds, flock is not excluding (NFS mounted <c>nolock</c>, some FUSE and SMB mounts, or
+/// DOTNET_SYSTEM_IO_DISABLEFILELOCKING), so the store warns, leaves the marker <c>CONTROL.lock.fallback</c> and from
+/// then on takes an <see cref="OwnerFileLock"/> as well. Every store takes the owner-file lock too while that marker
+/// exists, so a farm whose clients differ (one mounts with locks, one without) still excludes.</para>
 /// <para>Retries: an exponential backoff from 10 ms doubling to 1 s with ±50 % jitter (the 2015 program retried
 /// every second), until <see cref="LockTimeout"/>.</para>
 /// </remarks>
 public sealed class ControlStore
 {
     private readonly string _lockPath;
+    private bool? _flockExcludes;
 
     /// <summary>Creates a store for a control file.</summary>
     /// <param name="path">The control file.</param>
@@ -69,6 +75,21 @@ public sealed class ControlStore
 
     /// <summary>Gets or sets how long to try for the lock before giving up.</summary>
     public TimeSpan LockTimeout { get; set; } = TimeSpan.FromSeconds(60);
+
+    /// <summary>Gets or sets a value indicating whether to take the owner-file lock always, not only where flock fails.</summary>
+    public bool AlwaysOwnerFile { get; set; }
+
+    /// <summary>Gets or sets who takes the lock, as written in an owner file.</summary>
+    public string Holder { get; set; } = Environment.MachineName + "~" + Environment.ProcessId.ToString(System.Globalization.CultureInfo.InvariantCulture);
+
+    /// <summary>Gets or sets where warnings go (that the share's locks do not exclude).</summary>
+    public Action<string> Warning { get; set; } = _ => { };
+
+    /// <summary>Gets the marker that tells every worker to take the owner-file lock as well.</summary>
+    public string FallbackMarkerPath => Path + ".lock.fallback";
+
+    /// <summary>Gets the owner file of the lock that needs no flock.</summary>
+    public string OwnerPath => Path + ".lock.owner";
 
     /// <summary>
     /// Reads the control file (no lock needed: it is only ever replaced whole). It is opened sharing read, write and
@@ -118,7 +139,7 @@ public sealed class ControlStore
     public T Update<T>(Func<ControlFile, (ControlFile? NewFile, T Result)> change)
     {
         ArgumentNullException.ThrowIfNull(change);
-        using FileStream lockHandle = AcquireLock();
+        using IDisposable lockHandle = AcquireLock();
         Faults.Reached("locked");
         ControlFile current = Read();
         Faults.Reached("read");
@@ -137,7 +158,7 @@ public sealed class ControlStore
     public void Create(ControlFile file)
     {
         ArgumentNullException.ThrowIfNull(file);
-        using FileStream lockHandle = AcquireLock();
+        using IDisposable lockHandle = AcquireLock();
         if (File.Exists(Path))
         {
             throw new IOException($"{Path} exists already");
@@ -146,7 +167,7 @@ public sealed class ControlStore
         AtomicFile.WriteAllText(Path, file.Format(), Faults);
     }
 
-    private FileStream AcquireLock()
+    private Held AcquireLock()
     {
         // A lock file planted as a symbolic link would make every worker create or open whatever it points at.
         if (new FileInfo(_lockPath).LinkTarget is not null)
@@ -156,24 +177,96 @@ public sealed class ControlStore
 
         var watch = Stopwatch.StartNew();
         TimeSpan delay = TimeSpan.FromMilliseconds(10);
+        FileStream? flock = null;
         while (true)
         {
             try
             {
-                return new FileStream(_lockPath, FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+                flock ??= new FileStream(_lockPath, FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+                if (!NeedsOwnerFile())
+                {
+                    return new Held(flock, null);
+                }
+
+                if (OwnerFileLock.TryTake(OwnerPath, Holder) is OwnerFileLock owner)
+                {
+                    return new Held(flock, owner);
+                }
+
+                if (watch.Elapsed >= LockTimeout)
+                {
+                    flock.Dispose();
+                    throw new ControlLockTimeoutException(
+                        $"could not lock {Path} within {LockTimeout.TotalSeconds:F0} s: {OwnerPath} is held (its holder and expiry are in it; it is taken over {OwnerFileLock.Hold.TotalSeconds:F0} s after it was taken)");
+                }
             }
-            catch (IOException) when (watch.Elapsed < LockTimeout)
+            catch (IOException) when (flock is null && watch.Elapsed < LockTimeout)
             {
-                // Held by another worker: back off with jitter so that workers do not retry in step.
-                double jitter = 0.5 + Random.Shared.NextDouble();
-                Thread.Sleep(TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * jitter, LockTimeout.TotalMilliseconds)));
-                delay = TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * 2, 1000));
             }
-            catch (IOException e)
+            catch (IOException e) when (flock is null)
             {
                 throw new ControlLockTimeoutException(
                     $"could not lock {Path} within {LockTimeout.TotalSeconds:F0} s: {_lockPath} is held by another process (a worker stuck holding it? the lock is the file's open handle, so it is released when that process ends)", e);
             }
+
+            // Held by another worker: back off with jitter so that workers do not retry in step.
+            double jitter = 0.5 + Random.Shared.NextDouble();
+            Thread.Sleep(TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * jitter, LockTimeout.TotalMilliseconds)));
+            delay = TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * 2, 1000));
+        }
+    }
+
+    /// <summary>
+    /// Whether the owner-file lock is needed besides the flock: when asked to, when the flock was found not to exclude
+    /// (tested once, while it is held), or when another worker of the farm found so (its marker exists).
+    /// </summary>
+    private bool NeedsOwnerFile()
+    {
+        if (_flockExcludes is null)
+        {
+            _flockExcludes = FlockExcludes();
+            if (_flockExcludes == false)
+            {
+                Warning($"the lock on {_lockPath} does not exclude other processes (a share mounted without locks, or DOTNET_SYSTEM_IO_DISABLEFILELOCKING): taking {OwnerPath} as well, and leaving {FallbackMarkerPath} so that every worker does");
+                try
+                {
+                    IO.AtomicFile.WriteAllText(FallbackMarkerPath, "A worker found that flock does not exclude on this share, so every worker also takes CONTROL.lock.owner.\nRemove this file once every client mounts the share with working locks.\n");
+                }
+                catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+                {
+                    Warning($"could not write {FallbackMarkerPath}: {e.Message}");
+                }
+            }
+        }
+
+        return AlwaysOwnerFile || _flockExcludes == false || File.Exists(FallbackMarkerPath);
+    }
+
+    /// <summary>While the lock file is held with FileShare.None, a second open of it must fail; if it opens, flock did not exclude.</summary>
+    private bool FlockExcludes()
+    {
+        try
+        {
+            using var second = new FileStream(_lockPath, FileMode.Open, FileAccess.ReadWrite, FileShare.None);
+            return false;
+        }
+        catch (IOException)
+        {
+            return true;
+        }
+        catch (UnauthorizedAccessException)
+        {
+            return true; // refused outright: nobody else gets it either
+        }
+    }
+
+    /// <summary>The flock handle and, where needed, the owner-file lock; released in reverse order.</summary>
+    private sealed class Held(FileStream flock, OwnerFileLock? owner) : IDisposable
+    {
+        public void Dispose()
+        {
+            owner?.Dispose();
+            flock.Dispose();
         }
     }
 }

@@ -64,6 +64,34 @@ public sealed partial class WorkerProcessTests : IDisposable
     }
 
     [Fact]
+    public void FourWorkersOnAShareWhoseLocksDoNotExcludeLoseNothing()
+    {
+        // .NET skips flock altogether with this switch, as it does on a file system without locks (NFS nolock): before
+        // the owner-file fallback, 4 workers made some 500 claims of 200 frames and left dozens processing.
+        Init("4x4", "Low", "0-199");
+        var noLocks = new Dictionary<string, string> { ["DOTNET_SYSTEM_IO_DISABLEFILELOCKING"] = "1" };
+        Worker[] workers = Enumerable.Range(0, 4).Select(i => Worker.Start(noLocks, "render", Control, "--worker", $"w{i}")).ToArray();
+        try
+        {
+            Assert.All(workers, w => Assert.True(w.Wait(TimeSpan.FromMinutes(3)) == 0, w.Output));
+            int[] rendered = workers.SelectMany(w => DoneLine().Matches(w.Output).Select(m => int.Parse(m.Groups[1].Value, System.Globalization.CultureInfo.InvariantCulture))).Order().ToArray();
+            Assert.Equal(Enumerable.Range(0, 200), rendered); // each frame claimed and rendered exactly once
+            Assert.All(Read().Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
+            Assert.All(Enumerable.Range(0, 200), f => Assert.True(File.Exists(FramePng(f))));
+            Assert.Contains(workers, w => w.Output.Contains("does not exclude other processes", StringComparison.Ordinal));
+            Assert.True(File.Exists(Control + ".lock.fallback"));
+            Assert.False(File.Exists(Control + ".lock.owner")); // released by the last holder
+        }
+        finally
+        {
+            foreach (Worker w in workers)
+            {
+                w.Dispose();
+            }
+        }
+    }
+
+    [Fact]
     public void AKilledWorkersFrameIsFinishedByAnotherAfterItsLeaseLapses()
     {
         Init("128x96", "UltraHigh", "5000");
