@@ -128,6 +128,11 @@ public sealed class RenderCommand : Command
             }
 
             job.CheckOutputFolder();
+            if (ClockSkew.Warning(ClockSkew.Measure(store.Folder)) is string skew)
+            {
+                warnings.WriteLine("warning: " + skew);
+            }
+
             ControlFile file = store.Read();
             if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)
             {
