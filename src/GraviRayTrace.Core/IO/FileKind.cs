@@ -94,7 +94,9 @@ public static class FileKinds
     /// </summary>
     /// <param name="path">The path.</param>
     /// <returns>The problem, phrased to follow the path ("not found", "is a folder", ...), or null.</returns>
-    public static string? InputProblem(string path) => Of(path, followLinks: true) switch
+    public static string? InputProblem(string path) => InputProblem(path, Of(path, followLinks: true));
+
+    private static string? InputProblem(string path, FileKind kind) => kind switch
     {
         FileKind.Regular => null,
         FileKind.Missing => Of(path, followLinks: false) == FileKind.SymbolicLink ? "not found (a symbolic link to nothing)" : "not found",
@@ -136,9 +138,10 @@ public static class FileKinds
     /// <exception cref="FileProblemException">It is not a regular file, or is larger.</exception>
     public static byte[] ReadBounded(string path, long maxBytes)
     {
-        if (InputProblem(path) is string problem)
+        FileKind kind = Of(path, followLinks: true);
+        if (InputProblem(path, kind) is string problem)
         {
-            throw new FileProblemException(path, problem);
+            throw new FileProblemException(path, problem) { Missing = kind is FileKind.Missing or FileKind.LinkLoop };
         }
 
         using var stream = new FileStream(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete, 1 << 16);
@@ -296,4 +299,7 @@ public sealed class FileProblemException : IOException
 
     /// <summary>Gets what is wrong with it.</summary>
     public string Problem { get; }
+
+    /// <summary>Gets a value indicating whether the problem is that nothing is there.</summary>
+    public bool Missing { get; init; }
 }

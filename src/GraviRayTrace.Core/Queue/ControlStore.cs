@@ -98,12 +98,32 @@ public sealed class ControlStore
     /// <returns>The parsed file.</returns>
     public ControlFile Read()
     {
-        if (!File.Exists(Path))
+        // Windows' ReplaceFile (and Wine's) moves the old file away before the new one takes its name, and a file
+        // being replaced may refuse an open for a moment: a reader without the lock retries for about half a second
+        // before it calls the file missing or unreadable.
+        for (int attempt = 0; ; attempt++)
         {
-            throw new ControlFileException($"{Path}: control file not found");
+            try
+            {
+                return ControlFile.Parse(ReadBounded(Path), Path);
+            }
+            catch (Exception e) when (attempt < 5 && e is FileNotFoundException or UnauthorizedAccessException or FileProblemException { Missing: true })
+            {
+                Thread.Sleep(20 << attempt);
+            }
+            catch (FileProblemException e) when (e.Missing)
+            {
+                throw new ControlFileException($"{Path}: control file not found", e);
+            }
+            catch (FileNotFoundException e)
+            {
+                throw new ControlFileException($"{Path}: control file not found", e);
+            }
+            catch (FileProblemException e)
+            {
+                throw new ControlFileException($"{Path}: {e.Problem}: not a control file", e);
+            }
         }
-
-        return ControlFile.Parse(ReadBounded(Path), Path);
     }
 
     /// <summary>The most a control file may hold: 64 MiB, some 1.5 million frame lines.</summary>
@@ -113,21 +133,10 @@ public sealed class ControlStore
     /// Reads at most <see cref="MaxBytes"/> of a regular file (a control file that is a FIFO must not hang a worker,
     /// one linked to /dev/zero must not take all memory).
     /// </summary>
-    private static string ReadBounded(string path)
-    {
-        byte[] bytes;
-        try
-        {
-            bytes = FileKinds.ReadBounded(path, MaxBytes);
-        }
-        catch (FileProblemException e)
-        {
-            throw new ControlFileException($"{path}: {e.Problem}: not a control file", e);
-        }
+    private static string ReadBounded(string path) =>
 
         // Decoded without stripping a byte-order mark: it stays U+FEFF, which the parser notes and a rewrite keeps.
-        return new UTF8Encoding(false).GetString(bytes);
-    }
+        new UTF8Encoding(false).GetString(FileKinds.ReadBounded(path, MaxBytes));
 
     /// <summary>
     /// Changes the control file under the lock. <paramref name="change"/> gets the current file and returns the new
