@@ -111,7 +111,7 @@ public sealed class TraceCommand : Command
     /// <summary>Gets --path.</summary>
     public Option<FileInfo?> PathOption { get; } = new("--path")
     {
-        Description = "Single ray only: write the ray's points (mino, r, theta, phi, x, y, z) as CSV for plotting.",
+        Description = "Single ray only: write the ray's points (mino, r, theta, phi, x, y, z) as CSV for plotting (only a regular file is replaced).",
         HelpName = "FILE.csv",
     };
 

@@ -159,7 +159,8 @@ public static class AtomicFile
 
     /// <summary>
     /// Gives the new file the replaced file's permissions, so that a worker with umask 077 does not leave a shared
-    /// control file only it can write. (Its owner becomes the writer's: only root may give a file away.)
+    /// control file only it can write, and its owner and group as far as the writer may (root: both; another user:
+    /// a group it is in; else the file becomes the writer's, which the kept mode makes harmless).
     /// </summary>
     private static void KeepMode(string target, string temp)
     {
@@ -170,6 +171,12 @@ public static class AtomicFile
 
         try
         {
+            if (FileKinds.Owner(target) is { } owner && FileKinds.Owner(temp) != owner)
+            {
+                FileKinds.TrySetOwner(temp, owner);
+            }
+
+            // After the owner: chown(2) clears set-user and set-group bits.
             File.SetUnixFileMode(temp, File.GetUnixFileMode(target));
         }
         catch (Exception e) when (e is IOException or UnauthorizedAccessException)

@@ -161,6 +161,52 @@ public static class FileKinds
         return buffer.ToArray();
     }
 
+    /// <summary>A file's owner and group on Unix (through links), or null where unknown.</summary>
+    /// <param name="path">The file.</param>
+    /// <returns>User and group ids.</returns>
+    public static (uint User, uint Group)? Owner(string path)
+    {
+        if (OperatingSystem.IsWindows() || s_noShim)
+        {
+            return null;
+        }
+
+        try
+        {
+            return Native.Stat(path, out Native.FileStatus status) == 0 ? (status.Uid, status.Gid) : null;
+        }
+        catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
+        {
+            s_noShim = true;
+            return null;
+        }
+    }
+
+    /// <summary>
+    /// Gives a file an owner and group, as far as this process may: root may give any, another user only a group
+    /// it is in (chown(2); .NET has no API for it). Failure is not an error.
+    /// </summary>
+    /// <param name="path">The file.</param>
+    /// <param name="owner">User and group ids.</param>
+    /// <returns>True when the file now has them.</returns>
+    public static bool TrySetOwner(string path, (uint User, uint Group) owner)
+    {
+        if (OperatingSystem.IsWindows())
+        {
+            return false;
+        }
+
+        try
+        {
+            return Native.ChangeOwner(path, owner.User, owner.Group) == 0
+                || Native.ChangeOwner(path, uint.MaxValue, owner.Group) == 0 && Owner(path) == owner; // -1 keeps the user
+        }
+        catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
+        {
+            return false;
+        }
+    }
+
     private static string Size(long bytes) => bytes >= 1 << 20 ? $"{bytes >> 20} MiB" : $"{bytes} bytes";
 
     /// <summary>CON, PRN, AUX, NUL, COM0-9, LPT0-9 (with any extension) and the \\.\ device namespace.</summary>
@@ -229,6 +275,9 @@ public static class FileKinds
 
         [DllImport("libSystem.Native", EntryPoint = "SystemNative_LStat", SetLastError = true)]
         public static extern int LStat([MarshalAs(UnmanagedType.LPUTF8Str)] string path, out FileStatus status);
+
+        [DllImport("libc", EntryPoint = "chown", SetLastError = true)]
+        public static extern int ChangeOwner([MarshalAs(UnmanagedType.LPUTF8Str)] string path, uint user, uint group);
 
         /// <summary>System.Native's FileStatus (src/native/libs/System.Native/pal_io.h): the same on every platform.</summary>
         [StructLayout(LayoutKind.Sequential)]

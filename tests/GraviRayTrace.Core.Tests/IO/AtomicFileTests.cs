@@ -45,6 +45,25 @@ public sealed class AtomicFileTests : IDisposable
         Assert.Equal(new[] { "x.txt" }, Directory.GetFiles(_folder).Select(Path.GetFileName));
     }
 
+    [Fact]
+    [System.Runtime.Versioning.UnsupportedOSPlatform("windows")] // owner and mode are Unix notions
+    public void AReplaceKeepsTheFilesModeAndAsFarAsItMayItsOwner()
+    {
+        string target = Path.Combine(_folder, "film.control");
+        File.WriteAllText(target, "old");
+        File.SetUnixFileMode(target, UnixFileMode.UserRead | UnixFileMode.UserWrite | UnixFileMode.GroupRead | UnixFileMode.GroupWrite | UnixFileMode.OtherRead);
+        (uint User, uint Group) mine = FileKinds.Owner(target)!.Value;
+
+        // Root (as in CI) may give the file to another user, as the share's owner would have it; anyone else may not,
+        // and the file then becomes the writer's.
+        bool given = FileKinds.TrySetOwner(target, (4242, 4343));
+        AtomicFile.WriteAllText(target, "new");
+
+        Assert.Equal("new", File.ReadAllText(target));
+        Assert.Equal(given ? (4242u, 4343u) : mine, FileKinds.Owner(target));
+        Assert.Equal(UnixFileMode.UserRead | UnixFileMode.UserWrite | UnixFileMode.GroupRead | UnixFileMode.GroupWrite | UnixFileMode.OtherRead, File.GetUnixFileMode(target));
+    }
+
     private string Touch(string name)
     {
         string path = Path.Combine(_folder, name);
