@@ -47,6 +47,8 @@ public static class GravirayCli
         root.Subcommands.Add(new ControlCommand());
         root.Subcommands.Add(new BenchCommand());
         root.Subcommands.Add(new PlotRaysCommand());
+        root.Subcommands.Add(new VideoCommand());
+        root.Subcommands.Add(new PreviewCommand());
         return root;
     }
 

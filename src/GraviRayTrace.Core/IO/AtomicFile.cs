@@ -108,6 +108,37 @@ public static class AtomicFile
         }
     }
 
+    /// <summary>
+    /// Writes a file atomically through a tool that writes by path (ffmpeg, say): <paramref name="writeTemp"/> gets
+    /// the temporary file's path (named as every temporary file is, so the tool must be told the format), and the
+    /// file is renamed over the target once it returns.
+    /// </summary>
+    /// <param name="path">The target file.</param>
+    /// <param name="writeTemp">Writes the temporary file.</param>
+    public static void WriteVia(string path, Action<string> writeTemp)
+    {
+        ArgumentNullException.ThrowIfNull(writeTemp);
+        string full = Path.GetFullPath(path);
+        if (FileKinds.OutputProblem(full) is string problem)
+        {
+            throw new FileProblemException(full, problem);
+        }
+
+        string folder = Path.GetDirectoryName(full) ?? ".";
+        string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + s_holder + "." + Guid.NewGuid().ToString("N") + Suffix);
+        try
+        {
+            writeTemp(temp);
+            KeepMode(full, temp);
+            Replace(temp, full);
+        }
+        catch
+        {
+            TryDelete(temp);
+            throw;
+        }
+    }
+
     /// <summary>Writes UTF-8 text (no byte-order mark) atomically.</summary>
     /// <param name="path">The target file.</param>
     /// <param name="text">The content.</param>

@@ -1,0 +1,134 @@
+using System;
+using System.Collections.Generic;
+using System.CommandLine;
+using System.Globalization;
+using System.IO;
+using GraviRayTrace.IO;
+using GraviRayTrace.Jobs;
+using SixLabors.ImageSharp;
+using SixLabors.ImageSharp.PixelFormats;
+using SixLabors.ImageSharp.Processing;
+
+namespace GraviRayTrace.Cli.Commands;
+
+/// <summary>
+/// <c>graviray preview CONTROL</c>: a quick look at a film without ffmpeg, through ImageSharp: an animated GIF of
+/// frames spread along it and a contact sheet of thumbnails in order (left to right, then down).
+/// </summary>
+public sealed class PreviewCommand : Command
+{
+    /// <summary>Creates the command.</summary>
+    public PreviewCommand()
+        : base("preview", "An animated GIF and a contact sheet of a control file's finished frames (no ffmpeg needed).")
+    {
+        Arguments.Add(ControlArgument);
+        Options.Add(GifOption);
+        Options.Add(SheetOption);
+        Options.Add(GifFramesOption);
+        Options.Add(GifWidthOption);
+        Options.Add(ThumbsOption);
+        Options.Add(ColumnsOption);
+        Options.Add(ThumbWidthOption);
+        Options.Add(AllowOutsideOption);
+        SetAction(Execute);
+    }
+
+    /// <summary>Gets the control file argument.</summary>
+    public Argument<FileInfo> ControlArgument { get; } = new("CONTROL_FILE") { Description = "The control file whose finished frames to show (missing frames are left out)." };
+
+    /// <summary>Gets --gif.</summary>
+    public Option<FileInfo?> GifOption { get; } = new("--gif") { Description = "The animated GIF to write (default: the control file's name with -preview.gif).", HelpName = "FILE.gif" };
+
+    /// <summary>Gets --sheet.</summary>
+    public Option<FileInfo?> SheetOption { get; } = new("--sheet") { Description = "The contact sheet to write (default: the control file's name with -sheet.png).", HelpName = "FILE.png" };
+
+    /// <summary>Gets --gif-frames.</summary>
+    public Option<int> GifFramesOption { get; } = new("--gif-frames") { Description = "Frames in the GIF, spread evenly along the film; each shows for as long as the frames it stands for.", DefaultValueFactory = _ => 100 };
+
+    /// <summary>Gets --gif-width.</summary>
+    public Option<int> GifWidthOption { get; } = new("--gif-width") { Description = "The GIF's width in pixels (height to scale).", DefaultValueFactory = _ => 320 };
+
+    /// <summary>Gets --thumbs.</summary>
+    public Option<int> ThumbsOption { get; } = new("--thumbs") { Description = "Thumbnails on the contact sheet, spread evenly from the first frame to the last.", DefaultValueFactory = _ => 12 };
+
+    /// <summary>Gets --columns.</summary>
+    public Option<int> ColumnsOption { get; } = new("--columns") { Description = "Thumbnails a row.", DefaultValueFactory = _ => 4 };
+
+    /// <summary>Gets --thumb-width.</summary>
+    public Option<int> ThumbWidthOption { get; } = new("--thumb-width") { Description = "A thumbnail's width in pixels.", DefaultValueFactory = _ => 240 };
+
+    /// <summary>Gets --allow-outside.</summary>
+    public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "Trust the control file to name an output folder outside its own folder." };
+
+    private static void Check(string option, int value, int low, int high)
+    {
+        if (value < low || value > high)
+        {
+            throw new UsageException(string.Create(CultureInfo.InvariantCulture, $"{option}: must be from {low} to {high}"));
+        }
+    }
+
+    private static Image<Rgb24> Load(string png, int width)
+    {
+        Image<Rgb24> image = Image.Load<Rgb24>(FileKinds.ReadBounded(png, 1L << 30));
+        image.Mutate(x => x.Resize(width, Math.Max(1, (int)Math.Round(image.Height * (double)width / image.Width))));
+        return image;
+    }
+
+    private int Execute(ParseResult parse)
+    {
+        FileInfo control = parse.GetValue(ControlArgument)!;
+        int gifFrames = parse.GetValue(GifFramesOption), gifWidth = parse.GetValue(GifWidthOption);
+        int thumbs = parse.GetValue(ThumbsOption), columns = parse.GetValue(ColumnsOption), thumbWidth = parse.GetValue(ThumbWidthOption);
+        Check("--gif-frames", gifFrames, 1, 1000);
+        Check("--gif-width", gifWidth, 16, 1920);
+        Check("--thumbs", thumbs, 1, 400);
+        Check("--columns", columns, 1, 40);
+        Check("--thumb-width", thumbWidth, 16, 1920);
+        FileInfo gif = parse.GetValue(GifOption) ?? new FileInfo(Path.ChangeExtension(control.FullName, null) + "-preview.gif");
+        FileInfo sheet = parse.GetValue(SheetOption) ?? new FileInfo(Path.ChangeExtension(control.FullName, null) + "-sheet.png");
+        OutputFiles.Check("--gif", gif);
+        OutputFiles.Check("--sheet", sheet);
+        (RenderJob job, FilmFrames frames) = VideoCommand.Frames(control, allowGaps: true, parse.GetValue(AllowOutsideOption));
+
+        IReadOnlyList<(int Frame, string Png)> shown = frames.Spread(gifFrames);
+
+        // Each GIF frame stands for the film's frames up to the next one shown, so the GIF lasts as long as the film.
+        int delay = (int)Math.Clamp(Math.Round(100.0 * frames.Present.Count / shown.Count / job.Fps), 2, 65535);
+        using (Image<Rgb24> first = Load(shown[0].Png, gifWidth))
+        using (var animation = new Image<Rgb24>(first.Width, first.Height))
+        {
+            animation.Metadata.GetGifMetadata().RepeatCount = 0;
+            foreach ((int _, string png) in shown)
+            {
+                using Image<Rgb24> frame = Load(png, gifWidth);
+                frame.Mutate(x => x.Resize(first.Width, first.Height));
+                ImageFrame<Rgb24> added = animation.Frames.AddFrame(frame.Frames.RootFrame);
+                added.Metadata.GetGifMetadata().FrameDelay = delay;
+            }
+
+            animation.Frames.RemoveFrame(0); // the blank frame the image was made with
+            AtomicFile.Write(gif.FullName, s => animation.SaveAsGif(s));
+        }
+
+        IReadOnlyList<(int Frame, string Png)> sampled = frames.Spread(thumbs);
+        using (Image<Rgb24> probe = Load(sampled[0].Png, thumbWidth))
+        {
+            int cols = Math.Min(columns, sampled.Count), rows = (sampled.Count + cols - 1) / cols, gap = 4;
+            using var contact = new Image<Rgb24>((cols * (probe.Width + gap)) + gap, (rows * (probe.Height + gap)) + gap, new Rgb24(40, 40, 40));
+            for (int i = 0; i < sampled.Count; i++)
+            {
+                using Image<Rgb24> thumb = Load(sampled[i].Png, thumbWidth);
+                thumb.Mutate(x => x.Resize(probe.Width, probe.Height));
+                var at = new Point(gap + ((i % cols) * (probe.Width + gap)), gap + ((i / cols) * (probe.Height + gap)));
+                contact.Mutate(x => x.DrawImage(thumb, at, 1f));
+            }
+
+            AtomicFile.Write(sheet.FullName, s => contact.SaveAsPng(s));
+        }
+
+        parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture,
+            $"{gif.FullName}: {shown.Count} frames at {delay / 100.0:F2} s each; {sheet.FullName}: frames {string.Join(", ", System.Linq.Enumerable.Select(sampled, s => s.Frame))}{(frames.Missing.Count > 0 ? $" ({frames.Missing.Count} frames not finished were left out)" : string.Empty)}"));
+        return GravirayCli.ExitOk;
+    }
+}
