@@ -100,4 +100,25 @@ public sealed class VideoCommandTests : IDisposable
         Assert.Equal((2 * (25 + 4)) + 4, contact.Height); // three thumbnails: two rows
         Assert.Contains("frames 0, 114, 228", run.Output);
     }
+
+    [Fact]
+    public void TheDemoDoesTheSameEveryTimeAndNeverChangesItsTemplate()
+    {
+        string template = Path.Combine(_folder, "template.control");
+        File.WriteAllText(template, "DefaultPath\r\ndemo-frames\r\n8 6\r\n25\r\nLow\r\n# kept\r\n4400 1\r\n5390 1\r\n");
+        byte[] before = File.ReadAllBytes(template);
+        string demo = Path.Combine(_folder, "demo");
+        for (int run = 0; run < 2; run++)
+        {
+            CliRun result = CliRunner.Run("demo", "--template", template, "--output", demo);
+            Assert.True(result.ExitCode == 0, result.Error);
+            Assert.Contains("a fresh copy of", result.Output); // the second run starts again, not "every frame is finished"
+            Assert.Contains("rendered 2 frames", result.Output);
+            Assert.True(File.Exists(Path.Combine(demo, "demo-sheet.png")));
+            Assert.True(File.Exists(Path.Combine(demo, "demo.mp4")));
+        }
+
+        Assert.Equal(before, File.ReadAllBytes(template));
+        Assert.Contains("# kept\r\n4400 3\r\n5390 3\r\n", File.ReadAllText(Path.Combine(demo, "demo.control")));
+    }
 }
