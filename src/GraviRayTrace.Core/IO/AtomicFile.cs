@@ -70,6 +70,7 @@ public static class AtomicFile
 
         return removed;
     }
+
     /// <summary>Writes bytes produced by <paramref name="write"/> to <paramref name="path"/> atomically.</summary>
     /// <param name="path">The target file.</param>
     /// <param name="write">Writes the content to the given stream.</param>
@@ -79,6 +80,32 @@ public static class AtomicFile
     public static void Write(string path, Action<Stream> write, IFaultHook? faults = null)
     {
         ArgumentNullException.ThrowIfNull(write);
+        faults ??= NoFaults.Instance;
+        WriteVia(
+            path,
+            temp =>
+            {
+                using var stream = new FileStream(temp, FileMode.CreateNew, FileAccess.Write, FileShare.None, 1 << 16);
+                faults.BeforeWrite(Path.GetFullPath(path));
+                write(stream);
+                stream.Flush(flushToDisk: true);
+            },
+            faults);
+    }
+
+    /// <summary>
+    /// Writes a file atomically through a tool that writes by path (ffmpeg, say): <paramref name="writeTemp"/> gets
+    /// the temporary file's path (named as every temporary file is, so the tool must be told the format), and the
+    /// file is renamed over the target once it returns. On failure the target is untouched and the temporary file
+    /// is removed.
+    /// </summary>
+    /// <param name="path">The target file.</param>
+    /// <param name="writeTemp">Writes the temporary file, flushed to disk, before it returns.</param>
+    /// <param name="faults">A test's fault hook (null: none).</param>
+    /// <exception cref="FileProblemException">Something other than a regular file is at the path.</exception>
+    public static void WriteVia(string path, Action<string> writeTemp, IFaultHook? faults = null)
+    {
+        ArgumentNullException.ThrowIfNull(writeTemp);
         faults ??= NoFaults.Instance;
         string full = Path.GetFullPath(path);
         if (FileKinds.OutputProblem(full) is string problem)
@@ -90,45 +117,8 @@ public static class AtomicFile
         string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + s_holder + "." + Guid.NewGuid().ToString("N") + Suffix);
         try
         {
-            using (var stream = new FileStream(temp, FileMode.CreateNew, FileAccess.Write, FileShare.None, 1 << 16))
-            {
-                faults.BeforeWrite(full);
-                write(stream);
-                stream.Flush(flushToDisk: true);
-            }
-
-            faults.Reached("temp-written");
-            KeepMode(full, temp);
-            Replace(temp, full);
-        }
-        catch
-        {
-            TryDelete(temp);
-            throw;
-        }
-    }
-
-    /// <summary>
-    /// Writes a file atomically through a tool that writes by path (ffmpeg, say): <paramref name="writeTemp"/> gets
-    /// the temporary file's path (named as every temporary file is, so the tool must be told the format), and the
-    /// file is renamed over the target once it returns.
-    /// </summary>
-    /// <param name="path">The target file.</param>
-    /// <param name="writeTemp">Writes the temporary file.</param>
-    public static void WriteVia(string path, Action<string> writeTemp)
-    {
-        ArgumentNullException.ThrowIfNull(writeTemp);
-        string full = Path.GetFullPath(path);
-        if (FileKinds.OutputProblem(full) is string problem)
-        {
-            throw new FileProblemException(full, problem);
-        }
-
-        string folder = Path.GetDirectoryName(full) ?? ".";
-        string temp = Path.Combine(folder, "." + Path.GetFileName(full) + "." + s_holder + "." + Guid.NewGuid().ToString("N") + Suffix);
-        try
-        {
             writeTemp(temp);
+            faults.Reached("temp-written");
             KeepMode(full, temp);
             Replace(temp, full);
         }
