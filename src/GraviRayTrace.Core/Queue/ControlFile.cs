@@ -276,8 +276,9 @@ public sealed record ControlFile
         }
         else if (entry.Status == FrameStatus.Failed)
         {
-            text.Append(' ').Append(entry.Holder ?? "unknown").Append(' ').Append(Time(entry.FailedAt ?? DateTimeOffset.UnixEpoch))
-                .Append(' ').Append(entry.Reason ?? "unknown");
+            // Made one line here too, for an entry built without Failure: the file must read back as written.
+            FrameEntry line = FrameEntry.Failure(entry.Holder ?? "unknown", entry.FailedAt ?? DateTimeOffset.UnixEpoch, entry.Reason ?? "unknown");
+            text.Append(' ').Append(line.Holder).Append(' ').Append(Time(line.FailedAt!.Value)).Append(' ').Append(line.Reason);
         }
     }
 

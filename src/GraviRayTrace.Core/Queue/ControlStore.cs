@@ -192,6 +192,20 @@ public sealed class ControlStore
             try
             {
                 flock ??= new FileStream(_lockPath, FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+            }
+            catch (IOException) when (watch.Elapsed < LockTimeout)
+            {
+                Backoff(ref delay);
+                continue;
+            }
+            catch (IOException e)
+            {
+                throw new ControlLockTimeoutException(
+                    $"could not lock {Path} within {LockTimeout.TotalSeconds:F0} s: {_lockPath} is held by another process (a worker stuck holding it? the lock is the file's open handle, so it is released when that process ends)", e);
+            }
+
+            try
+            {
                 if (!NeedsOwnerFile())
                 {
                     return new Held(flock, null);
@@ -204,25 +218,27 @@ public sealed class ControlStore
 
                 if (watch.Elapsed >= LockTimeout)
                 {
-                    flock.Dispose();
                     throw new ControlLockTimeoutException(
                         $"could not lock {Path} within {LockTimeout.TotalSeconds:F0} s: {OwnerPath} is held (its holder and expiry are in it; it is taken over {OwnerFileLock.Hold.TotalSeconds:F0} s after it was taken)");
                 }
             }
-            catch (IOException) when (flock is null && watch.Elapsed < LockTimeout)
+            catch
             {
-            }
-            catch (IOException e) when (flock is null)
-            {
-                throw new ControlLockTimeoutException(
-                    $"could not lock {Path} within {LockTimeout.TotalSeconds:F0} s: {_lockPath} is held by another process (a worker stuck holding it? the lock is the file's open handle, so it is released when that process ends)", e);
+                // Whatever failed, the flock is not left held until a finalizer runs.
+                flock.Dispose();
+                throw;
             }
 
-            // Held by another worker: back off with jitter so that workers do not retry in step.
-            double jitter = 0.5 + Random.Shared.NextDouble();
-            Thread.Sleep(TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * jitter, LockTimeout.TotalMilliseconds)));
-            delay = TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * 2, 1000));
+            Backoff(ref delay);
         }
+    }
+
+    /// <summary>Held by another worker: back off with jitter so that workers do not retry in step.</summary>
+    private void Backoff(ref TimeSpan delay)
+    {
+        double jitter = 0.5 + Random.Shared.NextDouble();
+        Thread.Sleep(TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * jitter, LockTimeout.TotalMilliseconds)));
+        delay = TimeSpan.FromMilliseconds(Math.Min(delay.TotalMilliseconds * 2, 1000));
     }
 
     /// <summary>
