@@ -93,7 +93,9 @@ public sealed class DemoCommand : Command
             output.WriteLine($"{control}: joining the copy being rendered");
         }
 
-        int code = GravirayCli.Run(["render", control, "--threads", threads], output, error);
+        // --wait: a demo killed earlier left frames processing; this one finishes them once their leases lapse, so
+        // it always ends with the whole clip.
+        int code = GravirayCli.Run(["render", control, "--threads", threads, "--wait"], output, error);
         if (code != GravirayCli.ExitOk)
         {
             return code;

@@ -120,13 +120,13 @@ public sealed class RenderCommand : Command
 
         try
         {
-            // The control file is compiled once; every frame this worker may render is checked before it claims any.
             // Workers replace the control file: a link or a device there is refused before anything else happens.
             if (FileKinds.OutputProblem(store.Path) is string notReplaceable)
             {
                 throw new UsageException($"{store.Path} {notReplaceable}");
             }
 
+            // The control file is compiled once; every frame this worker may render is checked before it claims any.
             RenderJob job = RenderJob.Read(store, parse.GetValue(AllowOutsideOption));
             if (job.Render.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
             {
