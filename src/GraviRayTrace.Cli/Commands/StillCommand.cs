@@ -29,6 +29,8 @@ public sealed class StillCommand : Command
         Options.Add(SceneOption);
         Options.Add(FrameOption);
         Options.Add(FpsOption);
+        Options.Add(ControlOption);
+        Options.Add(AllowOutsideOption);
         SetAction(Execute);
     }
 
@@ -43,6 +45,12 @@ public sealed class StillCommand : Command
 
     /// <summary>Gets --frame.</summary>
     public Option<int?> FrameOption { get; } = new("--frame") { Description = "Frame number on the --scene path." };
+
+    /// <summary>Gets --control.</summary>
+    public Option<FileInfo?> ControlOption { get; } = new("--control") { Description = "Render frame --frame of this control file with all its settings, bit-identical to the PNG a worker writes for it (scene options may not be given with it; --threads may).", HelpName = "CONTROL_FILE" };
+
+    /// <summary>Gets --allow-outside.</summary>
+    public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "With --control: trust it to name textures outside its own folder." };
 
     /// <summary>Gets --fps.</summary>
     public Option<double> FpsOption { get; } = new("--fps") { Description = "Frames per second of the --scene path.", DefaultValueFactory = _ => 25.0 };
@@ -92,12 +100,55 @@ public sealed class StillCommand : Command
         return values;
     }
 
+    /// <summary>The scene and settings of one frame of a control file, exactly as a worker renders it.</summary>
+    private (SceneDescription Scene, RenderSettings Settings) FromControl(ParseResult parse, FileInfo control)
+    {
+        string[] given = SceneOptions.All.Append(SceneOption).Append(FpsOption)
+            .Where(o => o.Name != Rendering.Parameters.Threads.Flag && parse.GetResult(o) is { Implicit: false })
+            .Select(o => o.Name)
+            .ToArray();
+        if (given.Length > 0)
+        {
+            throw new UsageException($"--control: the control file gives the scene; do not give {string.Join(", ", given)} with it");
+        }
+
+        if (parse.GetValue(FrameOption) is not int frame)
+        {
+            throw new UsageException("--frame: needed with --control");
+        }
+
+        int threads = SceneOptions.Read(parse).Render.Threads;
+        if (RenderSettings.CheckThreads(threads) is string problem)
+        {
+            throw new UsageException("--threads: " + problem);
+        }
+
+        try
+        {
+            Jobs.RenderJob job = Jobs.RenderJob.Read(new Queue.ControlStore(control.FullName), parse.GetValue(AllowOutsideOption));
+            return job.Frame(frame, threads);
+        }
+        catch (Queue.ControlFileException e)
+        {
+            throw new UsageException("--control: " + e.Message, e);
+        }
+    }
+
     private int Execute(ParseResult parse)
     {
         TextWriter output = parse.InvocationConfiguration.Output;
-        ParameterValues values = ValuesFrom(parse);
-        SceneDescription scene = values.Scene;
-        RenderSettings settings = values.Render;
+        SceneDescription scene;
+        RenderSettings settings;
+        if (parse.GetValue(ControlOption) is FileInfo control)
+        {
+            (scene, settings) = FromControl(parse, control);
+        }
+        else
+        {
+            ParameterValues values = ValuesFrom(parse);
+            (scene, settings) = (values.Scene, values.Render);
+        }
+
         FileInfo target = parse.GetValue(OutputOption)!;
         bool toStandardOutput = OutputFiles.IsStandardOutput(target);
         if (!toStandardOutput)

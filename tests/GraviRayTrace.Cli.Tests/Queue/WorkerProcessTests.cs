@@ -92,6 +92,26 @@ public sealed partial class WorkerProcessTests : IDisposable
     }
 
     [Fact]
+    public void StillRendersOneFrameOfAControlFileBitIdenticalToTheWorkers()
+    {
+        // Settings beyond the header (spin, effects, a disc edge) must carry over too.
+        Init("48x36", "High", "0-5681:2840");
+        string text = File.ReadAllText(Control).Replace("High\n", "High\nspin=-0.5\ndiscOuter=16\neffects=disc,sky,redshift\n", StringComparison.Ordinal);
+        File.WriteAllText(Control, text);
+        (int code, string output) = Worker.Run(null, "render", Control, "--frames", "2840");
+        Assert.True(code == 0, output);
+        string still = Path.Combine(_folder, "one.png");
+        CliRun run = CliRunner.Run("still", "--control", Control, "--frame", "2840", "--threads", "1", "-o", still);
+        Assert.True(run.ExitCode == 0, run.Error);
+        Assert.Equal(File.ReadAllBytes(FramePng(2840)), File.ReadAllBytes(still));
+
+        CliRun mixed = CliRunner.Run("still", "--control", Control, "--frame", "2840", "--spin", "0.3", "-o", still);
+        Assert.Equal(2, mixed.ExitCode);
+        Assert.Contains("do not give --spin", mixed.Error);
+        Assert.Equal(2, CliRunner.Run("still", "--control", Control, "-o", still).ExitCode);
+    }
+
+    [Fact]
     public void AKilledWorkersFrameIsFinishedByAnotherAfterItsLeaseLapses()
     {
         Init("128x96", "UltraHigh", "5000");
