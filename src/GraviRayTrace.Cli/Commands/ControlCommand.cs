@@ -164,57 +164,188 @@ public sealed class ControlCommand : Command
     private static Command Status()
     {
         Argument<FileInfo> control = ControlArgument();
-        var command = new Command("status", "Show pending, processing (with holder and lease), finished and stale frames, and an ETA.") { control };
+        var json = new Option<bool>("--json") { Description = "One JSON object (counts, processing and failed frames, ETA) instead of text: for scripts and dashboards." };
+        var watch = new Option<double?>("--watch") { Description = "Show the status again every this many seconds until every frame is finished or failed (Ctrl+C stops).", HelpName = "SECONDS" };
+        var command = new Command("status", "Show pending, processing (with holder and lease), finished, failed and stale frames, and an ETA.") { control, json, watch };
         command.SetAction(parse =>
         {
             TextWriter output = parse.InvocationConfiguration.Output;
+            double? every = parse.GetValue(watch);
+            if (every is double seconds && !(seconds >= 0.1 && seconds <= 86400))
+            {
+                throw new UsageException("--watch: must be from 0.1 to 86400 seconds");
+            }
+
             var store = new ControlStore(parse.GetValue(control)!.FullName);
-            ControlFile file = Read(store);
-            DateTimeOffset now = DateTimeOffset.UtcNow;
-            int pending = file.Frames.Count(f => f.Value.Status == FrameStatus.Pending);
-            int finished = file.Frames.Count(f => f.Value.Status == FrameStatus.Finished);
-            var processing = file.Frames.Where(f => f.Value.Status == FrameStatus.Processing).ToList();
-            int stale = processing.Count(f => f.Value.IsStale(now));
-            var failed = file.Frames.Where(f => f.Value.Status == FrameStatus.Failed).ToList();
-            output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{store.Path}: {file.Frames.Count} frames: {pending} pending, {processing.Count} processing ({stale} stale), {finished} finished, {failed.Count} failed"));
-            foreach ((int frame, FrameEntry entry) in failed)
+            while (true)
             {
-                output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"  frame {frame}: failed on {entry.Holder} at {entry.FailedAt?.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}: {entry.Reason} (control reset --failed returns it)"));
-            }
+                ControlFile file = Read(store);
+                string? problem = null;
+                try
+                {
+                    // Counts are shown whatever the settings say (so a broken file can be seen and repaired), but a
+                    // file no worker can render is not reported as fine.
+                    RenderJob.Compile(file, store.Path, allowOutside: true);
+                }
+                catch (ControlFileException e)
+                {
+                    problem = e.Message;
+                }
 
-            foreach ((int frame, FrameEntry entry) in processing)
-            {
-                string lease = entry.LeaseExpiry is DateTimeOffset expiry
-                    ? (expiry <= now ? $"lease lapsed {(now - expiry).TotalSeconds:F0} s ago (stale)" : $"lease until {expiry.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}")
-                    : "no lease (a 2015 claim: reset it by hand)";
-                output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"  frame {frame}: {entry.Holder ?? "unknown worker"}, {lease}"));
-            }
+                StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem);
+                if (every is not null && GravirayCli.Interactive && !parse.GetValue(json))
+                {
+                    output.Write("\u001b[H\u001b[2J"); // redraw in place on a terminal
+                }
 
-            output.WriteLine("ETA: " + Eta(store, file, finished, pending + processing.Count));
+                output.WriteLine(parse.GetValue(json) ? report.ToJson() : report.ToText());
+                output.Flush();
+                if (problem is not null)
+                {
+                    parse.InvocationConfiguration.Error.WriteLine("error: workers will refuse this file: " + problem);
+                    return GravirayCli.ExitBadInput;
+                }
 
-            // The counts are shown whatever the settings say (so a broken file can be seen and repaired), but a file
-            // no worker can render is not reported as fine.
-            try
-            {
-                RenderJob.Compile(file, store.Path, allowOutside: true);
-            }
-            catch (ControlFileException e)
-            {
-                parse.InvocationConfiguration.Error.WriteLine("error: workers will refuse this file: " + e.Message);
-                return GravirayCli.ExitBadInput;
-            }
+                if (every is not double wait || report.Left == 0)
+                {
+                    return GravirayCli.ExitOk;
+                }
 
-            return GravirayCli.ExitOk;
+                System.Threading.Thread.Sleep(TimeSpan.FromSeconds(wait));
+            }
         });
         return command;
     }
 
+    /// <summary>What <c>control status</c> shows, as text or JSON.</summary>
+    private sealed record StatusReport(
+        string Path,
+        int Frames,
+        int Pending,
+        int Finished,
+        IReadOnlyList<(int Frame, FrameEntry Entry, bool Stale)> Processing,
+        IReadOnlyList<(int Frame, FrameEntry Entry)> Failed,
+        double? EtaSeconds,
+        double? SecondsPerFrame,
+        string EtaText,
+        string? Problem,
+        DateTimeOffset Now)
+    {
+        public int Left => Pending + Processing.Count;
+
+        public static StatusReport Of(ControlStore store, ControlFile file, DateTimeOffset now, string? problem)
+        {
+            int pending = file.Frames.Count(f => f.Value.Status == FrameStatus.Pending);
+            int finished = file.Frames.Count(f => f.Value.Status == FrameStatus.Finished);
+            var processing = file.Frames.Where(f => f.Value.Status == FrameStatus.Processing).Select(f => (f.Key, f.Value, f.Value.IsStale(now))).ToList();
+            var failed = file.Frames.Where(f => f.Value.Status == FrameStatus.Failed).Select(f => (f.Key, f.Value)).ToList();
+            (string text, double? eta, double? perFrame) = Eta(store, file, finished, pending + processing.Count);
+            return new StatusReport(store.Path, file.Frames.Count, pending, finished, processing, failed, eta, perFrame, text, problem, now);
+        }
+
+        public string ToText()
+        {
+            var text = new System.Text.StringBuilder();
+            text.Append(CultureInfo.InvariantCulture, $"{Path}: {Frames} frames: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
+            foreach ((int frame, FrameEntry entry) in Failed)
+            {
+                text.Append(CultureInfo.InvariantCulture, $"  frame {frame}: failed on {entry.Holder} at {entry.FailedAt?.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}: {entry.Reason} (control reset --failed returns it)").Append('\n');
+            }
+
+            foreach ((int frame, FrameEntry entry, bool _) in Processing)
+            {
+                string lease = entry.LeaseExpiry is DateTimeOffset expiry
+                    ? (expiry <= Now ? string.Create(CultureInfo.InvariantCulture, $"lease lapsed {(Now - expiry).TotalSeconds:F0} s ago (stale)") : string.Create(CultureInfo.InvariantCulture, $"lease until {expiry.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}"))
+                    : "no lease (a 2015 claim: reset it by hand)";
+                text.Append(CultureInfo.InvariantCulture, $"  frame {frame}: {entry.Holder ?? "unknown worker"}, {lease}").Append('\n');
+            }
+
+            return text.Append("ETA: ").Append(EtaText).ToString();
+        }
+
+        public string ToJson()
+        {
+            using var buffer = new MemoryStream();
+            using (var json = new System.Text.Json.Utf8JsonWriter(buffer))
+            {
+                json.WriteStartObject();
+                json.WriteString("path", Path);
+                json.WriteString("time", Now.UtcDateTime);
+                json.WriteNumber("frames", Frames);
+                json.WriteNumber("pending", Pending);
+                json.WriteNumber("processing", Processing.Count);
+                json.WriteNumber("stale", Processing.Count(p => p.Stale));
+                json.WriteNumber("finished", Finished);
+                json.WriteNumber("failed", Failed.Count);
+                json.WriteStartArray("processingFrames");
+                foreach ((int frame, FrameEntry entry, bool stale) in Processing)
+                {
+                    json.WriteStartObject();
+                    json.WriteNumber("frame", frame);
+                    WriteOrNull(json, "worker", entry.Holder);
+                    if (entry.LeaseExpiry is DateTimeOffset expiry)
+                    {
+                        json.WriteString("leaseExpiry", expiry.UtcDateTime);
+                    }
+                    else
+                    {
+                        json.WriteNull("leaseExpiry");
+                    }
+
+                    json.WriteBoolean("stale", stale);
+                    json.WriteEndObject();
+                }
+
+                json.WriteEndArray();
+                json.WriteStartArray("failedFrames");
+                foreach ((int frame, FrameEntry entry) in Failed)
+                {
+                    json.WriteStartObject();
+                    json.WriteNumber("frame", frame);
+                    WriteOrNull(json, "worker", entry.Holder);
+                    json.WriteString("at", (entry.FailedAt ?? DateTimeOffset.UnixEpoch).UtcDateTime);
+                    WriteOrNull(json, "reason", entry.Reason);
+                    json.WriteEndObject();
+                }
+
+                json.WriteEndArray();
+                if (EtaSeconds is double eta)
+                {
+                    json.WriteNumber("etaSeconds", Math.Round(eta, 1));
+                    json.WriteNumber("secondsPerFrame", Math.Round(SecondsPerFrame ?? 0, 3));
+                }
+                else
+                {
+                    json.WriteNull("etaSeconds");
+                    json.WriteNull("secondsPerFrame");
+                }
+
+                WriteOrNull(json, "problem", Problem);
+                json.WriteEndObject();
+            }
+
+            return System.Text.Encoding.UTF8.GetString(buffer.ToArray());
+        }
+
+        private static void WriteOrNull(System.Text.Json.Utf8JsonWriter json, string name, string? value)
+        {
+            if (value is null)
+            {
+                json.WriteNull(name);
+            }
+            else
+            {
+                json.WriteString(name, value);
+            }
+        }
+    }
+
     /// <summary>From the finished frames' PNG times: the rate at which frames appeared, over what is left.</summary>
-    private static string Eta(ControlStore store, ControlFile file, int finished, int left)
+    private static (string Text, double? Seconds, double? PerFrame) Eta(ControlStore store, ControlFile file, int finished, int left)
     {
         if (left == 0)
         {
-            return "done";
+            return ("done", 0, null);
         }
 
         string folder = Path.GetFullPath(Path.Combine(store.Folder, file.Header[1].Text));
@@ -226,12 +357,12 @@ public sealed class ControlCommand : Command
             .ToArray();
         if (finished < 2 || times.Length < 2 || times[^1] <= times[0])
         {
-            return "unknown until two frames are finished";
+            return ("unknown until two frames are finished", null, null);
         }
 
         double perFrame = (times[^1] - times[0]).TotalSeconds / (times.Length - 1);
         TimeSpan eta = TimeSpan.FromSeconds(perFrame * left);
-        return string.Create(CultureInfo.InvariantCulture, $"{eta:d\\.hh\\:mm\\:ss} at the recent rate of one frame every {perFrame:F1} s");
+        return (string.Create(CultureInfo.InvariantCulture, $"{eta:d\\.hh\\:mm\\:ss} at the recent rate of one frame every {perFrame:F1} s"), eta.TotalSeconds, perFrame);
     }
 
     private static Command Reset()

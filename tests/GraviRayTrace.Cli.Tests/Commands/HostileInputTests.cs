@@ -230,4 +230,37 @@ public sealed class HostileInputTests : IDisposable
         Assert.Contains("x.control:3:", render.Error);
         Assert.Equal(before, File.ReadAllBytes(Path0));
     }
+
+    [Fact]
+    public async System.Threading.Tasks.Task StatusAsJsonAndWatchedUntilTheFilmIsDone()
+    {
+        string stale = DateTime.UtcNow.AddMinutes(-5).ToString("yyyy-MM-dd'T'HH:mm:ss.fff'Z'", System.Globalization.CultureInfo.InvariantCulture);
+        File.WriteAllText(Path0, $"DefaultPath\nframes\n16 12\n25\nLow\n0 3\n57 2 pc-1:7 {stale}\n114 4 pc-2:9 2026-12-15T10:00:00.000Z a folder is where the PNG goes\n171 1\n");
+        CliRun run = CliRunner.Run("control", "status", Path0, "--json");
+        Assert.True(run.ExitCode == 0, run.Error);
+        using (var json = System.Text.Json.JsonDocument.Parse(run.Output))
+        {
+            System.Text.Json.JsonElement root = json.RootElement;
+            Assert.Equal(4, root.GetProperty("frames").GetInt32());
+            Assert.Equal(1, root.GetProperty("pending").GetInt32());
+            Assert.Equal(1, root.GetProperty("stale").GetInt32());
+            Assert.Equal(1, root.GetProperty("finished").GetInt32());
+            Assert.Equal("pc-1:7", root.GetProperty("processingFrames")[0].GetProperty("worker").GetString());
+            Assert.True(root.GetProperty("processingFrames")[0].GetProperty("stale").GetBoolean());
+            Assert.Equal("a folder is where the PNG goes", root.GetProperty("failedFrames")[0].GetProperty("reason").GetString());
+            Assert.Equal(System.Text.Json.JsonValueKind.Null, root.GetProperty("etaSeconds").ValueKind);
+        }
+
+        // --watch shows the status again until nothing is pending or processing, then exits.
+        System.Threading.Tasks.Task<CliRun> watching = System.Threading.Tasks.Task.Run(() => CliRunner.Run("control", "status", Path0, "--watch", "0.2"));
+        await System.Threading.Tasks.Task.Delay(1000);
+        Assert.False(watching.IsCompleted);
+        File.WriteAllText(Path0, File.ReadAllText(Path0).Replace($"57 2 pc-1:7 {stale}", "57 3", StringComparison.Ordinal).Replace("171 1", "171 3", StringComparison.Ordinal));
+        Assert.True(await System.Threading.Tasks.Task.WhenAny(watching, System.Threading.Tasks.Task.Delay(TimeSpan.FromSeconds(30))) == watching, "--watch did not end when the film was done");
+        CliRun watched = await watching;
+        Assert.Equal(0, watched.ExitCode);
+        Assert.Contains("1 pending, 1 processing (1 stale)", watched.Output);
+        Assert.Contains("0 pending, 0 processing (0 stale), 3 finished, 1 failed", watched.Output);
+        Assert.EndsWith("ETA: done\n", watched.Output.Replace("\r", string.Empty, StringComparison.Ordinal));
+    }
 }
