@@ -30,7 +30,7 @@ public sealed class RenderCommand : Command
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
         Arguments.Add(ControlArgument);
-        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
         {
             Options.Add(option);
         }
@@ -48,7 +48,10 @@ public sealed class RenderCommand : Command
     public Option<double> LeaseOption { get; } = new("--lease") { Description = "Seconds a claim lasts unless renewed; renewed every third of it while rendering. A crashed worker's frame returns to the pool when it lapses.", DefaultValueFactory = _ => WorkerOptions.DefaultLease.TotalSeconds };
 
     /// <summary>Gets --wait.</summary>
-    public Option<bool> WaitOption { get; } = new("--wait") { Description = "Keep polling while other workers hold frames (their leases may lapse) instead of exiting." };
+    public Option<bool> WaitOption { get; } = new("--wait") { Description = "Keep polling while other workers hold frames, taking over any whose lease lapses, until every frame is finished. The default without --frames or --frame-index-env; with them, wait for those frames too." };
+
+    /// <summary>Gets --exit-when-idle.</summary>
+    public Option<bool> ExitWhenIdleOption { get; } = new("--exit-when-idle") { Description = "Exit as soon as nothing is left to claim, even while other workers' frames are processing (for schedulers that start a worker per slot)." };
 
     /// <summary>Gets --frames.</summary>
     public Option<string?> FramesOption { get; } = new("--frames") { Description = "Render only these frames, e.g. 1-100:2,150 (through the same claim protocol).", HelpName = "LIST" };
@@ -107,7 +110,16 @@ public sealed class RenderCommand : Command
             Holder = worker,
             Warning = message => warnings.WriteLine("warning: " + message),
         };
-        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), parse.GetValue(WaitOption), frames);
+        // By default a worker sees the film finished: it stays while others' frames are processing and takes over any
+        // whose lease lapses (a crashed worker's). A scheduler's worker with its own frames renders them and exits.
+        bool exitWhenIdle = parse.GetValue(ExitWhenIdleOption);
+        if (exitWhenIdle && parse.GetValue(WaitOption))
+        {
+            throw new UsageException("--wait and --exit-when-idle: give one of them");
+        }
+
+        bool wait = parse.GetValue(WaitOption) || (!exitWhenIdle && frames is null);
+        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), wait, frames);
 
         using var cancel = new CancellationTokenSource();
         using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);

@@ -115,14 +115,21 @@ public sealed partial class WorkerProcessTests : IDisposable
     public void AKilledWorkersFrameIsFinishedByAnotherAfterItsLeaseLapses()
     {
         Init("128x96", "UltraHigh", "5000");
-        using Worker doomed = Worker.Start(null, "render", Control, "--worker", "doomed", "--lease", "2", "--threads", "1");
+        using Worker doomed = Worker.Start(null, "render", Control, "--worker", "doomed", "--lease", "6", "--threads", "1");
         Worker.WaitUntil(() => File.ReadAllText(Control).Contains("5000 2 doomed", StringComparison.Ordinal), TimeSpan.FromSeconds(30), "the claim");
         doomed.Kill(); // SIGKILL mid-frame: no chance to hand the frame back
         doomed.Wait(TimeSpan.FromSeconds(10));
         Assert.Equal(FrameStatus.Processing, Read().Frames[5000].Status);
         Assert.False(File.Exists(FramePng(5000)));
 
-        (int code, string output) = Worker.Run(null, "render", Control, "--worker", "rescuer", "--lease", "2", "--wait");
+        // A scheduler's worker leaves at once (within the dead worker's 6 s lease); by default a worker stays until
+        // the lease lapses and finishes the film.
+        (int idleCode, string idleOutput) = Worker.Run(null, "render", Control, "--worker", "idle", "--exit-when-idle");
+        Assert.True(idleCode == 0, idleOutput);
+        Assert.Contains("other workers are finishing the rest", idleOutput);
+        Assert.Equal(FrameStatus.Processing, Read().Frames[5000].Status);
+
+        (int code, string output) = Worker.Run(null, "render", Control, "--worker", "rescuer", "--lease", "2");
         Assert.True(code == 0, output);
         Assert.Contains("frame 5000: done", output);
         Assert.Equal(FrameStatus.Finished, Read().Frames[5000].Status);
