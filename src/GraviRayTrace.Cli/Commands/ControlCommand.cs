@@ -249,7 +249,7 @@ public sealed class ControlCommand : Command
             text.Append(CultureInfo.InvariantCulture, $"{Path}: {Frames} frames: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
             foreach ((int frame, FrameEntry entry) in Failed)
             {
-                text.Append(CultureInfo.InvariantCulture, $"  frame {frame}: failed on {entry.Holder} at {entry.FailedAt?.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}: {entry.Reason} (control reset --failed returns it)").Append('\n');
+                text.Append(CultureInfo.InvariantCulture, $"  frame {frame}: failed on {entry.Holder} at {entry.At?.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}: {entry.Reason} (control reset --failed returns it)").Append('\n');
             }
 
             foreach ((int frame, FrameEntry entry, bool _) in Processing)
@@ -303,7 +303,7 @@ public sealed class ControlCommand : Command
                     json.WriteStartObject();
                     json.WriteNumber("frame", frame);
                     WriteOrNull(json, "worker", entry.Holder);
-                    json.WriteString("at", (entry.FailedAt ?? DateTimeOffset.UnixEpoch).UtcDateTime);
+                    json.WriteString("at", (entry.At ?? DateTimeOffset.UnixEpoch).UtcDateTime);
                     WriteOrNull(json, "reason", entry.Reason);
                     json.WriteEndObject();
                 }

@@ -27,15 +27,30 @@ public enum FrameStatus
 
 /// <summary>
 /// One frame line: <c>{frame} {status}</c>; <c>{frame} 2 {worker} {lease expiry}</c> while claimed;
+/// <c>{frame} 3 {worker} {time} {seconds}s</c> once finished (a 2015 reader reads the first two fields);
 /// <c>{frame} 4 {worker} {time} {reason}</c> when it failed.
 /// </summary>
 /// <param name="Status">The state.</param>
-/// <param name="Holder">The worker holding it (processing; null in a 2015 file) or that failed it.</param>
+/// <param name="Holder">The worker holding it (processing; null in a 2015 file), that finished it or that failed it.</param>
 /// <param name="LeaseExpiry">When the claim lapses (processing only; null in a 2015 file: such a claim never lapses by itself).</param>
-/// <param name="FailedAt">When it failed (failed only).</param>
+/// <param name="At">When it was finished or failed (null in a 2015 file).</param>
 /// <param name="Reason">Why it failed (failed only): one line of text.</param>
-public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? FailedAt = null, string? Reason = null)
+/// <param name="Took">How long its processing took (finished only; null in a 2015 file).</param>
+public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? At = null, string? Reason = null, TimeSpan? Took = null)
 {
+    /// <summary>A finished frame with who finished it, when, and how long it took (to the millisecond the file keeps).</summary>
+    /// <param name="worker">The worker.</param>
+    /// <param name="at">When.</param>
+    /// <param name="took">How long its processing took.</param>
+    /// <returns>The entry.</returns>
+    public static FrameEntry Done(string worker, DateTimeOffset at, TimeSpan took) => new(
+        FrameStatus.Finished,
+        worker,
+        null,
+        new DateTimeOffset(at.UtcTicks - (at.UtcTicks % TimeSpan.TicksPerMillisecond), TimeSpan.Zero),
+        null,
+        TimeSpan.FromMilliseconds(Math.Round(Math.Max(0, took.TotalMilliseconds))));
+
     /// <summary>Gets a pending frame.</summary>
     public static FrameEntry Pending => new(FrameStatus.Pending);
 
@@ -274,11 +289,16 @@ public sealed record ControlFile
                 text.Append(' ').Append(Time(expiry));
             }
         }
+        else if (entry.Status == FrameStatus.Finished && entry.Holder is not null && entry.At is DateTimeOffset at && entry.Took is TimeSpan took)
+        {
+            text.Append(' ').Append(entry.Holder).Append(' ').Append(Time(at)).Append(' ')
+                .Append((took.TotalMilliseconds / 1000).ToString("0.###", CultureInfo.InvariantCulture)).Append('s');
+        }
         else if (entry.Status == FrameStatus.Failed)
         {
             // Made one line here too, for an entry built without Failure: the file must read back as written.
-            FrameEntry line = FrameEntry.Failure(entry.Holder ?? "unknown", entry.FailedAt ?? DateTimeOffset.UnixEpoch, entry.Reason ?? "unknown");
-            text.Append(' ').Append(line.Holder).Append(' ').Append(Time(line.FailedAt!.Value)).Append(' ').Append(line.Reason);
+            FrameEntry line = FrameEntry.Failure(entry.Holder ?? "unknown", entry.At ?? DateTimeOffset.UnixEpoch, entry.Reason ?? "unknown");
+            text.Append(' ').Append(line.Holder).Append(' ').Append(Time(line.At!.Value)).Append(' ').Append(line.Reason);
         }
     }
 
@@ -398,6 +418,11 @@ public sealed record ControlFile
             return ParseFailed(line, path, number);
         }
 
+        if (parts.Length == 5 && parts[1] == "3")
+        {
+            return ParseFinished(parts, line, path, number);
+        }
+
         if (parts.Length is not (2 or 4) || !int.TryParse(parts[0], NumberStyles.None, CultureInfo.InvariantCulture, out int frame)
             || !int.TryParse(parts[1], NumberStyles.None, CultureInfo.InvariantCulture, out int code) || code is < 1 or > 3)
         {
@@ -417,6 +442,21 @@ public sealed record ControlFile
         }
 
         return (frame, new FrameEntry(status, parts[2], expiry));
+    }
+
+    /// <summary><c>{frame} 3 {worker} {time} {seconds}s</c>.</summary>
+    private static (int Frame, FrameEntry Entry) ParseFinished(string[] parts, string line, string path, int number)
+    {
+        if (!int.TryParse(parts[0], NumberStyles.None, CultureInfo.InvariantCulture, out int frame)
+            || !DateTimeOffset.TryParse(parts[3], CultureInfo.InvariantCulture, DateTimeStyles.AssumeUniversal | DateTimeStyles.AdjustToUniversal, out DateTimeOffset at)
+            || !parts[4].EndsWith('s')
+            || !double.TryParse(parts[4][..^1], NumberStyles.AllowDecimalPoint, CultureInfo.InvariantCulture, out double seconds)
+            || !(seconds <= TimeSpan.MaxValue.TotalSeconds / 2))
+        {
+            throw ControlFileException.At(path, number, $"expected '{{frame}} 3 {{worker}} {{time, UTC ISO 8601}} {{seconds}}s', not '{line}'");
+        }
+
+        return (frame, new FrameEntry(FrameStatus.Finished, parts[2], null, at, null, TimeSpan.FromMilliseconds(Math.Round(seconds * 1000))));
     }
 
     /// <summary><c>{frame} 4 {worker} {time} {reason}</c>: the reason is the rest of the line, spaces and all.</summary>

@@ -182,6 +182,7 @@ public sealed class FrameWorker
             _log.Claimed(n, remaining, total);
             _store.Faults.Reached("claimed");
             string summary;
+            var took = System.Diagnostics.Stopwatch.StartNew();
             try
             {
                 using var renewal = new Timer(_ => Renew(n), null, _options.Lease / 3, _options.Lease / 3);
@@ -205,7 +206,7 @@ public sealed class FrameWorker
                 throw;
             }
 
-            if (Finish(n))
+            if (Finish(n, took.Elapsed))
             {
                 _log.Finished(n, summary);
                 done.Add(n);
@@ -289,13 +290,17 @@ public sealed class FrameWorker
         }
     }
 
-    /// <summary>Marks a frame finished, once its result is in place, if its line is still this worker's claim.</summary>
+    /// <summary>
+    /// Marks a frame finished, once its result is in place, if its line is still this worker's claim; the line records
+    /// this worker, the time and how long the frame took.
+    /// </summary>
     /// <param name="frame">The frame.</param>
+    /// <param name="took">How long its processing took.</param>
     /// <returns>False when the line was reset or taken over meanwhile (it is left as it is).</returns>
-    public bool Finish(int frame)
+    public bool Finish(int frame, TimeSpan took)
     {
         bool finished = _store.Update(f => Holds(f, frame)
-            ? (f.With(frame, new FrameEntry(FrameStatus.Finished)), true)
+            ? (f.With(frame, FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took)), true)
             : ((ControlFile?)null, false));
         _store.Faults.Reached("finished");
         lock (_held)

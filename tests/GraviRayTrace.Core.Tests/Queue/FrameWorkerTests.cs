@@ -132,10 +132,31 @@ public sealed class FrameWorkerTests : IDisposable
         Assert.Equal(new FrameEntry(FrameStatus.Failed, "pc-7:12", null, new DateTimeOffset(2026, 12, 15, 10, 0, 0, 123, TimeSpan.Zero), "it  has  spaces, a=b and 2 3"), file.Frames[0]);
         Assert.Equal(text, file.Format());
 
-        ControlFile rewritten = file.With(1, FrameEntry.Failure("w", file.Frames[0].FailedAt!.Value, "x\r\n0 3"));
+        ControlFile rewritten = file.With(1, FrameEntry.Failure("w", file.Frames[0].At!.Value, "x\r\n0 3"));
         ControlFile again = ControlFile.Parse(rewritten.Format(), "c");
         Assert.Equal(rewritten.Frames, again.Frames);
         Assert.Equal("x 0 3", again.Frames[1].Reason);
+    }
+
+    [Fact]
+    public void AFinishedLineRecordsItsWorkerTimeAndDurationAndStillReadsAsFinished()
+    {
+        ControlStore store = Store("0 1\n1 3\n");
+        var worker = new FrameWorker(store, new WorkerOptions("pc-7:12", TimeSpan.FromSeconds(60)), new Log());
+        Assert.Equal(new[] { 0 }, worker.Run(new Callback(_ => Thread.Sleep(50)), CancellationToken.None));
+        string text = File.ReadAllText(store.Path);
+        Assert.Matches(@"\n0 3 pc-7:12 \d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z \d+(\.\d+)?s\n1 3\n$", text);
+        FrameEntry done = store.Read().Frames[0];
+        Assert.Equal(FrameStatus.Finished, done.Status);
+        Assert.Equal("pc-7:12", done.Holder);
+        Assert.InRange(done.Took!.Value.TotalSeconds, 0.05, 30);
+
+        // A 2015 reader takes the first two fields; ours reads the line back as written.
+        Assert.Equal("3", text.Split('\n').First(l => l.StartsWith("0 ", StringComparison.Ordinal)).Split(' ')[1]);
+        Assert.Equal(text, ControlFile.Parse(text, "c").Format());
+        ControlFile made = ControlFile.Parse(text, "c").With(1, FrameEntry.Done("w", DateTimeOffset.UnixEpoch.AddDays(20000), TimeSpan.FromSeconds(1234.5678)));
+        Assert.Equal(made.Frames, ControlFile.Parse(made.Format(), "c").Frames);
+        Assert.Contains("\n1 3 w 2024-10-04T00:00:00.000Z 1234.568s\n", made.Format());
     }
 
     private ControlStore Store(string frames)
