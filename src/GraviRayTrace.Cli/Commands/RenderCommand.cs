@@ -30,7 +30,7 @@ public sealed class RenderCommand : Command
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
         Arguments.Add(ControlArgument);
-        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, MaxFailuresOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
         {
             Options.Add(option);
         }
@@ -49,6 +49,9 @@ public sealed class RenderCommand : Command
 
     /// <summary>Gets --wait.</summary>
     public Option<bool> WaitOption { get; } = new("--wait") { Description = "Keep polling while other workers hold frames, taking over any whose lease lapses, until every frame is finished. The default without --frames or --frame-index-env; with them, wait for those frames too." };
+
+    /// <summary>Gets --max-failures.</summary>
+    public Option<int> MaxFailuresOption { get; } = new("--max-failures") { Description = "Times a frame's render may throw (on any workers) before the frame is marked failed with the error; the other frames go on.", DefaultValueFactory = _ => WorkerOptions.DefaultMaxFailures };
 
     /// <summary>Gets --exit-when-idle.</summary>
     public Option<bool> ExitWhenIdleOption { get; } = new("--exit-when-idle") { Description = "Exit as soon as nothing is left to claim, even while other workers' frames are processing (for schedulers that start a worker per slot)." };
@@ -119,7 +122,13 @@ public sealed class RenderCommand : Command
         }
 
         bool wait = parse.GetValue(WaitOption) || (!exitWhenIdle && frames is null);
-        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), wait, frames);
+        int maxFailures = parse.GetValue(MaxFailuresOption);
+        if (maxFailures is < 1 or > 100)
+        {
+            throw new UsageException("--max-failures: must be from 1 to 100");
+        }
+
+        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), wait, frames, MaxFailures: maxFailures);
 
         using var cancel = new CancellationTokenSource();
         using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);

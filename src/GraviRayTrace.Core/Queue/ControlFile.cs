@@ -36,8 +36,18 @@ public enum FrameStatus
 /// <param name="At">When it was finished or failed (null in a 2015 file).</param>
 /// <param name="Reason">Why it failed (failed only): one line of text.</param>
 /// <param name="Took">How long its processing took (finished only; null in a 2015 file).</param>
-public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? At = null, string? Reason = null, TimeSpan? Took = null)
+/// <param name="Failures">How many times its render threw (pending only): <c>{frame} 1 {worker} {time} {n}x {reason}</c>.</param>
+public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? At = null, string? Reason = null, TimeSpan? Took = null, int Failures = 0)
 {
+    /// <summary>A pending frame whose render threw, with the count so far and the last error (made one line).</summary>
+    /// <param name="worker">The worker it threw on.</param>
+    /// <param name="at">When.</param>
+    /// <param name="failures">How many times it has thrown.</param>
+    /// <param name="reason">The last error.</param>
+    /// <returns>The entry.</returns>
+    public static FrameEntry Retry(string worker, DateTimeOffset at, int failures, string reason) =>
+        Failure(worker, at, reason) with { Status = FrameStatus.Pending, Failures = failures };
+
     /// <summary>A finished frame with who finished it, when, and how long it took (to the millisecond the file keeps).</summary>
     /// <param name="worker">The worker.</param>
     /// <param name="at">When.</param>
@@ -294,6 +304,12 @@ public sealed record ControlFile
             text.Append(' ').Append(entry.Holder).Append(' ').Append(Time(at)).Append(' ')
                 .Append((took.TotalMilliseconds / 1000).ToString("0.###", CultureInfo.InvariantCulture)).Append('s');
         }
+        else if (entry.Status == FrameStatus.Pending && entry.Failures > 0)
+        {
+            FrameEntry line = FrameEntry.Retry(entry.Holder ?? "unknown", entry.At ?? DateTimeOffset.UnixEpoch, entry.Failures, entry.Reason ?? "unknown");
+            text.Append(' ').Append(line.Holder).Append(' ').Append(Time(line.At!.Value)).Append(' ')
+                .Append(line.Failures.ToString(CultureInfo.InvariantCulture)).Append("x ").Append(line.Reason);
+        }
         else if (entry.Status == FrameStatus.Failed)
         {
             // Made one line here too, for an entry built without Failure: the file must read back as written.
@@ -416,6 +432,20 @@ public sealed record ControlFile
         if (parts.Length >= 5 && parts[1] == "4")
         {
             return ParseFailed(line, path, number);
+        }
+
+        if (parts.Length >= 6 && parts[1] == "1")
+        {
+            // {frame} 1 {worker} {time} {n}x {reason}: the reason follows the count, as a failed line's follows the time.
+            (int retried, FrameEntry entry) = ParseFailed(line, path, number);
+            int space = entry.Reason!.IndexOf(' ', StringComparison.Ordinal);
+            if (space > 1 && entry.Reason[space - 1] == 'x'
+                && int.TryParse(entry.Reason.AsSpan(0, space - 1), NumberStyles.None, CultureInfo.InvariantCulture, out int failures) && failures > 0)
+            {
+                return (retried, entry with { Status = FrameStatus.Pending, Failures = failures, Reason = entry.Reason[(space + 1)..].TrimStart() });
+            }
+
+            throw ControlFileException.At(path, number, $"expected '{{frame}} 1 {{worker}} {{time}} {{failures}}x {{reason}}', not '{line}'");
         }
 
         if (parts.Length == 5 && parts[1] == "3")

@@ -13,8 +13,12 @@ namespace GraviRayTrace.Queue;
 /// <param name="Wait">Keep polling while frames are processing elsewhere (their leases may lapse).</param>
 /// <param name="Frames">Only these frames (scheduler mode), or null for all.</param>
 /// <param name="Poll">How often to look again with <paramref name="Wait"/>.</param>
-public sealed record WorkerOptions(string Name, TimeSpan Lease, bool Wait = false, IReadOnlySet<int>? Frames = null, TimeSpan? Poll = null)
+/// <param name="MaxFailures">How many times a frame's render may throw before the frame is marked failed.</param>
+public sealed record WorkerOptions(string Name, TimeSpan Lease, bool Wait = false, IReadOnlySet<int>? Frames = null, TimeSpan? Poll = null, int MaxFailures = WorkerOptions.DefaultMaxFailures)
 {
+    /// <summary>The default of <see cref="MaxFailures"/>.</summary>
+    public const int DefaultMaxFailures = 3;
+
     /// <summary>The longest name a worker may have.</summary>
     public const int MaxNameLength = 64;
 
@@ -131,6 +135,7 @@ public interface IFrameProcessor
 public sealed class FrameWorker
 {
     private readonly Dictionary<int, DateTimeOffset> _held = [];
+    private readonly Dictionary<int, int> _failures = [];
     private readonly ControlStore _store;
     private readonly WorkerOptions _options;
     private readonly IWorkerLog _log;
@@ -144,7 +149,8 @@ public sealed class FrameWorker
         _store = store ?? throw new ArgumentNullException(nameof(store));
         _options = options ?? throw new ArgumentNullException(nameof(options));
         _log = log ?? throw new ArgumentNullException(nameof(log));
-        if ((WorkerOptions.CheckName(_options.Name) ?? WorkerOptions.CheckLease(_options.Lease.TotalSeconds)) is string problem)
+        if ((WorkerOptions.CheckName(_options.Name) ?? WorkerOptions.CheckLease(_options.Lease.TotalSeconds)
+            ?? (_options.MaxFailures is >= 1 and <= 100 ? null : "max failures must be from 1 to 100")) is string problem)
         {
             throw new ArgumentException(problem, nameof(options));
         }
@@ -199,6 +205,13 @@ public sealed class FrameWorker
                 Release(n);
                 _log.Info(string.Create(CultureInfo.InvariantCulture, $"stopped: frame {n} handed back"));
                 throw;
+            }
+            catch (Exception e) when (e is not (IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException or OutOfMemoryException))
+            {
+                // The render itself threw: count it against the frame and go on, so one bad frame cannot stop the
+                // farm, nor be retried forever. Faults of the machine (I/O, the lock, memory) stop this worker instead.
+                Retry(n, e);
+                continue;
             }
             catch
             {
@@ -255,6 +268,7 @@ public sealed class FrameWorker
             lock (_held)
             {
                 _held[n] = expiry;
+                _failures[n] = file.Frames[n].Status == FrameStatus.Pending ? file.Frames[n].Failures : 0;
             }
 
             return (file.With(n, new FrameEntry(FrameStatus.Processing, _options.Name, expiry)), ((int?)n, othersBusy, remaining, total));
@@ -334,6 +348,46 @@ public sealed class FrameWorker
         catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
         {
             _log.Info($"frame {frame} failed ({reason}) but could not be marked so ({e.Message}); its lease will lapse");
+        }
+
+        lock (_held)
+        {
+            _held.Remove(frame);
+        }
+    }
+
+    /// <summary>
+    /// Counts a thrown render against a frame this worker holds: back to pending with the count and the error, or
+    /// failed once it has thrown <see cref="WorkerOptions.MaxFailures"/> times.
+    /// </summary>
+    /// <param name="frame">The frame.</param>
+    /// <param name="error">What the render threw.</param>
+    public void Retry(int frame, Exception error)
+    {
+        ArgumentNullException.ThrowIfNull(error);
+        int failures;
+        lock (_held)
+        {
+            failures = (_failures.TryGetValue(frame, out int before) ? before : 0) + 1;
+        }
+
+        string reason = $"{error.GetType().Name}: {error.Message}";
+        if (failures >= _options.MaxFailures)
+        {
+            Fail(frame, string.Create(CultureInfo.InvariantCulture, $"its render threw {failures} times, last {reason}"));
+            return;
+        }
+
+        try
+        {
+            _store.Update(f => Holds(f, frame)
+                ? (f.With(frame, FrameEntry.Retry(_options.Name, DateTimeOffset.UtcNow, failures, reason)), true)
+                : ((ControlFile?)null, false));
+            _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: its render threw ({reason}); handed back, {failures} of {_options.MaxFailures} tries used"));
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
+        {
+            _log.Info($"could not hand frame {frame} back ({e.Message}); its lease will lapse");
         }
 
         lock (_held)

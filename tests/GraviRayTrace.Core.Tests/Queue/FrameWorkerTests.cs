@@ -159,6 +159,47 @@ public sealed class FrameWorkerTests : IDisposable
         Assert.Contains("\n1 3 w 2024-10-04T00:00:00.000Z 1234.568s\n", made.Format());
     }
 
+    [Fact]
+    public void AFrameWhoseRenderThrowsIsRetriedThenMarkedFailedAndTheOthersGoOn()
+    {
+        ControlStore store = Store("0 1\n1 1\n2 1\n");
+        int tries = 0;
+        var processor = new Callback(frame =>
+        {
+            if (frame == 1)
+            {
+                tries++;
+                throw new InvalidOperationException("shading\nbroke");
+            }
+        });
+        var worker = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(60), MaxFailures: 3), new Log());
+        Assert.Equal(new[] { 0, 2 }, worker.Run(processor, CancellationToken.None).Order());
+        Assert.Equal(3, tries);
+        FrameEntry failed = store.Read().Frames[1];
+        Assert.Equal(FrameStatus.Failed, failed.Status);
+        Assert.Equal("its render threw 3 times, last InvalidOperationException: shading broke", failed.Reason);
+    }
+
+    [Fact]
+    public void TheCountOfThrownRendersIsKeptInThePendingLineAcrossWorkers()
+    {
+        ControlStore store = Store("0 1\n");
+        var throws = new Callback(_ => throw new InvalidOperationException("once"));
+
+        // One worker that may try once per run, as a scheduler restarting a crashed pod would; its count carries over.
+        var first = new FrameWorker(store, new WorkerOptions("a", TimeSpan.FromSeconds(60), MaxFailures: 2, Frames: new HashSet<int> { 0 }), new Log());
+        first.Claim();
+        first.Retry(0, new InvalidOperationException("first"));
+        string text = File.ReadAllText(store.Path);
+        Assert.Matches(@"\n0 1 a \S+Z 1x InvalidOperationException: first\n$", text);
+        Assert.Equal(text, ControlFile.Parse(text, "c").Format());
+        Assert.Equal(1, store.Read().Frames[0].Failures);
+
+        new FrameWorker(store, new WorkerOptions("b", TimeSpan.FromSeconds(60), MaxFailures: 2), new Log()).Run(throws, CancellationToken.None);
+        Assert.Equal(FrameStatus.Failed, store.Read().Frames[0].Status);
+        Assert.Contains("threw 2 times, last InvalidOperationException: once", store.Read().Frames[0].Reason);
+    }
+
     private ControlStore Store(string frames)
     {
         string path = Path.Combine(_folder, Guid.NewGuid().ToString("N") + ".control");
