@@ -34,20 +34,11 @@ public sealed class DemoCommand : Command
     /// <summary>Gets --threads.</summary>
     public Option<int> ThreadsOption { get; } = new("--threads") { Description = "Threads; 0 means all cores.", DefaultValueFactory = _ => 0 };
 
-    /// <summary>controls/demo.control in the working tree (from the current folder up), or beside the program.</summary>
+    /// <summary>controls/demo.control of the working tree (from the current folder up), or beside the program.</summary>
     private static string Template()
     {
-        for (DirectoryInfo? d = new(Directory.GetCurrentDirectory()); d is not null; d = d.Parent)
-        {
-            string candidate = Path.Combine(d.FullName, "controls", "demo.control");
-            if (File.Exists(candidate))
-            {
-                return candidate;
-            }
-        }
-
-        string beside = Path.Combine(AppContext.BaseDirectory, "controls", "demo.control");
-        return File.Exists(beside) ? beside : throw new UsageException("controls/demo.control not found: run graviray demo from the repository (or a folder below it)");
+        string path = ShippedFiles.Find("controls", "demo.control");
+        return File.Exists(path) ? path : throw new UsageException("controls/demo.control not found: run graviray demo from the repository (or a folder below it)");
     }
 
     private int Execute(ParseResult parse)

@@ -70,7 +70,8 @@ public sealed class PreviewCommand : Command
 
     private static Image<Rgb24> Load(string png, int width)
     {
-        Image<Rgb24> image = Image.Load<Rgb24>(FileKinds.ReadBounded(png, 1L << 30));
+        // Frames sit on a share others can write: decoded as textures are, PNG and JPEG only, within a memory bound.
+        Image<Rgb24> image = Image.Load<Rgb24>(Rendering.Texture.Decoding, FileKinds.ReadBounded(png, 1L << 30));
         image.Mutate(x => x.Resize(width, Math.Max(1, (int)Math.Round(image.Height * (double)width / image.Width))));
         return image;
     }

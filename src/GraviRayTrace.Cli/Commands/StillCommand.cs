@@ -206,13 +206,18 @@ public sealed class StillCommand : Command
 /// <summary>Where the shipped textures are: next to the executable (copied at build), else in textures/ of the working tree.</summary>
 internal static class DefaultTextures
 {
-    public static string Sky => Find("sky.png");
+    public static string Sky => ShippedFiles.Find("textures", "sky.png");
 
-    public static string Disc => Find("disc.png");
+    public static string Disc => ShippedFiles.Find("textures", "disc.png");
+}
 
-    private static string Find(string name)
+/// <summary>Files shipped with the repository: beside the executable, else in the working tree from the current folder up.</summary>
+internal static class ShippedFiles
+{
+    /// <summary>The file <paramref name="folder"/>/<paramref name="name"/>; where it is nowhere, the path beside the executable.</summary>
+    public static string Find(string folder, string name)
     {
-        string beside = Path.Combine(AppContext.BaseDirectory, "textures", name);
+        string beside = Path.Combine(AppContext.BaseDirectory, folder, name);
         if (File.Exists(beside))
         {
             return beside;
@@ -220,7 +225,7 @@ internal static class DefaultTextures
 
         for (DirectoryInfo? d = new(Directory.GetCurrentDirectory()); d is not null; d = d.Parent)
         {
-            string candidate = Path.Combine(d.FullName, "textures", name);
+            string candidate = Path.Combine(d.FullName, folder, name);
             if (File.Exists(candidate))
             {
                 return candidate;

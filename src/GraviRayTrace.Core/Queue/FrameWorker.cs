@@ -313,16 +313,18 @@ public sealed class FrameWorker
     /// <returns>False when the line was reset or taken over meanwhile (it is left as it is).</returns>
     public bool Finish(int frame, TimeSpan took)
     {
-        bool finished = _store.Update(f => Holds(f, frame)
-            ? (f.With(frame, FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took)), true)
-            : ((ControlFile?)null, false));
-        _store.Faults.Reached("finished");
-        lock (_held)
+        try
         {
-            _held.Remove(frame);
+            bool finished = _store.Update(f => Holds(f, frame)
+                ? (f.With(frame, FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took)), true)
+                : ((ControlFile?)null, false));
+            _store.Faults.Reached("finished");
+            return finished;
         }
-
-        return finished;
+        finally
+        {
+            Forget(frame);
+        }
     }
 
     /// <summary>Gets how many of this worker's frames were failed at the last <see cref="Claim"/>.</summary>
@@ -336,24 +338,12 @@ public sealed class FrameWorker
     /// <param name="reason">Why.</param>
     public void Fail(int frame, string reason)
     {
-        try
+        _log.Info(EndClaim(frame, FrameEntry.Failure(_options.Name, DateTimeOffset.UtcNow, reason), out string? fault) switch
         {
-            bool marked = _store.Update(f => Holds(f, frame)
-                ? (f.With(frame, FrameEntry.Failure(_options.Name, DateTimeOffset.UtcNow, reason)), true)
-                : ((ControlFile?)null, false));
-            _log.Info(marked
-                ? string.Create(CultureInfo.InvariantCulture, $"frame {frame} failed: {reason}; marked failed, going on")
-                : string.Create(CultureInfo.InvariantCulture, $"frame {frame} failed: {reason}; its line was reset or taken over meanwhile, left as it is"));
-        }
-        catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
-        {
-            _log.Info($"frame {frame} failed ({reason}) but could not be marked so ({e.Message}); its lease will lapse");
-        }
-
-        lock (_held)
-        {
-            _held.Remove(frame);
-        }
+            true => string.Create(CultureInfo.InvariantCulture, $"frame {frame} failed: {reason}; marked failed, going on"),
+            false => string.Create(CultureInfo.InvariantCulture, $"frame {frame} failed: {reason}; its line was reset or taken over meanwhile, left as it is"),
+            null => $"frame {frame} failed ({reason}) but could not be marked so ({fault}); its lease will lapse",
+        });
     }
 
     /// <summary>
@@ -378,42 +368,51 @@ public sealed class FrameWorker
             return;
         }
 
-        try
-        {
-            _store.Update(f => Holds(f, frame)
-                ? (f.With(frame, FrameEntry.Retry(_options.Name, DateTimeOffset.UtcNow, failures, reason)), true)
-                : ((ControlFile?)null, false));
-            _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: its render threw ({reason}); handed back, {failures} of {_options.MaxFailures} tries used"));
-        }
-        catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
-        {
-            _log.Info($"could not hand frame {frame} back ({e.Message}); its lease will lapse");
-        }
-
-        lock (_held)
-        {
-            _held.Remove(frame);
-        }
+        _log.Info(EndClaim(frame, FrameEntry.Retry(_options.Name, DateTimeOffset.UtcNow, failures, reason), out string? fault) is null
+            ? $"could not hand frame {frame} back ({fault}); its lease will lapse"
+            : string.Create(CultureInfo.InvariantCulture, $"frame {frame}: its render threw ({reason}); handed back, {failures} of {_options.MaxFailures} tries used"));
     }
 
     /// <summary>Hands a frame this worker holds back to pending; a failure is logged (its lease will lapse).</summary>
     /// <param name="frame">The frame.</param>
     public void Release(int frame)
     {
+        if (EndClaim(frame, FrameEntry.Pending, out string? fault) is null)
+        {
+            _log.Info($"could not hand frame {frame} back ({fault}); its lease will lapse");
+        }
+    }
+
+    /// <summary>
+    /// Ends this worker's claim of a frame by writing <paramref name="entry"/>, if the line is still its claim.
+    /// </summary>
+    /// <returns>True when written, false when the line was reset or taken over (left as it is), null when the file
+    /// could not be changed (<paramref name="fault"/> says why; the lease will lapse).</returns>
+    private bool? EndClaim(int frame, FrameEntry entry, out string? fault)
+    {
+        fault = null;
         try
         {
-            _store.Update(f => Holds(f, frame)
-                ? (f.With(frame, FrameEntry.Pending), true)
-                : ((ControlFile?)null, false));
+            return _store.Update(f => Holds(f, frame) ? (f.With(frame, entry), true) : ((ControlFile?)null, false));
         }
         catch (Exception e) when (e is IOException or UnauthorizedAccessException or ControlLockTimeoutException or ControlFileException)
         {
-            _log.Info($"could not hand frame {frame} back ({e.Message}); its lease will lapse");
+            fault = e.Message;
+            return null;
         }
+        finally
+        {
+            Forget(frame);
+        }
+    }
 
+    /// <summary>Drops what this worker remembers of a claim it no longer holds.</summary>
+    private void Forget(int frame)
+    {
         lock (_held)
         {
             _held.Remove(frame);
+            _failures.Remove(frame);
         }
     }
 

@@ -82,8 +82,11 @@ public sealed class Texture
     /// </summary>
     public const int MaxDecodeMegabytes = 320;
 
-    // PNG and JPEG only: a GIF or TIFF decodes every frame, and a tiny file can ask for gigabytes.
-    private static readonly Configuration s_decoding = new(new PngConfigurationModule(), new JpegConfigurationModule())
+    /// <summary>
+    /// Gets the decoding every image read from a share uses: PNG and JPEG only (a GIF or TIFF decodes every frame,
+    /// and a tiny file can ask for gigabytes), within <see cref="MaxDecodeMegabytes"/> per buffer.
+    /// </summary>
+    public static Configuration Decoding { get; } = new(new PngConfigurationModule(), new JpegConfigurationModule())
     {
         MemoryAllocator = MemoryAllocator.Create(new MemoryAllocatorOptions { AllocationLimitMegabytes = MaxDecodeMegabytes }),
     };
@@ -126,7 +129,7 @@ public sealed class Texture
 
         try
         {
-            IImageInfo? info = Image.Identify(s_decoding, new MemoryStream(bytes, writable: false));
+            IImageInfo? info = Image.Identify(Decoding, new MemoryStream(bytes, writable: false));
             if (info is null)
             {
                 throw new TextureException($"not a PNG or JPEG image: {path}");
@@ -142,7 +145,7 @@ public sealed class Texture
                 throw new TextureException($"texture too large: {path} is {info.Width} x {info.Height}, more than {MaxPixels} pixels");
             }
 
-            using Image<Rgb24> image = Image.Load<Rgb24>(s_decoding, new MemoryStream(bytes, writable: false));
+            using Image<Rgb24> image = Image.Load<Rgb24>(Decoding, new MemoryStream(bytes, writable: false));
             byte[] texels = new byte[3L * image.Width * image.Height];
             image.CopyPixelDataTo(texels);
             return new Texture(image.Width, image.Height, texels);
