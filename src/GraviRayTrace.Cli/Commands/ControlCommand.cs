@@ -28,7 +28,7 @@ public sealed class ControlCommand : Command
     private static Command Init()
     {
         Argument<FileInfo> control = ControlArgument();
-        var generator = new Option<string>("--generator") { Description = "Scene generator (short name, type name or the 2015 assembly-qualified name).", DefaultValueFactory = _ => "DefaultPath" };
+        var generator = new Option<string>("--generator") { Description = "Line 1, the camera path: DefaultPath, Fixed (the camera of --set), 'Keyframes FILE.json' (a scene file beside the control file), or 'Namespace.Type, Assembly' (a generator in Assembly.dll beside it).", DefaultValueFactory = _ => "DefaultPath" };
         var output = new Option<string>("--output") { Description = "Output folder for the PNG frames, relative to the control file's folder.", DefaultValueFactory = _ => "frames" };
         var width = new Option<int>("--width") { Description = "Frame width.", DefaultValueFactory = _ => 1600 };
         var height = new Option<int>("--height") { Description = "Frame height.", DefaultValueFactory = _ => 1200 };
@@ -42,7 +42,16 @@ public sealed class ControlCommand : Command
         {
             FileInfo file = parse.GetValue(control)!;
             string name = parse.GetValue(generator)!;
-            ISceneGenerator scene = SceneGenerators.Find(name) ?? throw new UsageException($"--generator: unknown scene generator '{name}'");
+            ISceneGenerator scene;
+            try
+            {
+                scene = GeneratorLine.Resolve(new ControlLine(1, name), file.FullName, file.DirectoryName ?? ".", parse.GetValue(allowOutside));
+            }
+            catch (ControlFileException e)
+            {
+                throw new UsageException("--generator: " + e.Message, e);
+            }
+
             double rate = parse.GetValue(fps);
             if (!(rate > 0 && rate <= 1000))
             {
@@ -53,7 +62,10 @@ public sealed class ControlCommand : Command
             string? text = parse.GetValue(frames);
             if (text is null)
             {
-                list = [.. Enumerable.Range(0, scene.FrameCount(rate))];
+                int count = scene.FrameCount(rate);
+                list = count <= FrameList.MaxFrames
+                    ? [.. Enumerable.Range(0, count)]
+                    : throw new UsageException($"--frames: the {scene.Name} path has no end (or more than {FrameList.MaxFrames} frames); say which frames, for example --frames 0-249");
             }
             else if (!FrameList.TryParse(text, out list, out string? error))
             {
@@ -349,8 +361,9 @@ public sealed class ControlCommand : Command
         }
 
         string folder = Path.GetFullPath(Path.Combine(store.Folder, file.Header[1].Text));
+        FrameNaming naming = file.Settings.Any(x => x.Key == Parameters.FrameNames.Key && x.Value.Trim().Equals("render", StringComparison.OrdinalIgnoreCase)) ? FrameNaming.Render : FrameNaming.Frame;
         DateTime[] times = file.Frames.Where(f => f.Value.Status == FrameStatus.Finished)
-            .Select(f => RenderJob.FramePath(folder, f.Key))
+            .Select(f => RenderJob.FramePath(folder, f.Key, naming))
             .Where(File.Exists)
             .Select(File.GetLastWriteTimeUtc)
             .Order()

@@ -50,11 +50,18 @@ public sealed class RenderJob
     /// <summary>Gets the line of the control file that gives the frame size (for messages).</summary>
     public int SizeLine { get; private init; }
 
+    /// <summary>Gets how the frames' PNGs are named.</summary>
+    public FrameNaming FrameNames { get; private init; }
+
     /// <summary>The PNG file of a frame in an output folder.</summary>
     /// <param name="folder">The output folder.</param>
     /// <param name="frame">The frame.</param>
+    /// <param name="naming">The naming.</param>
     /// <returns>The path.</returns>
-    public static string FramePath(string folder, int frame) => System.IO.Path.Combine(folder, string.Create(CultureInfo.InvariantCulture, $"frame{frame:D5}.png"));
+    public static string FramePath(string folder, int frame, FrameNaming naming = FrameNaming.Frame) =>
+        System.IO.Path.Combine(folder, naming == FrameNaming.Render
+            ? string.Create(CultureInfo.InvariantCulture, $"render_{frame:D5}.png")
+            : string.Create(CultureInfo.InvariantCulture, $"frame{frame:D5}.png"));
 
     /// <summary>Reads and compiles a control file.</summary>
     /// <param name="store">The store.</param>
@@ -99,6 +106,7 @@ public sealed class RenderJob
             throw ControlFileException.At(path, fpsLine.Line, $"expected frames per second (a number > 0), not '{fpsLine.Text}'");
         }
 
+        ISceneGenerator generator = GeneratorLine.Resolve(generatorLine, path, folder, allowOutside);
         var values = new ParameterValues();
         if (Parameters.Quality.TryApply(values, qualityLine.Text) is string qualityError)
         {
@@ -112,6 +120,11 @@ public sealed class RenderJob
             Parameter parameter = Parameters.ByKey(setting.Key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
                 ? p
                 : throw ControlFileException.At(path, setting.Line, UnknownKey(setting.Key));
+            if (generator.PathKeys.Contains(parameter.Key))
+            {
+                throw ControlFileException.At(path, setting.Line, $"'{setting.Key}' is set for each frame by the camera path of {generator.Name} (line 1), so a setting would be overruled; the Fixed path and scene files without it take it from here");
+            }
+
             if (lines.TryGetValue(parameter, out ControlSetting earlier))
             {
                 throw ControlFileException.At(path, setting.Line, $"{setting.Key}: given twice (also on line {earlier.Line})");
@@ -123,9 +136,6 @@ public sealed class RenderJob
                 throw ControlFileException.At(path, setting.Line, $"{setting.Key}: {error}");
             }
         }
-
-        ISceneGenerator generator = SceneGenerators.Find(generatorLine.Text)
-            ?? throw ControlFileException.At(path, generatorLine.Line, $"unknown scene generator '{generatorLine.Text}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))})");
 
         if (Parameters.Validate(values) is { } problem)
         {
@@ -156,7 +166,7 @@ public sealed class RenderJob
             }
         }
 
-        return new RenderJob(path, generator, output, fps, values) { SizeLine = sizeLine.Line };
+        return new RenderJob(path, generator, output, fps, values) { SizeLine = sizeLine.Line, FrameNames = values.FrameNames };
     }
 
     /// <summary>Whether a path a control file names lies outside the control file's folder, or is a symbolic link.</summary>
@@ -195,7 +205,7 @@ public sealed class RenderJob
     /// <summary>The PNG of a frame.</summary>
     /// <param name="frame">The frame.</param>
     /// <returns>Its path.</returns>
-    public string FramePath(int frame) => FramePath(OutputFolder, frame);
+    public string FramePath(int frame) => FramePath(OutputFolder, frame, FrameNames);
 
     /// <summary>The scene and render settings of one frame.</summary>
     /// <param name="frame">The frame.</param>

@@ -70,8 +70,16 @@ public sealed class Camera
         _zamo = Metric.Zamo(scene.ViewDistance, s, c);
         _sqrtSigma = Math.Sqrt(_zamo.Sigma);
         _observer = new ObserverPosition(scene.Spin, scene.ViewDistance, _inclination);
-        (double halfSin, double halfCos) = DetMath.SinCos(scene.HalfFieldOfView);
-        _tanHalf = halfSin / halfCos;
+        if (scene.FieldOfView is null && scene.Framing2015)
+        {
+            // The 2015 program put 0.02 r / A at the image edge of its image plane: that is the tangent itself.
+            _tanHalf = 0.02 * scene.ViewDistance / scene.CameraAperture;
+        }
+        else
+        {
+            (double halfSin, double halfCos) = DetMath.SinCos(scene.HalfFieldOfView);
+            _tanHalf = halfSin / halfCos;
+        }
         (_tiltSin, _tiltCos) = DetMath.SinCosPi(scene.CameraTilt / 180);
     }
 
@@ -116,7 +124,7 @@ public sealed class Camera
     /// <summary>The horizon and disc that end this scene's rays, made once per frame.</summary>
     /// <param name="settings">The integrator settings.</param>
     /// <returns>The bounds.</returns>
-    public TraceBounds Bounds(in TraceSettings settings) => new(Metric, settings, HasDisc, DiscInner, _scene.DiscOuter);
+    public TraceBounds Bounds(in TraceSettings settings) => new(Metric, settings, HasDisc, DiscInner, _scene.DiscOuter, (_scene.Effects & Effects.Translucent) != 0);
 
     /// <summary>The <c>trace</c> contract's request for a pixel's ray, which traces it bit for bit as the renderer did.</summary>
     /// <param name="ray">The pixel's ray.</param>

@@ -252,9 +252,21 @@ public sealed class FrameRenderer
         public Rgb Sample(double x, double y, ref long rays)
         {
             PixelRay ray = renderer._camera.RayThrough(x, y);
-            RayResult result = RayTracer.Trace(ray.Start, renderer._bounds, renderer._trace);
+            RayResult result;
+            Rgb colour;
+            if (renderer._bounds.Translucent)
+            {
+                var crossings = default(DiscCrossings);
+                result = RayTracer.Trace(ray.Start, renderer._bounds, renderer._trace, ref crossings);
+                colour = renderer._shader.Shade(ray, result, crossings);
+            }
+            else
+            {
+                result = RayTracer.Trace(ray.Start, renderer._bounds, renderer._trace);
+                colour = renderer._shader.Shade(ray, result);
+            }
+
             rays++;
-            Rgb colour = renderer._shader.Shade(ray, result);
             if (result.Outcome == RayOutcome.Undetermined || !colour.IsFinite)
             {
                 Interlocked.Increment(ref _undetermined);

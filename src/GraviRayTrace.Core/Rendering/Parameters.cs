@@ -34,6 +34,29 @@ public sealed class ParameterValues
 
     /// <summary>Gets or sets the render settings.</summary>
     public RenderSettings Render { get; set; } = new(RenderSettings.DefaultWidth, RenderSettings.DefaultHeight, RenderSettings.DefaultQuality);
+
+    /// <summary>Gets or sets how a control file's frames are named in its output folder.</summary>
+    public FrameNaming FrameNames { get; set; }
+}
+
+/// <summary>How the 2015 aperture frames a picture.</summary>
+public enum ApertureFraming
+{
+    /// <summary>0.02 r / A radians at the image edge.</summary>
+    Angle = 0,
+
+    /// <summary>tan(half-angle) = 0.02 r / A, as the 2015 program's image plane had it.</summary>
+    Tangent2015 = 1,
+}
+
+/// <summary>How a control file's frame PNGs are named.</summary>
+public enum FrameNaming
+{
+    /// <summary><c>frame00057.png</c>.</summary>
+    Frame = 0,
+
+    /// <summary><c>render_00057.png</c>, as the 2015 program named them.</summary>
+    Render = 1,
 }
 
 /// <summary>A parameter that failed its check: which one, and why (without the place it was given).</summary>
@@ -153,6 +176,11 @@ public sealed class Parameter<T> : Parameter
     /// <returns>This parameter's value.</returns>
     public T Get(ParameterValues values) => _get(values);
 
+    /// <summary>Sets the value (unchecked: <see cref="Parameters.Validate(ParameterValues)"/> checks it).</summary>
+    /// <param name="values">The values to change.</param>
+    /// <param name="value">The value.</param>
+    public void Set(ParameterValues values, T value) => _set(values, value);
+
     /// <inheritdoc />
     public override string Format(ParameterValues values) => _format(_get(values));
 
@@ -188,41 +216,62 @@ public static class Parameters
 
     /// <summary>Gets the camera's radius.</summary>
     public static Parameter<double> Distance { get; } = Number(
-        "distance", "--distance", "M", "outside the horizon, at most 1e12", "The camera's Boyer-Lindquist radius r (2015: ViewDistance).", ParameterUse.Still | ParameterUse.Path,
+        "distance", "--distance", "M", "outside the horizon, at most 1e12", "The camera's Boyer-Lindquist radius r (2015: ViewDistance).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
         v => v.Scene.ViewDistance, (v, x) => v.Scene = v.Scene with { ViewDistance = x }, x => x > 0 ? null : "must be a finite radius > 0", "--view-distance");
 
     /// <summary>Gets the camera's polar angle.</summary>
     public static Parameter<double> Inclination { get; } = Number(
-        "inclination", "--inclination", "degrees", "0 to 180", "The camera's polar angle from the spin axis; 90 is edge-on (2015: ViewInclination).", ParameterUse.Still | ParameterUse.Path,
+        "inclination", "--inclination", "degrees", "0 to 180", "The camera's polar angle from the spin axis; 90 is edge-on (2015: ViewInclination).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
         v => v.Scene.ViewInclination, (v, x) => v.Scene = v.Scene with { ViewInclination = x }, RayRequest.CheckInclination, "--view-inclination");
 
     /// <summary>Gets the camera's azimuth.</summary>
     public static Parameter<double> ViewAngle { get; } = Number(
-        "viewAngle", "--view-angle", "degrees", "-1e6 to 1e6", "The camera's azimuth (2015: ViewAngle).", ParameterUse.Still | ParameterUse.Path,
+        "viewAngle", "--view-angle", "degrees", "-1e6 to 1e6", "The camera's azimuth (2015: ViewAngle).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
         v => v.Scene.ViewAngle, (v, x) => v.Scene = v.Scene with { ViewAngle = x }, CheckAngle);
 
     /// <summary>Gets the camera's roll.</summary>
     public static Parameter<double> CameraTilt { get; } = Number(
-        "cameraTilt", "--camera-tilt", "degrees", "-1e6 to 1e6", "Roll of the camera about its line of sight (2015: CameraTilt).", ParameterUse.Still | ParameterUse.Path,
+        "cameraTilt", "--camera-tilt", "degrees", "-1e6 to 1e6", "Roll of the camera about its line of sight (2015: CameraTilt).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
         v => v.Scene.CameraTilt, (v, x) => v.Scene = v.Scene with { CameraTilt = x }, CheckAngle);
 
     /// <summary>Gets the camera's sideways look.</summary>
     public static Parameter<double> CameraYaw { get; } = Number(
-        "cameraYaw", "--camera-yaw", "image widths", "-10 to 10", "Look sideways, in fractions of the image width (2015: CameraYaw).", ParameterUse.Still | ParameterUse.Path,
+        "cameraYaw", "--camera-yaw", "image widths", "-10 to 10", "Look sideways, in fractions of the image width (2015: CameraYaw).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
         v => v.Scene.CameraYaw, (v, x) => v.Scene = v.Scene with { CameraYaw = x }, x => Math.Abs(x) <= 10 ? null : "must be a number of image widths in [-10, 10]");
 
     /// <summary>Gets the 2015 inverse zoom.</summary>
     public static Parameter<double> CameraAperture { get; } = Number(
-        "cameraAperture", "--camera-aperture", "", "> 0, field below 180 degrees", "Inverse zoom of the 2015 framing: horizontal half-angle 0.02 * distance / aperture radians. Used when --fov is 0.", ParameterUse.Still | ParameterUse.Path,
+        "cameraAperture", "--camera-aperture", "", "> 0, field below 180 degrees", "Inverse zoom of the 2015 framing: horizontal half-angle 0.02 * distance / aperture radians. Used when --fov is 0.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
         v => v.Scene.CameraAperture, (v, x) => v.Scene = v.Scene with { CameraAperture = x }, x => x > 0 ? null : "must be > 0");
 
     /// <summary>Gets the field of view.</summary>
     public static Parameter<double?> FieldOfView { get; } = new(
-        "fov", "--fov", "degrees", "0 (use the aperture), or above 0 and below 180", "Horizontal field of view; 0 uses the 2015 framing of --camera-aperture.", ParameterUse.Still | ParameterUse.Path, "DEGREES",
+        "fov", "--fov", "degrees", "0 (use the aperture), or above 0 and below 180", "Horizontal field of view; 0 uses the 2015 framing of --camera-aperture.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path, "DEGREES",
         v => v.Scene.FieldOfView, (v, x) => v.Scene = v.Scene with { FieldOfView = x },
         t => ParseNumber(t) is (double x, null) ? (x == 0 ? null : x, null) : (null, NumberError(t)),
         x => FormatNumber(x ?? 0),
         x => x is not double fov || (fov > 0 && fov < 180) ? null : "must be a number of degrees in (0, 180), or 0 for the aperture");
+
+    /// <summary>Gets the aperture framing: the angle (ours) or its tangent (2015).</summary>
+    public static Parameter<ApertureFraming> Framing { get; } = new(
+        "framing", "--framing", "", "angle or 2015", "How --camera-aperture frames: 'angle' puts 0.02 * distance / aperture radians at the image edge; '2015' makes that the tangent of the angle, as the 2015 program did (a 3-6 % narrower field along its path).", ParameterUse.Still | ParameterUse.ControlFile, "FRAMING",
+        v => v.Scene.Framing2015 ? ApertureFraming.Tangent2015 : ApertureFraming.Angle, (v, x) => v.Scene = v.Scene with { Framing2015 = x == ApertureFraming.Tangent2015 },
+        t => t.Equals("2015", StringComparison.Ordinal) ? (ApertureFraming.Tangent2015, null) : t.Equals("angle", StringComparison.OrdinalIgnoreCase) ? (ApertureFraming.Angle, null) : (ApertureFraming.Angle, $"expected angle or 2015, not '{t}'"),
+        x => x == ApertureFraming.Tangent2015 ? "2015" : "angle",
+        _ => null);
+
+    /// <summary>Gets the Fixed path's turning rate.</summary>
+    public static Parameter<double> ViewAngleRate { get; } = Number(
+        "viewAngleRate", "--view-angle-rate", "degrees/s", "-1e4 to 1e4", "The Fixed camera path turns the camera's azimuth this fast (0: a still camera).", ParameterUse.ControlFile,
+        v => v.Scene.ViewAngleRate, (v, x) => v.Scene = v.Scene with { ViewAngleRate = x }, x => Math.Abs(x) <= 1e4 ? null : "must be a number of degrees per second from -1e4 to 1e4");
+
+    /// <summary>Gets the naming of a control file's frames.</summary>
+    public static Parameter<FrameNaming> FrameNames { get; } = new(
+        "frameNames", "--frame-names", "", "frame or render", "Names of the frame PNGs: 'frame' (frame00057.png) or 'render' (render_00057.png, as in 2015).", ParameterUse.ControlFile, "NAMING",
+        v => v.FrameNames, (v, x) => v.FrameNames = x,
+        t => t.Equals("frame", StringComparison.OrdinalIgnoreCase) ? (FrameNaming.Frame, null) : t.Equals("render", StringComparison.OrdinalIgnoreCase) ? (FrameNaming.Render, null) : (FrameNaming.Frame, $"expected frame or render, not '{t}'"),
+        x => x == FrameNaming.Render ? "render" : "frame",
+        _ => null);
 
     /// <summary>Gets the spin.</summary>
     public static Parameter<double> Spin { get; } = Number(
@@ -312,9 +361,9 @@ public static class Parameters
     /// <summary>Gets every parameter, in the order problems are reported.</summary>
     public static IReadOnlyList<Parameter> All { get; } =
     [
-        Distance, Inclination, ViewAngle, CameraTilt, CameraYaw, CameraAperture, FieldOfView, Spin, DiscInner, DiscOuter,
-        CounterRotating, EffectList, DiscTemperature, SkyTexture, DiscTexture, Tolerance, MaxSteps, Width, Height, Quality,
-        Threshold, Threads,
+        Distance, Inclination, ViewAngle, CameraTilt, CameraYaw, CameraAperture, FieldOfView, Framing, ViewAngleRate, Spin,
+        DiscInner, DiscOuter, CounterRotating, EffectList, DiscTemperature, SkyTexture, DiscTexture, Tolerance, MaxSteps,
+        Width, Height, Quality, Threshold, Threads, FrameNames,
     ];
 
     /// <summary>Finds a parameter by its control-file key (exact, as keys are case-sensitive).</summary>
@@ -349,7 +398,7 @@ public static class Parameters
             return new ParameterProblem(Distance, distance, Spin);
         }
 
-        if (scene.FieldOfView is null && !(scene.HalfFieldOfView < Math.PI / 2))
+        if (scene.FieldOfView is null && !scene.Framing2015 && !(scene.HalfFieldOfView < Math.PI / 2))
         {
             return new ParameterProblem(CameraAperture, "must give a field of view below 180 degrees (0.02 * distance / aperture < pi/2)", Distance, FieldOfView);
         }
@@ -382,7 +431,17 @@ public static class Parameters
         foreach (Parameter p in All)
         {
             string flags = string.Join(", ", new[] { p.Flag }.Concat(p.Aliases).Select(f => "`" + f + "`"));
-            string where = (p.Use & ParameterUse.ControlFile) != 0 ? "still, control file" : (p.Use & ParameterUse.Path) != 0 ? "still; camera path" : "still";
+            string where = (p.Use & (ParameterUse.Still | ParameterUse.ControlFile)) switch
+            {
+                ParameterUse.Still | ParameterUse.ControlFile => "still, control file",
+                ParameterUse.ControlFile => "control file",
+                _ => "still",
+            };
+            if ((p.Use & ParameterUse.Path) != 0)
+            {
+                where += "; camera path";
+            }
+
             text.Append(s_inv, $"| `{p.Key}` | {flags} | {p.Unit} | {Escape(p.DefaultText())} | {Escape(p.Range)} | {where} | {Escape(p.Help)} |\n");
         }
 

@@ -72,16 +72,48 @@ public sealed class Shader
         _ => Rgb.Undetermined,
     };
 
-    private Rgb ShadeDisc(in PixelRay ray, in RayResult result)
+    /// <summary>
+    /// The colour of a ray through a translucent disc: what it ends on, with each crossing laid over it from the
+    /// farthest to the nearest, as the 2015 program did. A crossing of colour c and HSL lightness L (of its sRGB
+    /// codes) gives c + (1 - L) * behind: a bright part of the disc hides what is behind it, a dark one lets it
+    /// through. (2015 also subtracted 20/255 from c and stretched by 255/205, in 8-bit sRGB; here the disc's
+    /// colour is kept, in linear light.)
+    /// </summary>
+    /// <param name="ray">The camera ray.</param>
+    /// <param name="result">Its end.</param>
+    /// <param name="crossings">Its disc crossings, nearest first.</param>
+    /// <returns>The colour.</returns>
+    public Rgb Shade(in PixelRay ray, in RayResult result, in DiscCrossings crossings)
+    {
+        Rgb colour = Shade(ray, result);
+        if (result.Outcome == RayOutcome.Undetermined)
+        {
+            return colour;
+        }
+
+        for (int i = crossings.Count - 1; i >= 0; i--)
+        {
+            Rgb disc = DiscColour(ray, crossings.R(i), crossings.Phi(i));
+            double max = Math.Max(disc.R, Math.Max(disc.G, disc.B)), min = Math.Min(disc.R, Math.Min(disc.G, disc.B));
+            double lightness = (Srgb.ToCode(max) + Srgb.ToCode(min)) / 510.0;
+            colour = disc + (colour * (1 - lightness));
+        }
+
+        return colour;
+    }
+
+    private Rgb ShadeDisc(in PixelRay ray, in RayResult result) => DiscColour(ray, result.R, result.Phi);
+
+    private Rgb DiscColour(in PixelRay ray, double r, double phi)
     {
         bool shifted = (_effects & (Effects.Redshift | Effects.Beaming)) != 0;
-        double g = shifted ? _physics!.Shift(result.R, ray.Energy, ray.AngularMomentum) : 1;
+        double g = shifted ? _physics!.Shift(r, ray.Energy, ray.AngularMomentum) : 1;
         bool redshift = (_effects & Effects.Redshift) != 0;
         double beaming = (_effects & Effects.Beaming) != 0 ? g * g * g * g : 1;
 
         if ((_effects & Effects.Blackbody) != 0)
         {
-            double relative = _physics!.RelativeTemperature(result.R);
+            double relative = _physics!.RelativeTemperature(r);
             if (relative <= 0)
             {
                 return Rgb.Black;
@@ -92,7 +124,7 @@ public sealed class Shader
             return _blackbody.Colour(t) * intensity;
         }
 
-        Rgb colour = _disc!.Disc(result.R, _azimuth - result.Phi, _inner, _outer);
+        Rgb colour = _disc!.Disc(r, _azimuth - phi, _inner, _outer);
         if (redshift)
         {
             Rgb tint = _blackbody.Colour(g * WhitePoint);

@@ -27,6 +27,12 @@ public enum Effects
 
     /// <summary>The disc drawn as a Novikov-Thorne blackbody in true colour instead of its texture.</summary>
     Blackbody = 16,
+
+    /// <summary>
+    /// The 2015 program's translucent disc: a ray passes through the disc, and each crossing's colour is laid over
+    /// what lies behind it (the sky, the shadow, further crossings), so lensed images show through.
+    /// </summary>
+    Translucent = 32,
 }
 
 /// <summary>Parsing and naming of <see cref="Effects"/> lists such as "sky,disc,redshift".</summary>
@@ -39,6 +45,7 @@ public static class EffectNames
         ("redshift", Effects.Redshift),
         ("beaming", Effects.Beaming),
         ("blackbody", Effects.Blackbody),
+        ("translucent", Effects.Translucent),
     ];
 
     /// <summary>Gets the known effect names.</summary>

@@ -12,6 +12,12 @@ public interface ISceneGenerator
     /// <summary>Gets other names that select this generator (type names, the 2015 assembly-qualified name).</summary>
     IReadOnlyList<string> Aliases { get; }
 
+    /// <summary>
+    /// Gets the scene keys this path sets for each frame (of <see cref="SceneGenerators.CameraKeys"/>). A control
+    /// file may set the others; one that sets a key the path sets is refused, since the path would overrule it.
+    /// </summary>
+    IReadOnlyCollection<string> PathKeys => SceneGenerators.CameraKeys;
+
     /// <summary>The number of frames of the path at a frame rate.</summary>
     /// <param name="fps">Frames per second, &gt; 0.</param>
     /// <returns>The frame count.</returns>
@@ -28,8 +34,11 @@ public interface ISceneGenerator
 /// <summary>Finds scene generators by name; a user adds one with <see cref="Register"/>.</summary>
 public static class SceneGenerators
 {
-    private static readonly List<ISceneGenerator> s_generators = [new DefaultPathSceneGenerator()];
+    private static readonly List<ISceneGenerator> s_generators = [new DefaultPathSceneGenerator(), new FixedSceneGenerator()];
     private static readonly object s_lock = new();
+
+    /// <summary>Gets the keys of the camera's fields (the parameter table's keys of the 2015 camera fields and the field of view).</summary>
+    public static IReadOnlyCollection<string> CameraKeys { get; } = ["distance", "inclination", "viewAngle", "cameraTilt", "cameraYaw", "cameraAperture", "fov"];
 
     /// <summary>Gets the registered generators.</summary>
     public static IReadOnlyList<ISceneGenerator> All

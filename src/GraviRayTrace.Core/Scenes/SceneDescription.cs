@@ -38,6 +38,16 @@ public sealed record SceneDescription
     /// <summary>Gets the sideways look, in fractions of the image width (2015: CameraYaw).</summary>
     public double CameraYaw { get; init; }
 
+    /// <summary>
+    /// Gets a value indicating whether the aperture framing is the 2015 program's exactly: there the tangent of the
+    /// half-angle, not the half-angle, is 0.02 * ViewDistance / CameraAperture, so its field is 3 to 6 % narrower
+    /// along the 2015 path. Only used when <see cref="FieldOfView"/> is null.
+    /// </summary>
+    public bool Framing2015 { get; init; }
+
+    /// <summary>Gets how fast the <c>Fixed</c> camera path turns the camera's azimuth, degrees per second.</summary>
+    public double ViewAngleRate { get; init; }
+
     /// <summary>Gets an explicit horizontal field of view in degrees; overrides <see cref="CameraAperture"/>.</summary>
     public double? FieldOfView { get; init; } = 80;
 
@@ -69,7 +79,9 @@ public sealed record SceneDescription
     public double Tolerance { get; init; } = TraceSettings.DefaultTolerance;
 
     /// <summary>Gets the horizontal half-angle of the view, radians.</summary>
-    public double HalfFieldOfView => FieldOfView is double fov ? fov * Math.PI / 360 : 0.02 * ViewDistance / CameraAperture;
+    public double HalfFieldOfView => FieldOfView is double fov ? fov * Math.PI / 360 : Framing2015 ? Math.Atan(ApertureRatio) : ApertureRatio;
+
+    private double ApertureRatio => 0.02 * ViewDistance / CameraAperture;
 
     /// <summary>Gets the disc's inner radius: the ISCO of its sense of rotation unless set.</summary>
     public double EffectiveDiscInner => DiscInner ?? Kerr.Isco(Spin, prograde: !CounterRotatingDisc);

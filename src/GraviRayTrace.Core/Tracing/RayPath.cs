@@ -31,6 +31,11 @@ public struct RayPathRecorder : IRayObserver
         _points.Add(new RayPoint(minoTime, r, theta, phi));
     }
 
+    /// <inheritdoc />
+    public readonly void OnDiscCrossing(double r, double phi)
+    {
+    }
+
     /// <summary>
     /// The points as CSV: mino, r, theta, phi, x, y, z with x = sqrt(r^2 + a^2) sin theta cos phi,
     /// y = sqrt(r^2 + a^2) sin theta sin phi, z = r cos theta (the Kerr-Schild Cartesian form of

@@ -28,8 +28,10 @@ public readonly struct TraceBounds
     /// <param name="hasDisc">Whether there is a disc.</param>
     /// <param name="discInner">Its inner radius.</param>
     /// <param name="discOuter">Its outer radius (may be infinite).</param>
-    public TraceBounds(in KerrMetric metric, in TraceSettings settings, bool hasDisc, double discInner, double discOuter)
+    /// <param name="translucent">Rays pass through the disc (each crossing reported to the observer) instead of ending there.</param>
+    public TraceBounds(in KerrMetric metric, in TraceSettings settings, bool hasDisc, double discInner, double discOuter, bool translucent = false)
     {
+        Translucent = hasDisc && translucent;
         Metric = metric;
         StopRadius = RayTracer.StopRadius(metric, settings);
         UStop = 1 / StopRadius;
@@ -49,6 +51,9 @@ public readonly struct TraceBounds
 
     /// <summary>Gets a value indicating whether there is a disc.</summary>
     public bool HasDisc { get; }
+
+    /// <summary>Gets a value indicating whether rays pass through the disc rather than end on it.</summary>
+    public bool Translucent { get; }
 
     /// <summary>Gets the disc's inner radius.</summary>
     public double DiscInner { get; }

@@ -192,7 +192,13 @@ public static class RayTracer
                 double r = 1 / y[KerrPhotonSystem.U];
                 if (bounds.HasDisc && bounds.InDisc(r))
                 {
-                    return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], r);
+                    if (!bounds.Translucent)
+                    {
+                        return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], r);
+                    }
+
+                    // The 2015 translucent disc: note the crossing and go on into the other hemisphere.
+                    observer.OnDiscCrossing(r, y[KerrPhotonSystem.Phi]);
                 }
 
                 // Into the other hemisphere: the same equations with χ measured from the other pole.

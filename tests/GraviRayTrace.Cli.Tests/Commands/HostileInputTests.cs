@@ -252,9 +252,32 @@ public sealed class HostileInputTests : IDisposable
         }
 
         // --watch shows the status again until nothing is pending or processing, then exits.
-        System.Threading.Tasks.Task<CliRun> watching = System.Threading.Tasks.Task.Run(() => CliRunner.Run("control", "status", Path0, "--watch", "0.2"));
-        await System.Threading.Tasks.Task.Delay(1000);
-        Assert.False(watching.IsCompleted);
+        // The file changes only once the first status is out (seen through a synchronized writer), however slow the machine.
+        var seen = new StringWriter();
+        TextWriter shared = TextWriter.Synchronized(seen);
+        System.Threading.Tasks.Task<CliRun> watching = System.Threading.Tasks.Task.Run(() =>
+        {
+            var error = new StringWriter();
+            int code = GravirayCli.Run(["control", "status", Path0, "--watch", "0.2"], shared, error);
+            return new CliRun(code, seen.ToString(), error.ToString());
+        });
+        for (int wait = 0; wait < 600 && !watching.IsCompleted; wait++)
+        {
+            string sofar;
+            lock (shared)
+            {
+                sofar = seen.ToString();
+            }
+
+            if (sofar.Contains("1 pending, 1 processing (1 stale)", StringComparison.Ordinal))
+            {
+                break;
+            }
+
+            await System.Threading.Tasks.Task.Delay(50);
+        }
+
+        Assert.False(watching.IsCompleted, "--watch ended before the film was done");
         File.WriteAllText(Path0, File.ReadAllText(Path0).Replace($"57 2 pc-1:7 {stale}", "57 3", StringComparison.Ordinal).Replace("171 1", "171 3", StringComparison.Ordinal));
         Assert.True(await System.Threading.Tasks.Task.WhenAny(watching, System.Threading.Tasks.Task.Delay(TimeSpan.FromSeconds(30))) == watching, "--watch did not end when the film was done");
         CliRun watched = await watching;

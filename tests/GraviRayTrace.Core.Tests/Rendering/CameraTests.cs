@@ -28,6 +28,25 @@ public class CameraTests
     }
 
     [Fact]
+    public void The2015FramingPutsTheApertureRatioOnTheTangent()
+    {
+        // A far camera sees flat space: the image edge at angle psi has alpha = r0 sin(psi). With the 2015 framing
+        // tan(psi) = 0.02 r0 / A; with ours psi = 0.02 r0 / A. Here 0.02 r0 / A = 0.4.
+        double r0 = 1e7, aperture = 0.02 * r0 / 0.4;
+        var angle = new SceneDescription { Spin = 0.5, ViewDistance = r0, ViewInclination = 70, FieldOfView = null, CameraAperture = aperture };
+        var tangent = angle with { Framing2015 = true };
+        PixelRay edgeAngle = new Camera(angle, 200, 100).RayThrough(200, 50);
+        PixelRay edgeTangent = new Camera(tangent, 200, 100).RayThrough(200, 50);
+        Assert.Equal(r0 * Math.Sin(0.4), edgeAngle.Alpha, 1e-6 * r0);
+        Assert.Equal(r0 * 0.4 / Math.Sqrt(1 + (0.4 * 0.4)), edgeTangent.Alpha, 1e-6 * r0);
+        Assert.Equal(Math.Atan(0.4), tangent.HalfFieldOfView, 1e-15);
+
+        // Any aperture frames below 180 degrees in the 2015 framing, so only ours can be refused.
+        Assert.Null(Parameters.Validate(tangent with { ViewDistance = 600, CameraAperture = 1 }));
+        Assert.NotNull(Parameters.Validate(angle with { ViewDistance = 600, CameraAperture = 1 }));
+    }
+
+    [Fact]
     public void EveryPixelIsATraceableRay()
     {
         var scene = new SceneDescription();

@@ -1,0 +1,172 @@
+using System;
+using System.Collections.Concurrent;
+using System.Diagnostics.CodeAnalysis;
+using System.IO;
+using System.Linq;
+using System.Reflection;
+using System.Runtime.Loader;
+using GraviRayTrace.Queue;
+using GraviRayTrace.Scenes;
+
+namespace GraviRayTrace.Jobs;
+
+/// <summary>
+/// Line 1 of a control file, the camera path, in one of three forms: a built-in name (<c>DefaultPath</c>,
+/// <c>Fixed</c>, or the 2015 assembly-qualified name); <c>Keyframes FILE</c>, a scene file relative to the control
+/// file; or <c>Namespace.Type, Assembly</c>, a class implementing <see cref="ISceneGenerator"/> in
+/// <c>Assembly.dll</c> beside the control file, loaded into its own <see cref="AssemblyLoadContext"/>.
+/// </summary>
+/// <remarks>
+/// A generator assembly is code every worker runs with its own rights, so it is loaded only from the control
+/// file's own folder (as textures are), and only when the line names it. Its load context shares GraviRayTrace.Core
+/// (and the runtime) with the host, so the type implements the host's interface; its other dependencies are
+/// resolved from its folder through its <c>.deps.json</c>. A loaded assembly is kept for the process: one worker
+/// compiles the control file once per start, so it is loaded once.
+/// </remarks>
+public static class GeneratorLine
+{
+    /// <summary>The keyword of a scene file line.</summary>
+    public const string KeyframesKeyword = "Keyframes";
+
+    private static readonly ConcurrentDictionary<string, Assembly> s_loaded = new(StringComparer.Ordinal);
+
+    /// <summary>Resolves line 1 of a control file.</summary>
+    /// <param name="line">The line.</param>
+    /// <param name="controlPath">The control file (for messages).</param>
+    /// <param name="folder">Its folder.</param>
+    /// <param name="allowOutside">Whether a scene file may lie outside the folder.</param>
+    /// <returns>The generator.</returns>
+    /// <exception cref="ControlFileException">It names nothing that can be loaded.</exception>
+    public static ISceneGenerator Resolve(ControlLine line, string controlPath, string folder, bool allowOutside)
+    {
+        string text = line.Text.Trim();
+        if (SceneGenerators.Find(text) is ISceneGenerator known)
+        {
+            return known;
+        }
+
+        if (text.StartsWith(KeyframesKeyword + " ", StringComparison.OrdinalIgnoreCase) || text.Equals(KeyframesKeyword, StringComparison.OrdinalIgnoreCase))
+        {
+            string file = text[KeyframesKeyword.Length..].Trim();
+            if (file.Length == 0)
+            {
+                throw ControlFileException.At(controlPath, line.Line, "Keyframes needs a scene file, for example 'Keyframes scenes/orbit.json'");
+            }
+
+            string full = Path.GetFullPath(Path.Combine(folder, file));
+            if (!allowOutside && RenderJob.OutsideProblem(folder, full, isFolder: false) is string outside)
+            {
+                throw ControlFileException.At(controlPath, line.Line, $"the scene file {outside}");
+            }
+
+            return new KeyframeSceneGenerator(SceneFile.Load(full));
+        }
+
+        int comma = text.IndexOf(',', StringComparison.Ordinal);
+        if (comma > 0)
+        {
+            return FromAssembly(text[..comma].Trim(), text[(comma + 1)..].Trim(), line, controlPath, folder);
+        }
+
+        throw ControlFileException.At(controlPath, line.Line,
+            $"unknown scene generator '{text}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))}; or 'Keyframes FILE.json'; or 'Namespace.Type, Assembly' for a generator in Assembly.dll beside the control file)");
+    }
+
+    [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]
+    [UnconditionalSuppressMessage("Trimming", "IL2072", Justification = "As above: the type comes from an assembly loaded at run time, never trimmed.")]
+    [UnconditionalSuppressMessage("Trimming", "IL2075", Justification = "As above.")]
+    private static ISceneGenerator FromAssembly(string typeName, string assemblyName, ControlLine line, string controlPath, string folder)
+    {
+        if (assemblyName.Length == 0 || assemblyName.IndexOfAny(['/', '\\', ':']) >= 0 || assemblyName.Contains("..", StringComparison.Ordinal) || typeName.Length == 0)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"expected 'Namespace.Type, Assembly' with a plain assembly name (loaded from Assembly.dll beside the control file), not '{line.Text.Trim()}'");
+        }
+
+        string dll = Path.Combine(folder, assemblyName + ".dll");
+        if (!File.Exists(dll))
+        {
+            throw ControlFileException.At(controlPath, line.Line,
+                $"scene generator assembly '{assemblyName}' not found: expected {dll} (the generator name is not one of {string.Join(", ", SceneGenerators.All.Select(g => g.Name))})");
+        }
+
+        if (RenderJob.OutsideProblem(folder, Path.GetFullPath(dll), isFolder: false) is string outside)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"the generator assembly {outside}");
+        }
+
+        Assembly assembly;
+        try
+        {
+            assembly = s_loaded.GetOrAdd(Path.GetFullPath(dll), path => new GeneratorLoadContext(path).LoadFromAssemblyPath(path));
+        }
+        catch (Exception e) when (e is BadImageFormatException or FileLoadException or IOException or PlatformNotSupportedException)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"{dll} cannot be loaded as a .NET assembly: {e.Message}");
+        }
+
+        Type? type = assembly.GetType(typeName, throwOnError: false);
+        if (type is null)
+        {
+            string[] candidates = ExportedGenerators(assembly);
+            throw ControlFileException.At(controlPath, line.Line,
+                $"type '{typeName}' not found in {dll}" + (candidates.Length > 0 ? $" (its generators: {string.Join(", ", candidates)})" : " (it has no public ISceneGenerator class)"));
+        }
+
+        if (!typeof(ISceneGenerator).IsAssignableFrom(type) || type.IsAbstract || type.GetConstructor(Type.EmptyTypes) is null)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"type '{typeName}' in {dll} must be a concrete class implementing {typeof(ISceneGenerator).FullName} with a public parameterless constructor");
+        }
+
+        try
+        {
+            return (ISceneGenerator)Activator.CreateInstance(type)!;
+        }
+        catch (TargetInvocationException e)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"the constructor of '{typeName}' threw: {e.InnerException?.Message ?? e.Message}");
+        }
+    }
+
+    [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]
+    [UnconditionalSuppressMessage("Trimming", "IL2072", Justification = "As above: the type comes from an assembly loaded at run time, never trimmed.")]
+    [UnconditionalSuppressMessage("Trimming", "IL2075", Justification = "As above.")]
+    private static string[] ExportedGenerators(Assembly assembly)
+    {
+        try
+        {
+            return assembly.GetExportedTypes().Where(t => typeof(ISceneGenerator).IsAssignableFrom(t) && !t.IsAbstract).Select(t => t.FullName!).ToArray();
+        }
+        catch (ReflectionTypeLoadException)
+        {
+            return [];
+        }
+    }
+
+    /// <summary>Loads a generator and its own dependencies from its folder; shares what the host has loaded.</summary>
+    private sealed class GeneratorLoadContext(string path) : AssemblyLoadContext("graviray generator " + Path.GetFileName(path))
+    {
+        private readonly AssemblyDependencyResolver _resolver = new(path);
+
+        [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]
+        [UnconditionalSuppressMessage("Trimming", "IL2072", Justification = "As above: the type comes from an assembly loaded at run time, never trimmed.")]
+        [UnconditionalSuppressMessage("Trimming", "IL2075", Justification = "As above.")]
+        protected override Assembly? Load(AssemblyName assemblyName)
+        {
+            // The host's own assemblies (GraviRayTrace.Core above all) come from the default context, so the
+            // generator's ISceneGenerator and SceneDescription are the host's types.
+            if (Default.Assemblies.Any(a => AssemblyName.ReferenceMatchesDefinition(a.GetName(), assemblyName)))
+            {
+                return null;
+            }
+
+            string? file = _resolver.ResolveAssemblyToPath(assemblyName);
+            return file is null ? null : LoadFromAssemblyPath(file);
+        }
+
+        protected override IntPtr LoadUnmanagedDll(string unmanagedDllName)
+        {
+            string? file = _resolver.ResolveUnmanagedDllToPath(unmanagedDllName);
+            return file is null ? IntPtr.Zero : LoadUnmanagedDllFromPath(file);
+        }
+    }
+}
