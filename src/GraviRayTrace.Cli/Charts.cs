@@ -4,6 +4,7 @@ using System.Linq;
 using GraviRayTrace.IO;
 using GraviRayTrace.Cli.Reports;
 using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
 using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;
 using ScottPlot;
@@ -114,6 +115,107 @@ internal static class Charts
         plot.ShowLegend(Alignment.UpperRight);
         Save(plot, path, 900, 700);
     }
+
+    /// <summary>
+    /// A camera path: distance, inclination, azimuth and field of view against time, and the track seen from above
+    /// (x-y) and from the side (x-z), with the horizon and the disc, in one PNG of six panels.
+    /// </summary>
+    public static void CameraPath(IReadOnlyList<Commands.PathCommand.PathSample> samples, string title, string path)
+    {
+        double[] t = samples.Select(s => s.Seconds).ToArray();
+        SceneDescription last = samples[^1].Scene;
+        double a = last.Spin;
+        var panels = new List<byte[]>
+        {
+            TimePanel(t, samples.Select(s => s.Scene.ViewDistance).ToArray(), "distance r (M)", title),
+            TimePanel(t, samples.Select(s => s.Scene.ViewInclination).ToArray(), "inclination (deg; 90 = edge-on)", "inclination"),
+            TimePanel(t, samples.Select(s => s.Scene.ViewAngle).ToArray(), "azimuth (deg)", "azimuth"),
+            TimePanel(t, samples.Select(s => s.Scene.HalfFieldOfView * 360 / Math.PI).ToArray(), "horizontal field of view (deg)", "field of view"),
+        };
+
+        (double X, double Y, double Z)[] track = samples.Select(s =>
+        {
+            SceneDescription c = s.Scene;
+            double rho = Math.Sqrt((c.ViewDistance * c.ViewDistance) + (c.Spin * c.Spin));
+            double theta = c.ViewInclination * Math.PI / 180, phi = c.ViewAngle * Math.PI / 180;
+            return (rho * Math.Sin(theta) * Math.Cos(phi), rho * Math.Sin(theta) * Math.Sin(phi), c.ViewDistance * Math.Cos(theta));
+        }).ToArray();
+        double horizon = Math.Sqrt((Kerr.OuterHorizon(a) * Kerr.OuterHorizon(a)) + (a * a));
+        bool disc = (last.Effects & Effects.Disc) != 0;
+        double inner = last.EffectiveDiscInner, outer = last.DiscOuter;
+
+        var top = new Plot();
+        if (disc)
+        {
+            AddCurve(top, Circle(Math.Sqrt((outer * outer) + (a * a))), Colors.DarkGoldenRod, 1.5f, "disc");
+            AddCurve(top, Circle(Math.Sqrt((inner * inner) + (a * a))), Colors.DarkGoldenRod, 1.5f, null);
+        }
+
+        AddCurve(top, Circle(horizon), Colors.Black, 1, "horizon", filled: true);
+        Track(top, track.Select(p => p.X).ToArray(), track.Select(p => p.Y).ToArray());
+        top.Axes.SquareUnits();
+        top.XLabel("x (M)");
+        top.YLabel("y (M)");
+        top.Title("track from above (spin axis out of the page)");
+        top.ShowLegend(Alignment.UpperRight);
+        panels.Add(top.GetImageBytes(600, 420, ImageFormat.Png));
+
+        var side = new Plot();
+        if (disc)
+        {
+            foreach (double sign in new[] { 1.0, -1.0 })
+            {
+                var line = side.Add.Line(sign * Math.Sqrt((inner * inner) + (a * a)), 0, sign * Math.Sqrt((outer * outer) + (a * a)), 0);
+                line.Color = Colors.DarkGoldenRod;
+                line.LineWidth = 4;
+                line.LegendText = sign > 0 ? "disc" : string.Empty;
+            }
+        }
+
+        AddCurve(side, Circle(horizon), Colors.Black, 1, "horizon", filled: true);
+        Track(side, track.Select(p => p.X).ToArray(), track.Select(p => p.Z).ToArray());
+        side.Axes.SquareUnits();
+        side.XLabel("x (M)");
+        side.YLabel("z (M, along the spin axis)");
+        side.Title("track from the side");
+        side.ShowLegend(Alignment.UpperRight);
+        panels.Add(side.GetImageBytes(600, 420, ImageFormat.Png));
+
+        using var sheet = new SixLabors.ImageSharp.Image<SixLabors.ImageSharp.PixelFormats.Rgb24>(1200, 1260, new SixLabors.ImageSharp.PixelFormats.Rgb24(255, 255, 255));
+        for (int i = 0; i < panels.Count; i++)
+        {
+            using var panel = SixLabors.ImageSharp.Image.Load<SixLabors.ImageSharp.PixelFormats.Rgb24>(panels[i]);
+            var at = new SixLabors.ImageSharp.Point((i % 2) * 600, (i / 2) * 420);
+            SixLabors.ImageSharp.Processing.ProcessingExtensions.Mutate(sheet, x => SixLabors.ImageSharp.Processing.DrawImageExtensions.DrawImage(x, panel, at, 1f));
+        }
+
+        AtomicFile.Write(path, s => SixLabors.ImageSharp.ImageExtensions.SaveAsPng(sheet, s));
+    }
+
+    private static byte[] TimePanel(double[] t, double[] y, string label, string title)
+    {
+        var plot = new Plot();
+        var line = plot.Add.ScatterLine(t, y, Colors.C0);
+        line.LineWidth = 2;
+        plot.XLabel("time (s)");
+        plot.YLabel(label);
+        plot.Title(title);
+        return plot.GetImageBytes(600, 420, ImageFormat.Png);
+    }
+
+    private static void Track(Plot plot, double[] x, double[] y)
+    {
+        var line = plot.Add.ScatterLine(x, y, Colors.C0);
+        line.LineWidth = 2;
+        line.LegendText = "camera";
+        var start = plot.Add.Marker(x[0], y[0], MarkerShape.FilledCircle, 9, Colors.Green);
+        start.LegendText = "start";
+        var end = plot.Add.Marker(x[^1], y[^1], MarkerShape.FilledSquare, 9, Colors.Red);
+        end.LegendText = "end";
+    }
+
+    private static (double X, double Z)[] Circle(double radius) =>
+        Enumerable.Range(0, 181).Select(i => (radius * Math.Cos(i * Math.PI / 90), radius * Math.Sin(i * Math.PI / 90))).ToArray();
 
     private static void AddCurve(Plot plot, IReadOnlyList<(double X, double Z)> points, Color colour, float width, string? label, bool dashed = false, bool filled = false)
     {

@@ -49,6 +49,7 @@ public static class GravirayCli
         root.Subcommands.Add(new PlotRaysCommand());
         root.Subcommands.Add(new VideoCommand());
         root.Subcommands.Add(new PreviewCommand());
+        root.Subcommands.Add(new PathCommand());
         root.Subcommands.Add(new DemoCommand());
         return root;
     }

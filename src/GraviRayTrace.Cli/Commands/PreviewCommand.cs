@@ -60,7 +60,12 @@ public sealed class PreviewCommand : Command
     /// <summary>Gets --allow-outside.</summary>
     public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "Trust the control file to name an output folder outside its own folder." };
 
-    private static void Check(string option, int value, int low, int high)
+    /// <summary>Checks a whole-number option's range.</summary>
+    /// <param name="option">The option.</param>
+    /// <param name="value">Its value.</param>
+    /// <param name="low">The least allowed.</param>
+    /// <param name="high">The most allowed.</param>
+    internal static void Check(string option, int value, int low, int high)
     {
         if (value < low || value > high)
         {
@@ -74,6 +79,30 @@ public sealed class PreviewCommand : Command
         Image<Rgb24> image = Image.Load<Rgb24>(Rendering.Texture.Decoding, FileKinds.ReadBounded(png, 1L << 30));
         image.Mutate(x => x.Resize(width, Math.Max(1, (int)Math.Round(image.Height * (double)width / image.Width))));
         return image;
+    }
+
+    /// <summary>A contact sheet: thumbnails left to right, then down, all at the first one's size, on dark grey.</summary>
+    /// <param name="thumbs">The thumbnails (at least one).</param>
+    /// <param name="columns">Thumbnails a row.</param>
+    /// <returns>The sheet.</returns>
+    internal static Image<Rgb24> Sheet(IReadOnlyList<Image<Rgb24>> thumbs, int columns)
+    {
+        int w = thumbs[0].Width, h = thumbs[0].Height, gap = 4;
+        int cols = Math.Min(columns, thumbs.Count), rows = (thumbs.Count + cols - 1) / cols;
+        var contact = new Image<Rgb24>((cols * (w + gap)) + gap, (rows * (h + gap)) + gap, new Rgb24(40, 40, 40));
+        for (int i = 0; i < thumbs.Count; i++)
+        {
+            Image<Rgb24> thumb = thumbs[i];
+            if (thumb.Width != w || thumb.Height != h)
+            {
+                thumb.Mutate(x => x.Resize(w, h));
+            }
+
+            var at = new Point(gap + ((i % cols) * (w + gap)), gap + ((i / cols) * (h + gap)));
+            contact.Mutate(x => x.DrawImage(thumb, at, 1f));
+        }
+
+        return contact;
     }
 
     private int Execute(ParseResult parse)
@@ -113,19 +142,23 @@ public sealed class PreviewCommand : Command
         }
 
         IReadOnlyList<(int Frame, string Png)> sampled = frames.Spread(thumbs);
-        using (Image<Rgb24> probe = Load(sampled[0].Png, thumbWidth))
+        var images = new List<Image<Rgb24>>();
+        try
         {
-            int cols = Math.Min(columns, sampled.Count), rows = (sampled.Count + cols - 1) / cols, gap = 4;
-            using var contact = new Image<Rgb24>((cols * (probe.Width + gap)) + gap, (rows * (probe.Height + gap)) + gap, new Rgb24(40, 40, 40));
-            for (int i = 0; i < sampled.Count; i++)
+            foreach ((int _, string png) in sampled)
             {
-                using Image<Rgb24> thumb = Load(sampled[i].Png, thumbWidth);
-                thumb.Mutate(x => x.Resize(probe.Width, probe.Height));
-                var at = new Point(gap + ((i % cols) * (probe.Width + gap)), gap + ((i / cols) * (probe.Height + gap)));
-                contact.Mutate(x => x.DrawImage(thumb, at, 1f));
+                images.Add(Load(png, thumbWidth));
             }
 
+            using Image<Rgb24> contact = Sheet(images, columns);
             AtomicFile.Write(sheet.FullName, s => contact.SaveAsPng(s));
+        }
+        finally
+        {
+            foreach (Image<Rgb24> image in images)
+            {
+                image.Dispose();
+            }
         }
 
         parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture,
