@@ -61,11 +61,24 @@ public sealed class BenchCommand : Command
             throw new UsageException(e.Message, e);
         }
 
-        AccuracyReport report = AccuracyBench.Run(new AccuracyBenchOptions(parse.GetValue(QuickOption), runs), sky, disc, line =>
-        {
-            output.WriteLine(line);
-            output.Flush();
-        });
+        // Each step's line is printed as it is done (above the bar on a terminal); the bar shows the steps and an ETA.
+        AccuracyReport report = LongTask.Run(parse.InvocationConfiguration.Error, "bench accuracy", fraction => AccuracyBench.Run(
+            new AccuracyBenchOptions(parse.GetValue(QuickOption), runs),
+            sky,
+            disc,
+            line =>
+            {
+                if (GravirayCli.Interactive)
+                {
+                    Spectre.Console.AnsiConsole.WriteLine(line);
+                }
+                else
+                {
+                    output.WriteLine(line);
+                    output.Flush();
+                }
+            },
+            GravirayCli.Interactive ? fraction : null));
         string markdown = AccuracyReportWriter.ToMarkdown(report);
         AtomicFile.WriteAllText(Path.Combine(folder.FullName, "accuracy.md"), markdown);
         AtomicFile.WriteAllText(Path.Combine(folder.FullName, "accuracy.csv"), AccuracyReportWriter.ToCsv(report));

@@ -111,17 +111,26 @@ public sealed class PathCommand : Command
         var shown = new List<int>();
         try
         {
-            for (int i = 0; i < count; i++)
+            LongTask.Run(output, string.Create(CultureInfo.InvariantCulture, $"{count} Low frames"), progress =>
             {
-                int frame = count == 1 ? first : first + (int)Math.Round((last - first) * (double)i / (count - 1));
-                (SceneDescription scene, RenderSettings render) = frameOf(frame);
-                int height = Math.Max(1, (int)Math.Round(thumbWidth * (double)render.Height / render.Width));
-                (Texture? sky, Texture? disc) = Textures.For(scene);
-                Frame image = new FrameRenderer(scene, new RenderSettings(thumbWidth, height, QualityMode.Low) { MaxSteps = render.MaxSteps }, sky, disc).Render();
-                images.Add(FrameImage.ToImage(image));
-                shown.Add(frame);
-                output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"frame {frame} ({i + 1} of {count}): r = {scene.ViewDistance:0.##}, {image.Report.Elapsed.TotalSeconds:F1} s"));
-            }
+                for (int i = 0; i < count; i++)
+                {
+                    int frame = count == 1 ? first : first + (int)Math.Round((last - first) * (double)i / (count - 1));
+                    (SceneDescription scene, RenderSettings render) = frameOf(frame);
+                    int height = Math.Max(1, (int)Math.Round(thumbWidth * (double)render.Height / render.Width));
+                    (Texture? sky, Texture? disc) = Textures.For(scene);
+                    Frame image = new FrameRenderer(scene, new RenderSettings(thumbWidth, height, QualityMode.Low) { MaxSteps = render.MaxSteps }, sky, disc).Render();
+                    images.Add(FrameImage.ToImage(image));
+                    shown.Add(frame);
+                    progress((i + 1.0) / count);
+                    if (!GravirayCli.Interactive)
+                    {
+                        output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"frame {frame} ({i + 1} of {count}): r = {scene.ViewDistance:0.##}, {image.Report.Elapsed.TotalSeconds:F1} s"));
+                    }
+                }
+
+                return shown.Count;
+            });
 
             using Image<Rgb24> contact = PreviewCommand.Sheet(images, columns);
             AtomicFile.Write(sheet.FullName, s => contact.SaveAsPng(s));

@@ -163,7 +163,8 @@ public sealed class StillCommand : Command
 
         (Texture? sky, Texture? disc) = LoadTextures(scene);
         var renderer = new FrameRenderer(scene, settings, sky, disc);
-        Frame frame = renderer.Render();
+        // The bar or lines go to standard error when the PNG goes to standard output.
+        Frame frame = LongTask.Run(toStandardOutput ? parse.InvocationConfiguration.Error : output, string.Create(CultureInfo.InvariantCulture, $"{settings.Width}x{settings.Height} {settings.Quality}"), progress => renderer.Render(progress, System.Threading.CancellationToken.None));
         string written;
         if (toStandardOutput)
         {

@@ -132,32 +132,27 @@ public sealed class VideoCommand : Command
         {
             System.Threading.Tasks.Task<string> errors = process.StandardError.ReadToEndAsync();
             Stream stdin = process.StandardInput.BaseStream;
-            int written = 0;
-            try
+            int written = LongTask.Run(output, string.Create(CultureInfo.InvariantCulture, $"encoding {frames.Present.Count} frames"), progress =>
             {
-                foreach ((int _, string png) in frames.Present)
+                int count = 0;
+                try
                 {
-                    stdin.Write(FileKinds.ReadBounded(png, 1L << 30));
-                    written++;
-                    if (GravirayCli.Interactive && written % 25 == 0)
+                    foreach ((int _, string png) in frames.Present)
                     {
-                        output.Write(string.Create(CultureInfo.InvariantCulture, $"\rencoding: {written} of {frames.Present.Count} frames"));
-                        output.Flush();
+                        stdin.Write(FileKinds.ReadBounded(png, 1L << 30));
+                        progress((double)++count / frames.Present.Count);
                     }
+
+                    stdin.Close();
+                }
+                catch (IOException)
+                {
+                    // ffmpeg stopped reading: its own message below says why.
                 }
 
-                stdin.Close();
-            }
-            catch (IOException)
-            {
-                // ffmpeg stopped reading: its own message below says why.
-            }
-
-            process.WaitForExit();
-            if (GravirayCli.Interactive)
-            {
-                output.Write("\r");
-            }
+                process.WaitForExit();
+                return count;
+            });
 
             if (process.ExitCode != 0)
             {

@@ -91,8 +91,9 @@ public static class AccuracyBench
     /// <param name="sky">Sky texture.</param>
     /// <param name="disc">Disc texture.</param>
     /// <param name="progress">Receives a line per measurement.</param>
+    /// <param name="fraction">Called with the fraction of steps done (for a progress bar), or null.</param>
     /// <returns>The report.</returns>
-    public static AccuracyReport Run(AccuracyBenchOptions options, Texture sky, Texture disc, Action<string> progress)
+    public static AccuracyReport Run(AccuracyBenchOptions options, Texture sky, Texture disc, Action<string> progress, Action<double>? fraction = null)
     {
         ArgumentNullException.ThrowIfNull(options);
         ArgumentNullException.ThrowIfNull(progress);
@@ -100,6 +101,18 @@ public static class AccuracyBench
         var classes = options.Quick
             ? new (string Name, RayRequest[] Rays)[] { ("generic", Generic()), ("near-critical", NearCritical()), ("polar", Polar()) }
             : [("generic", Generic()), ("near-critical 1e-3", NearCritical(1e-3)), ("near-critical", NearCritical()), ("near-critical 1e-7", NearCritical(1e-7)), ("polar", Polar()), ("far", Far())];
+        (int w, int h) = options.Quick ? (96, 72) : (240, 180);
+        double[] imageTolerances = options.Quick ? [1e-5, 1e-9] : [1e-4, 1e-6, 1e-8, 1e-10];
+        Effects[] effects = [Scenes.Effects.None, Scenes.Effects.Sky, Scenes.Effects.Disc, Scenes.Effects.Disc | Scenes.Effects.Redshift, Scenes.Effects.Disc | Scenes.Effects.Beaming, Scenes.Effects.Disc | Scenes.Effects.Blackbody];
+
+        // Progress by steps: each ray class and tolerance, each quality and tolerance, each effect.
+        int steps = (classes.Length * rayTolerances.Length) + (Enum.GetValues<QualityMode>().Length * imageTolerances.Length) + effects.Length, done = 0;
+        void Step(string line)
+        {
+            progress(line);
+            fraction?.Invoke((double)++done / steps);
+        }
+
         var rayRows = new List<RayRow>();
         foreach ((string name, RayRequest[] rays) in classes)
         {
@@ -108,12 +121,10 @@ public static class AccuracyBench
             {
                 (RayResult[] results, double seconds) = Timed(options.Runs, () => TraceAll(rays, tolerance));
                 rayRows.Add(Judge(name, rays.Length, tolerance, seconds, results, reference));
-                progress(FormattableString.Invariant($"rays {name} at {tolerance:0e0}: {seconds / rays.Length * 1e6:F1} us per ray"));
+                Step(FormattableString.Invariant($"rays {name} at {tolerance:0e0}: {seconds / rays.Length * 1e6:F1} us per ray"));
             }
         }
 
-        (int w, int h) = options.Quick ? (96, 72) : (240, 180);
-        double[] imageTolerances = options.Quick ? [1e-5, 1e-9] : [1e-4, 1e-6, 1e-8, 1e-10];
         var scene = new SceneDescription();
         Frame referenceFrame = new FrameRenderer(scene with { Tolerance = ImageReferenceTolerance }, new RenderSettings(w, h, QualityMode.UltraHigh), sky, disc).Render();
         Outcome[] referenceOutcomes = Classify(scene with { Tolerance = ImageReferenceTolerance }, w, h);
@@ -126,16 +137,16 @@ public static class AccuracyBench
                 (Frame frame, double seconds) = Timed(options.Runs, () => new FrameRenderer(s, new RenderSettings(w, h, quality), sky, disc).Render());
                 Outcome[] outcomes = Classify(s, w, h, quality);
                 imageRows.Add(JudgeImage(quality, tolerance, seconds, frame, referenceFrame, outcomes, referenceOutcomes));
-                progress(FormattableString.Invariant($"frame {quality} at {tolerance:0e0}: {seconds:F2} s"));
+                Step(FormattableString.Invariant($"frame {quality} at {tolerance:0e0}: {seconds:F2} s"));
             }
         }
 
         var effectRows = new List<EffectRow>();
-        foreach (Effects effect in new[] { Scenes.Effects.None, Scenes.Effects.Sky, Scenes.Effects.Disc, Scenes.Effects.Disc | Scenes.Effects.Redshift, Scenes.Effects.Disc | Scenes.Effects.Beaming, Scenes.Effects.Disc | Scenes.Effects.Blackbody })
+        foreach (Effects effect in effects)
         {
             (Frame frame, double seconds) = Timed(options.Runs, () => new FrameRenderer(scene with { Effects = effect }, new RenderSettings(w, h, QualityMode.High), sky, disc).Render());
             effectRows.Add(new EffectRow(effect, seconds, frame.Report.Rays));
-            progress($"effect {EffectNames.Format(effect)}: {seconds:F2} s");
+            Step($"effect {EffectNames.Format(effect)}: {seconds:F2} s");
         }
 
         return new AccuracyReport(rayTolerances, RayReference, rayRows, (w, h), (QualityMode.UltraHigh, ImageReferenceTolerance), imageRows, effectRows, options.Runs);

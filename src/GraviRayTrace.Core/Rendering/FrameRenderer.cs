@@ -131,7 +131,16 @@ public sealed class FrameRenderer
     /// <summary>Renders the frame, stopping between tiles when cancelled.</summary>
     /// <param name="cancel">Cancels the render (OperationCanceledException).</param>
     /// <returns>The frame.</returns>
-    public Frame Render(CancellationToken cancel)
+    public Frame Render(CancellationToken cancel) => Render(null, cancel);
+
+    /// <summary>Renders the frame, reporting progress after each tile.</summary>
+    /// <param name="progress">
+    /// Called from the render threads with the fraction done, 0 to 1 (by tiles, each stage weighted by the rays it
+    /// usually traces); must be thread-safe. It does not change the image.
+    /// </param>
+    /// <param name="cancel">Cancels the render (OperationCanceledException).</param>
+    /// <returns>The frame.</returns>
+    public Frame Render(Action<double>? progress, CancellationToken cancel)
     {
         var watch = Stopwatch.StartNew();
         int w = _settings.Width, h = _settings.Height;
@@ -139,16 +148,19 @@ public sealed class FrameRenderer
         switch (_settings.Quality)
         {
             case QualityMode.UltraHigh:
-                ForRows(h, new SupersampleRows(pass, null, 4), cancel);
+                ForRows(h, new SupersampleRows(pass, null, 4), new Stage(progress, 0, 1), cancel);
                 break;
             default:
+                // Weights: Low traces only the corners; Medium's fill and High's edges trace about as many again each.
+                double corners = _settings.Quality == QualityMode.Low ? 1 : _settings.Quality == QualityMode.Medium ? 0.5 : 0.3;
+                double fill = _settings.Quality == QualityMode.High ? 0.3 : 1 - corners;
                 int nx = (w + Block - 1) / Block, ny = (h + Block - 1) / Block;
                 var nodes = new Rgb[nx * ny];
-                ForRows(ny, new BlockCornerRows(pass, nodes, nx), cancel);
-                ForRows(ny, new BlockFillRows(pass, nodes, nx, ny, _settings.Quality != QualityMode.Low), cancel);
+                ForRows(ny, new BlockCornerRows(pass, nodes, nx), new Stage(progress, 0, corners), cancel);
+                ForRows(ny, new BlockFillRows(pass, nodes, nx, ny, _settings.Quality != QualityMode.Low), new Stage(progress, corners, fill), cancel);
                 if (_settings.Quality == QualityMode.High)
                 {
-                    ForRows(h, new SupersampleRows(pass, MarkEdges(pass.Pixels), 2), cancel);
+                    ForRows(h, new SupersampleRows(pass, MarkEdges(pass.Pixels), 2), new Stage(progress, corners + fill, 1 - corners - fill), cancel);
                 }
 
                 break;
@@ -170,13 +182,16 @@ public sealed class FrameRenderer
     }
 
     /// <summary>Runs a row operation over all rows in tiles of <see cref="TileRows"/>, on the settings' threads.</summary>
-    private void ForRows<TOperation>(int rows, TOperation operation, CancellationToken cancel)
+    private void ForRows<TOperation>(int rows, TOperation operation, Stage stage, CancellationToken cancel)
         where TOperation : struct, IRowOperation
     {
         int tiles = (rows + TileRows - 1) / TileRows;
         var options = new ParallelOptions { MaxDegreeOfParallelism = RenderSettings.ResolveThreads(_settings.Threads), CancellationToken = cancel };
-        Parallel.For(0, tiles, options, new TileBody<TOperation>(operation, rows).Invoke);
+        Parallel.For(0, tiles, options, new TileBody<TOperation>(operation, rows, tiles, stage).Invoke);
     }
+
+    /// <summary>A stage's share of the progress: it runs from <paramref name="Start"/> to Start + Weight.</summary>
+    private readonly record struct Stage(Action<double>? Progress, double Start, double Weight);
 
     /// <summary>High: every pixel that differs from its right or lower neighbour gets 2 x 2 supersampling.</summary>
     private bool[] MarkEdges(Rgb[] pixels)
@@ -211,15 +226,22 @@ public sealed class FrameRenderer
     }
 
     /// <summary>Runs the rows of one tile; one instance per stage, its bound method the only delegate.</summary>
-    private sealed class TileBody<TOperation>(TOperation operation, int rows)
+    private sealed class TileBody<TOperation>(TOperation operation, int rows, int tiles, Stage stage)
         where TOperation : struct, IRowOperation
     {
+        private int _done;
+
         public void Invoke(int tile)
         {
             int end = Math.Min(rows, (tile + 1) * TileRows);
             for (int y = tile * TileRows; y < end; y++)
             {
                 operation.Invoke(y);
+            }
+
+            if (stage.Progress is Action<double> progress)
+            {
+                progress(stage.Start + (stage.Weight * Interlocked.Increment(ref _done) / tiles));
             }
         }
     }

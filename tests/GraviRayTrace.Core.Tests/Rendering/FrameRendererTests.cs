@@ -53,6 +53,23 @@ public class FrameRendererTests
         Assert.Contains("10000 x 10000 frame needs about 3051 MiB", largest.MemoryProblem(4L << 30));
     }
 
+    [Theory]
+    [InlineData(QualityMode.Low)]
+    [InlineData(QualityMode.High)]
+    [InlineData(QualityMode.UltraHigh)]
+    public void ProgressRisesToOneAndChangesNothing(QualityMode quality)
+    {
+        var scene = new SceneDescription();
+        var settings = new RenderSettings(40, 30, quality, Threads: 2);
+        var seen = new System.Collections.Concurrent.ConcurrentBag<double>();
+        Frame plain = new FrameRenderer(scene, settings, s_sky, s_disc).Render();
+        Frame reported = new FrameRenderer(scene, settings, s_sky, s_disc).Render(seen.Add, System.Threading.CancellationToken.None);
+        Assert.Equal(plain.Pixels, reported.Pixels);
+        Assert.NotEmpty(seen);
+        Assert.All(seen, f => Assert.InRange(f, 0, 1));
+        Assert.Equal(1, seen.Max(), 12);
+    }
+
     [Fact]
     public void ANonRotatingHoleGivesAMirrorSymmetricImage()
     {
