@@ -1,3 +1,5 @@
+using System;
+using System.Collections.Generic;
 using System.CommandLine;
 using System.Globalization;
 using System.IO;
@@ -20,7 +22,31 @@ public sealed class BenchCommand : Command
         accuracy.Options.Add(RunsOption);
         accuracy.SetAction(Execute);
         Subcommands.Add(accuracy);
+
+        var film = new Command("film", "Render a fixed sample of frames spread along a film (default: the 2015 path at 1600 x 1200 High) and project the whole film's time on this machine.");
+        film.Options.Add(FilmControlOption);
+        film.Options.Add(FilmFramesOption);
+        film.Options.Add(FilmToleranceOption);
+        film.Options.Add(FilmThreadsOption);
+        film.Options.Add(FilmOutputOption);
+        film.SetAction(ExecuteFilm);
+        Subcommands.Add(film);
     }
+
+    /// <summary>Gets bench film's --control.</summary>
+    public Option<FileInfo?> FilmControlOption { get; } = new("--control") { Description = "The film to sample (default: the 2015 camera path, DefaultPath, at 1600 x 1200 High, 25 fps, with the default scene).", HelpName = "CONTROL_FILE" };
+
+    /// <summary>Gets bench film's --frames.</summary>
+    public Option<int> FilmFramesOption { get; } = new("--frames") { Description = "Frames to render, spread evenly from the film's first frame to its last.", DefaultValueFactory = _ => 12 };
+
+    /// <summary>Gets bench film's --tolerance.</summary>
+    public Option<double?> FilmToleranceOption { get; } = new("--tolerance") { Description = "Trace every frame at this tolerance instead of the film's (to compare).", HelpName = "NUMBER" };
+
+    /// <summary>Gets bench film's --threads.</summary>
+    public Option<int> FilmThreadsOption { get; } = new("--threads") { Description = "Threads; 0 means all cores.", DefaultValueFactory = _ => 0 };
+
+    /// <summary>Gets bench film's --output.</summary>
+    public Option<FileInfo?> FilmOutputOption { get; } = new("--output") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
 
     /// <summary>Gets --output.</summary>
     public Option<DirectoryInfo> OutputOption { get; } = new("--output") { Description = "Folder for accuracy.md, accuracy.csv and the charts (created if missing).", DefaultValueFactory = _ => new DirectoryInfo("bench"), HelpName = "FOLDER" };
@@ -30,6 +56,76 @@ public sealed class BenchCommand : Command
 
     /// <summary>Gets --runs.</summary>
     public Option<int> RunsOption { get; } = new("--runs") { Description = "Timed runs per setting (the median is reported).", DefaultValueFactory = _ => 3 };
+
+    private int ExecuteFilm(ParseResult parse)
+    {
+        TextWriter output = parse.InvocationConfiguration.Output;
+        int count = parse.GetValue(FilmFramesOption), threads = parse.GetValue(FilmThreadsOption);
+        PreviewCommand.Check("--frames", count, 1, 1000);
+        if (RenderSettings.CheckThreads(threads) is string threadProblem)
+        {
+            throw new UsageException("--threads: " + threadProblem);
+        }
+
+        double? tolerance = parse.GetValue(FilmToleranceOption);
+        if (tolerance is double t && Tracing.TraceSettings.CheckTolerance(t) is string toleranceProblem)
+        {
+            throw new UsageException("--tolerance: " + toleranceProblem);
+        }
+
+        FileInfo? report = parse.GetValue(FilmOutputOption);
+        if (report is not null)
+        {
+            OutputFiles.Check("--output", report);
+        }
+
+        Jobs.RenderJob job;
+        try
+        {
+            job = parse.GetValue(FilmControlOption) is FileInfo control
+                ? Jobs.RenderJob.Read(new Queue.ControlStore(control.FullName))
+                : Jobs.RenderJob.Compile(Queue.ControlFile.Parse("DefaultPath\nfilm-bench\n1600 1200\n25\nHigh\n", "film-bench.control"), Path.GetFullPath("film-bench.control"));
+        }
+        catch (Queue.ControlFileException e)
+        {
+            throw new UsageException(e.Message, e);
+        }
+
+        int[] frames = FilmBench.Sample(Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames), count);
+        output.WriteLine($"machine: {FilmBench.Machine()}");
+        IReadOnlyList<FilmBenchRow> rows;
+        try
+        {
+            rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, Textures.For, row =>
+            {
+                string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
+                if (GravirayCli.Interactive)
+                {
+                    Spectre.Console.AnsiConsole.WriteLine(line);
+                }
+                else
+                {
+                    output.WriteLine(line);
+                }
+
+                progress((double)Array.IndexOf(frames, row.Frame) / frames.Length + (1.0 / frames.Length));
+            }));
+        }
+        catch (TextureException e)
+        {
+            throw new UsageException(e.Message, e);
+        }
+
+        string markdown = FilmBench.ToMarkdown(job, rows, threads, tolerance);
+        output.WriteLine();
+        output.Write(markdown);
+        if (report is not null)
+        {
+            AtomicFile.WriteAllText(report.FullName, markdown);
+        }
+
+        return GravirayCli.ExitOk;
+    }
 
     private int Execute(ParseResult parse)
     {

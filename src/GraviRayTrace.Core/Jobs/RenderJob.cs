@@ -214,13 +214,34 @@ public sealed class RenderJob
     /// <exception cref="ControlFileException">The frame is beyond the path, or its scene is invalid.</exception>
     public (SceneDescription Scene, RenderSettings Settings) Frame(int frame, int threads = 0)
     {
-        int count = Generator.FrameCount(Fps);
+        int count;
+        try
+        {
+            count = Generator.FrameCount(Fps);
+        }
+        catch (Exception e) when (e is not OutOfMemoryException)
+        {
+            throw new ControlFileException(string.Create(CultureInfo.InvariantCulture, $"{Path}:1: the scene generator {Generator.Name} failed to count its frames at {Fps} fps: {e.GetType().Name}: {e.Message}"), e);
+        }
+
         if (frame < 0 || frame >= count)
         {
             throw new ControlFileException(string.Create(CultureInfo.InvariantCulture, $"{Path}: frame {frame} is beyond {Generator.Name}'s path (frames 0 to {count - 1} at {Fps} fps)"));
         }
 
-        var values = new ParameterValues { Scene = Generator.Frame(_base.Scene, frame, Fps), Render = _base.Render with { Threads = threads } };
+        SceneDescription scene;
+        try
+        {
+            // A generator may be a user's assembly: whatever it throws is an error of the control file's line 1.
+            scene = Generator.Frame(_base.Scene, frame, Fps)
+                ?? throw new ControlFileException(string.Create(CultureInfo.InvariantCulture, $"{Path}:1: the scene generator {Generator.Name} gave no scene for frame {frame}"));
+        }
+        catch (Exception e) when (e is not ControlFileException and not OutOfMemoryException)
+        {
+            throw new ControlFileException(string.Create(CultureInfo.InvariantCulture, $"{Path}:1: the scene generator {Generator.Name} failed for frame {frame}: {e.GetType().Name}: {e.Message}"), e);
+        }
+
+        var values = new ParameterValues { Scene = scene, Render = _base.Render with { Threads = threads } };
         if (Parameters.Validate(values) is { } problem)
         {
             throw ControlFileException.At(Path, 1, string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {problem.Parameter.Key}: {problem.Message}"));

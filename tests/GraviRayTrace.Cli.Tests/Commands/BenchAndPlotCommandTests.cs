@@ -54,6 +54,29 @@ public sealed class BenchAndPlotCommandTests : IDisposable
     }
 
     [Fact]
+    public void TheFilmBenchSamplesTheFilmEvenlyAndProjectsItsTime()
+    {
+        string control = Path.Combine(_folder, "tiny.control");
+        File.WriteAllText(control, "DefaultPath\nframes\n32 24\n25\nLow\n0 1\n");
+        string report = Path.Combine(_folder, "film.md");
+        CliRun run = CliRunner.Run("bench", "film", "--control", control, "--frames", "3", "--threads", "1", "--output", report);
+        Assert.True(run.ExitCode == 0, run.Error);
+
+        // 5,682 frames at 25 fps: frames 0, 2840 and 5681, the first and last of the path and its middle.
+        Assert.Contains("| 0 | 600 |", run.Output, StringComparison.Ordinal);
+        Assert.Contains("| 2840 |", run.Output, StringComparison.Ordinal);
+        Assert.Contains("| 5681 | 25.1 |", run.Output, StringComparison.Ordinal);
+        Assert.Contains($"{Environment.ProcessorCount} cores", run.Output, StringComparison.Ordinal);
+        Assert.Matches(@"Mean \d+\.\d\d s per frame over 3 frames: the film's 5682 frames would take \d+\.\d hours", run.Output);
+        Assert.Equal(run.Output[run.Output.IndexOf("Film bench", StringComparison.Ordinal)..].Replace("\r", string.Empty, StringComparison.Ordinal), File.ReadAllText(report));
+        Assert.False(Directory.Exists(Path.Combine(_folder, "frames")), "the bench wrote frames");
+
+        CliRun bad = CliRunner.Run("bench", "film", "--control", control, "--tolerance", "2");
+        Assert.Equal(2, bad.ExitCode);
+        Assert.Contains("--tolerance:", bad.Error, StringComparison.Ordinal);
+    }
+
+    [Fact]
     public void PlotRaysDrawsTheFanAndWritesItsPoints()
     {
         string png = Path.Combine(_folder, "fan.png");

@@ -71,9 +71,33 @@ public sealed class GeneratorLineTests : IDisposable
         Assert.Contains("unknown scene generator 'Spiral' (known: DefaultPath, Fixed", unknown.Message, StringComparison.Ordinal);
     }
 
+    [Fact]
+    public void AGeneratorThatThrowsIsAnErrorOfLineOneNotACrash()
+    {
+        string name = "Throwing" + Guid.NewGuid().ToString("N");
+        SceneGenerators.Register(new ThrowingGenerator(name));
+        RenderJob job = Compile(name + "\nout\n32 24\n25\nLow\n0 1\n");
+        var e = Assert.Throws<ControlFileException>(() => job.ValidateFrames([3]));
+        Assert.Contains($":1: the scene generator {name} failed for frame 3: InvalidOperationException: no scene for 3", e.Message, StringComparison.Ordinal);
+        var none = Assert.Throws<ControlFileException>(() => job.ValidateFrames([4]));
+        Assert.Contains("gave no scene for frame 4", none.Message, StringComparison.Ordinal);
+    }
+
     private RenderJob Compile(string text)
     {
         string path = Path.Combine(_folder, "c.control");
         return RenderJob.Compile(ControlFile.Parse(text, path), path);
+    }
+
+    private sealed class ThrowingGenerator(string name) : ISceneGenerator
+    {
+        public string Name => name;
+
+        public System.Collections.Generic.IReadOnlyList<string> Aliases => [];
+
+        public int FrameCount(double fps) => 10;
+
+        public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) =>
+            frame == 4 ? null! : throw new InvalidOperationException("no scene for " + frame);
     }
 }
