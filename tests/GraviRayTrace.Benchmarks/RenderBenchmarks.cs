@@ -3,6 +3,7 @@ using System.IO;
 using BenchmarkDotNet.Attributes;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
+using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Benchmarks;
 
@@ -24,7 +25,7 @@ public class RenderBenchmarks
 
     [Benchmark]
     public Frame DefaultSceneHigh() =>
-        new FrameRenderer(new SceneDescription(), new RenderSettings(Width, Width * 3 / 4, QualityMode.High), _sky, _disc).Render();
+        new FrameRenderer(new SceneDescription { Tolerance = TraceSettings.DefaultTolerance }, new RenderSettings(Width, Width * 3 / 4, QualityMode.High), _sky, _disc).Render();
 }
 
 /// <summary>What each effect costs switched on alone: a 320 x 240 Medium frame of the default camera.</summary>
@@ -48,7 +49,7 @@ public class EffectBenchmarks
             throw new ArgumentException(error);
         }
 
-        return new FrameRenderer(new SceneDescription { Effects = effects }, new RenderSettings(320, 240, QualityMode.Medium), _sky, _disc).Render();
+        return new FrameRenderer(new SceneDescription { Effects = effects, Tolerance = TraceSettings.DefaultTolerance }, new RenderSettings(320, 240, QualityMode.Medium), _sky, _disc).Render();
     }
 }
 

@@ -20,7 +20,7 @@ public class TileBenchmarks
     public void Setup()
     {
         (Texture sky, Texture disc) = Textures.Load();
-        var scene = new SceneDescription();
+        var scene = new SceneDescription { Tolerance = TraceSettings.DefaultTolerance };
         _camera = new Camera(scene, 640, 480);
         _shader = new Shader(scene, _camera, sky, disc);
         _bounds = _camera.Bounds(TraceSettings.Default);

@@ -41,6 +41,17 @@ public sealed record ImageRow(QualityMode Quality, double Tolerance, double Seco
 /// <param name="Rays">Rays traced.</param>
 public sealed record EffectRow(Effects Effects, double Seconds, long Rays);
 
+/// <summary>A frame of the 2015 path at the picture's tolerance, against the same frame at 1e-12.</summary>
+/// <param name="Frame">The frame of the path (25 fps).</param>
+/// <param name="Distance">The camera's r.</param>
+/// <param name="Tolerance">The tolerance the picture chose.</param>
+/// <param name="Seconds">Its render time.</param>
+/// <param name="DefaultSeconds">The render time at the old fixed 1e-9.</param>
+/// <param name="PixelsDiffering">Pixels whose 8-bit sRGB colour differs from the reference's at all.</param>
+/// <param name="MaxDifference">The largest per-channel difference, in 8-bit levels.</param>
+/// <param name="Pixels">Pixels in the frame.</param>
+public sealed record PathFrameRow(int Frame, double Distance, double Tolerance, double Seconds, double DefaultSeconds, int PixelsDiffering, int MaxDifference, int Pixels);
+
 /// <summary>What <c>graviray bench accuracy</c> measured.</summary>
 /// <param name="RayTolerances">The tolerances judged on rays.</param>
 /// <param name="RayReferenceTolerance">The rays' reference tolerance (tighter than every judged one).</param>
@@ -50,6 +61,8 @@ public sealed record EffectRow(Effects Effects, double Seconds, long Rays);
 /// <param name="Images">Image rows.</param>
 /// <param name="Effects">Effect rows.</param>
 /// <param name="Runs">Timing runs per setting (median taken).</param>
+/// <param name="PathFrames">Frames of the 2015 path at the picture's tolerance.</param>
+/// <param name="PathSize">(width, height) of those frames.</param>
 public sealed record AccuracyReport(
     IReadOnlyList<double> RayTolerances,
     double RayReferenceTolerance,
@@ -58,7 +71,9 @@ public sealed record AccuracyReport(
     (QualityMode Quality, double Tolerance) ImageReference,
     IReadOnlyList<ImageRow> Images,
     IReadOnlyList<EffectRow> Effects,
-    int Runs);
+    int Runs,
+    IReadOnlyList<PathFrameRow> PathFrames,
+    (int Width, int Height) PathSize);
 
 /// <summary>Options of the accuracy bench.</summary>
 /// <param name="Quick">Fewer settings and smaller frames: under a minute on 2 cores.</param>
@@ -105,8 +120,11 @@ public static class AccuracyBench
         double[] imageTolerances = options.Quick ? [1e-5, 1e-9] : [1e-4, 1e-6, 1e-8, 1e-10];
         Effects[] effects = [Scenes.Effects.None, Scenes.Effects.Sky, Scenes.Effects.Disc, Scenes.Effects.Disc | Scenes.Effects.Redshift, Scenes.Effects.Disc | Scenes.Effects.Beaming, Scenes.Effects.Disc | Scenes.Effects.Blackbody];
 
-        // Progress by steps: each ray class and tolerance, each quality and tolerance, each effect.
-        int steps = (classes.Length * rayTolerances.Length) + (Enum.GetValues<QualityMode>().Length * imageTolerances.Length) + effects.Length, done = 0;
+        (int pw, int ph) = options.Quick ? (160, 120) : (400, 300);
+        int[] pathFrames = options.Quick ? [0, 5681] : [0, 1894, 3788, 4900, 5681];
+
+        // Progress by steps: each ray class and tolerance, each quality and tolerance, each effect, each path frame.
+        int steps = (classes.Length * rayTolerances.Length) + (Enum.GetValues<QualityMode>().Length * imageTolerances.Length) + effects.Length + pathFrames.Length, done = 0;
         void Step(string line)
         {
             progress(line);
@@ -149,7 +167,31 @@ public static class AccuracyBench
             Step($"effect {EffectNames.Format(effect)}: {seconds:F2} s");
         }
 
-        return new AccuracyReport(rayTolerances, RayReference, rayRows, (w, h), (QualityMode.UltraHigh, ImageReferenceTolerance), imageRows, effectRows, options.Runs);
+        // The 2015 path at the film's quality: the picture's tolerance against 1e-12, and its time against 1e-9.
+        var pathRows = new List<PathFrameRow>();
+        var path = new DefaultPathSceneGenerator();
+        foreach (int f in pathFrames)
+        {
+            SceneDescription frameScene = path.Frame(new SceneDescription(), f, 25);
+            var settings = new RenderSettings(pw, ph, QualityMode.High);
+            Frame reference = new FrameRenderer(frameScene with { Tolerance = ImageReferenceTolerance }, settings, sky, disc).Render();
+            var picture = new FrameRenderer(frameScene, settings, sky, disc);
+            (Frame frame, double seconds) = Timed(options.Runs, picture.Render);
+            (Frame _, double fixedSeconds) = Timed(options.Runs, () => new FrameRenderer(frameScene with { Tolerance = TraceSettings.DefaultTolerance }, settings, sky, disc).Render());
+            int differing = 0, worst = 0;
+            for (int i = 0; i < frame.Pixels.Length; i++)
+            {
+                Rgb a = frame.Pixels[i], b = reference.Pixels[i];
+                int d = Math.Max(Math.Abs(Srgb.ToCode(a.R) - Srgb.ToCode(b.R)), Math.Max(Math.Abs(Srgb.ToCode(a.G) - Srgb.ToCode(b.G)), Math.Abs(Srgb.ToCode(a.B) - Srgb.ToCode(b.B))));
+                differing += d > 0 ? 1 : 0;
+                worst = Math.Max(worst, d);
+            }
+
+            pathRows.Add(new PathFrameRow(f, frameScene.ViewDistance, picture.Camera.Tolerance, seconds, fixedSeconds, differing, worst, frame.Pixels.Length));
+            Step(FormattableString.Invariant($"path frame {f} at {picture.Camera.Tolerance:0.0e0}: {seconds:F2} s against {fixedSeconds:F2} s at 1e-9, {differing} pixels differ from 1e-12"));
+        }
+
+        return new AccuracyReport(rayTolerances, RayReference, rayRows, (w, h), (QualityMode.UltraHigh, ImageReferenceTolerance), imageRows, effectRows, options.Runs, pathRows, (pw, ph));
     }
 
     /// <summary>Each pixel's outcome class at its centre ray (the colour-free part of the comparison).</summary>

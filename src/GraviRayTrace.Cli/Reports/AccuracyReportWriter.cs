@@ -38,6 +38,14 @@ public static class AccuracyReportWriter
             text.Append(CultureInfo.InvariantCulture, $"| {EffectNames.Format(r.Effects)} | {r.Seconds:F3} | {r.Rays} |\n");
         }
 
+        (int pw, int ph) = report.PathSize;
+        text.Append(CultureInfo.InvariantCulture, $"\nFrames of the 2015 path (DefaultPath, 25 fps) at {pw} x {ph} High, at the tolerance the picture chose, against the same frame at 1e-12; time against the old fixed 1e-9:\n\n");
+        text.Append("| frame | r | picture tolerance | pixels that differ | largest difference (of 255) | seconds | at 1e-9 | time saved |\n|---|---|---|---|---|---|---|---|\n");
+        foreach (PathFrameRow r in report.PathFrames)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"| {r.Frame} | {r.Distance:0.#} | {r.Tolerance:0.0e0} | {r.PixelsDiffering} of {r.Pixels} | {r.MaxDifference} | {r.Seconds:F2} | {r.DefaultSeconds:F2} | {1 - (r.Seconds / r.DefaultSeconds):P0} |\n");
+        }
+
         return text.ToString();
     }
 
@@ -61,6 +69,11 @@ public static class AccuracyReportWriter
         foreach (EffectRow r in report.Effects)
         {
             text.Append(CultureInfo.InvariantCulture, $"effect,{EffectNames.Format(r.Effects).Replace(',', '+')},,,{r.Seconds:R},,,,,,,,\n");
+        }
+
+        foreach (PathFrameRow r in report.PathFrames)
+        {
+            text.Append(CultureInfo.InvariantCulture, $"path,{r.Frame},{r.Tolerance:R},1e-12,{r.Seconds:R},,,,,{r.MaxDifference},,,{r.PixelsDiffering}\n");
         }
 
         return text.ToString();

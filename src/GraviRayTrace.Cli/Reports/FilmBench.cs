@@ -16,7 +16,8 @@ namespace GraviRayTrace.Cli.Reports;
 /// <param name="Seconds">Render time (wall clock, all threads).</param>
 /// <param name="Rays">Rays traced.</param>
 /// <param name="Undetermined">Pixels left undetermined.</param>
-public sealed record FilmBenchRow(int Frame, double Distance, double Seconds, long Rays, long Undetermined);
+/// <param name="Tolerance">The tolerance the frame was traced with.</param>
+public sealed record FilmBenchRow(int Frame, double Distance, double Seconds, long Rays, long Undetermined, double Tolerance);
 
 /// <summary>
 /// <c>graviray bench film</c>: a fixed sample of frames spread evenly along a film (the 2015 path by default),
@@ -58,8 +59,9 @@ public static class FilmBench
             }
 
             (Texture? sky, Texture? disc) = textures(scene);
-            Frame image = new FrameRenderer(scene, settings, sky, disc).Render();
-            var row = new FilmBenchRow(frame, scene.ViewDistance, image.Report.Elapsed.TotalSeconds, image.Report.Rays, image.Report.Undetermined);
+            var renderer = new FrameRenderer(scene, settings, sky, disc);
+            Frame image = renderer.Render();
+            var row = new FilmBenchRow(frame, scene.ViewDistance, image.Report.Elapsed.TotalSeconds, image.Report.Rays, image.Report.Undetermined, renderer.Camera.Tolerance);
             rows.Add(row);
             done(row);
         }
@@ -100,12 +102,12 @@ public static class FilmBench
         int filmFrames = job.Generator.FrameCount(job.Fps);
         double mean = rows.Average(r => r.Seconds);
         var text = new StringBuilder();
-        text.Append(CultureInfo.InvariantCulture, $"Film bench: {Path.GetFileName(job.Path)} ({job.Generator.Name}), {job.Render.Width} x {job.Render.Height} {job.Render.Quality}, tolerance {(tolerance is double t ? t.ToString("0e0", CultureInfo.InvariantCulture) : job.BaseScene.Tolerance.ToString("0e0", CultureInfo.InvariantCulture) + " (the film's)")}, {(threads == 0 ? Environment.ProcessorCount : threads)} threads\n");
+        text.Append(CultureInfo.InvariantCulture, $"Film bench: {Path.GetFileName(job.Path)} ({job.Generator.Name}), {job.Render.Width} x {job.Render.Height} {job.Render.Quality}, tolerance {(tolerance is double t ? t.ToString("0e0", CultureInfo.InvariantCulture) : job.BaseScene.Tolerance is double own ? own.ToString("0e0", CultureInfo.InvariantCulture) + " (the film's)" : "from each frame's pixels")}, {(threads == 0 ? Environment.ProcessorCount : threads)} threads\n");
         text.Append(CultureInfo.InvariantCulture, $"Machine: {Machine()}\n\n");
-        text.Append("| frame | r | seconds | rays | rays/s | undetermined |\n|---|---|---|---|---|---|\n");
+        text.Append("| frame | r | tolerance | seconds | rays | rays/s | undetermined |\n|---|---|---|---|---|---|---|\n");
         foreach (FilmBenchRow r in rows)
         {
-            text.Append(CultureInfo.InvariantCulture, $"| {r.Frame} | {r.Distance:0.#} | {r.Seconds:F2} | {r.Rays} | {r.Rays / Math.Max(r.Seconds, 1e-9):F0} | {r.Undetermined} |\n");
+            text.Append(CultureInfo.InvariantCulture, $"| {r.Frame} | {r.Distance:0.#} | {r.Tolerance:0.0e0} | {r.Seconds:F2} | {r.Rays} | {r.Rays / Math.Max(r.Seconds, 1e-9):F0} | {r.Undetermined} |\n");
         }
 
         text.Append(CultureInfo.InvariantCulture, $"\nMean {mean:F2} s per frame over {rows.Count} frames: the film's {filmFrames} frames would take {mean * filmFrames / 3600:F1} hours on this machine.\n");

@@ -81,7 +81,11 @@ public sealed class Camera
             _tanHalf = halfSin / halfCos;
         }
         (_tiltSin, _tiltCos) = DetMath.SinCosPi(scene.CameraTilt / 180);
+        Tolerance = PictureTolerance.Of(scene, width, height);
     }
+
+    /// <summary>Gets the tolerance this frame is traced with: the scene's, else the picture's own.</summary>
+    public double Tolerance { get; }
 
     /// <summary>Gets the metric of the scene's hole (made once per frame).</summary>
     public KerrMetric Metric { get; }
@@ -130,5 +134,5 @@ public sealed class Camera
     /// <param name="ray">The pixel's ray.</param>
     /// <returns>The request.</returns>
     public RayRequest RequestFor(in PixelRay ray) =>
-        new(_scene.Spin, _scene.ViewDistance, _inclination, ray.Alpha, ray.Beta, HasDisc ? DiscInner : null, HasDisc ? _scene.DiscOuter : null, _scene.Tolerance);
+        new(_scene.Spin, _scene.ViewDistance, _inclination, ray.Alpha, ray.Beta, HasDisc ? DiscInner : null, HasDisc ? _scene.DiscOuter : null, Tolerance);
 }

@@ -323,9 +323,12 @@ public static class Parameters
         v => v.Scene.DiscTexture, (v, x) => v.Scene = v.Scene with { DiscTexture = x });
 
     /// <summary>Gets the integrator tolerance.</summary>
-    public static Parameter<double> Tolerance { get; } = Number(
-        "tolerance", "--tolerance", "", FormattableString.Invariant($"{TraceSettings.MinTolerance:R} to {TraceSettings.MaxTolerance:R}"), "Absolute and relative tolerance of the Cash-Karp step control.", ParameterUse.Still | ParameterUse.ControlFile,
-        v => v.Scene.Tolerance, (v, x) => v.Scene = v.Scene with { Tolerance = x }, TraceSettings.CheckTolerance);
+    public static Parameter<double?> Tolerance { get; } = new(
+        "tolerance", "--tolerance", "", FormattableString.Invariant($"auto, or {TraceSettings.MinTolerance:R} to {TraceSettings.MaxTolerance:R}"), "Absolute and relative tolerance of the Cash-Karp step control; auto (the default) takes it from the frame's pixel size, so that no ray lands more than a tenth of a pixel from where it should.", ParameterUse.Still | ParameterUse.ControlFile, "NUMBER",
+        v => v.Scene.Tolerance, (v, x) => v.Scene = v.Scene with { Tolerance = x },
+        t => t.Equals("auto", StringComparison.OrdinalIgnoreCase) ? (null, null) : ParseNumber(t) is (double x, null) ? (x, null) : (null, NumberError(t)),
+        x => x is double t ? FormatNumber(t) : "auto",
+        x => x is not double t ? null : double.IsFinite(t) ? TraceSettings.CheckTolerance(t) : "must be a finite number");
 
     /// <summary>Gets the step budget.</summary>
     public static Parameter<int> MaxSteps { get; } = Whole(

@@ -1,6 +1,5 @@
 using System;
 using GraviRayTrace.Spacetime;
-using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Scenes;
 
@@ -75,8 +74,11 @@ public sealed record SceneDescription
     /// <summary>Gets the temperature of the hottest disc ring for the blackbody style, kelvin.</summary>
     public double DiscTemperature { get; init; } = 10_000;
 
-    /// <summary>Gets the integrator tolerance.</summary>
-    public double Tolerance { get; init; } = TraceSettings.DefaultTolerance;
+    /// <summary>
+    /// Gets the integrator tolerance; null (the default) means the picture's own, from the frame's pixel size
+    /// (<c>Rendering.PictureTolerance</c>).
+    /// </summary>
+    public double? Tolerance { get; init; }
 
     /// <summary>Gets the horizontal half-angle of the view, radians.</summary>
     public double HalfFieldOfView => FieldOfView is double fov ? fov * Math.PI / 360 : Framing2015 ? Math.Atan(ApertureRatio) : ApertureRatio;

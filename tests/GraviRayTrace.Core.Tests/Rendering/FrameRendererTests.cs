@@ -213,7 +213,8 @@ public class FrameRendererTests
     public void RenderingTwiceWithOneRendererReportsTheSameCountsTwice(QualityMode quality)
     {
         // Counts belong to a render, not to the renderer: a second render of the same frame must not add to the first.
-        var renderer = new FrameRenderer(new SceneDescription(), new RenderSettings(12, 9, quality, MaxSteps: 40), s_sky, s_disc);
+        // At the old fixed tolerance: a 12 x 9 frame's own would be loose enough to need fewer steps than the budget.
+        var renderer = new FrameRenderer(new SceneDescription { Tolerance = 1e-9 }, new RenderSettings(12, 9, quality, MaxSteps: 40), s_sky, s_disc);
         Frame first = renderer.Render();
         Frame second = renderer.Render();
         Assert.True(first.Report.Rays > 0);
@@ -227,7 +228,7 @@ public class FrameRendererTests
     [Fact]
     public void UndeterminedRaysAreMagentaCountedAndReportedWithACommand()
     {
-        var scene = new SceneDescription();
+        var scene = new SceneDescription { Tolerance = 1e-9 };
         Frame frame = Render(scene, 8, 8, QualityMode.Low, maxSteps: 3);
         Assert.Equal(frame.Report.Rays, frame.Report.Undetermined);
         Assert.All(frame.Pixels, p => Assert.Equal(Rgb.Undetermined, p));

@@ -1,0 +1,86 @@
+using System;
+using GraviRayTrace.Scenes;
+using GraviRayTrace.Tracing;
+
+namespace GraviRayTrace.Rendering;
+
+/// <summary>
+/// The integrator tolerance a frame needs, from its pixels: the error in where a ray lands (its direction on the
+/// sky, its point on the disc) is at most <see cref="PixelFraction"/> of the frame's smallest pixel.
+/// </summary>
+/// <remarks>
+/// <para>
+/// The rule rests on a measurement, not on theory: <c>graviray bench accuracy</c> judges rays of every hard class
+/// (generic, polar, far, and near-critical ones 1e-3, 1e-5 and 1e-7 outside Bardeen's critical curve, which wind
+/// round the photon shell) against their own solutions at 1e-14. From tolerance 1e-4 to 1e-12 the largest
+/// direction error of any class was at most <see cref="Amplification"/> times the tolerance (the worst: 38 times,
+/// near-critical 1e-7 at 1e-5 and 1e-6), and no ray's outcome or number of disc crossings changed. So a tolerance
+/// of <c>PixelFraction * pixel / Amplification</c> keeps every landing point within a tenth of a pixel, measured as
+/// an angle at the camera.
+/// </para>
+/// <para>
+/// Near the shadow's edge, where errors grow: a ray's landing error there is still within the measured bound (the
+/// near-critical classes are exactly those rays, down to 1e-7 of the critical impact parameter, far inside one
+/// pixel of the edge). What grows there is the landing point's sensitivity to where the ray starts, not to the
+/// integrator: neighbouring pixels' rays land radians apart on the sky, so an error of a tenth of a pixel's angle
+/// is a far smaller fraction of the pixel-to-pixel spread than in the open sky. Rays closer to the curve than
+/// 1e-7 (unmeasured) land in the thin photon ring, where the image is already a blend of many windings.
+/// </para>
+/// <para>
+/// The tolerance is clamped to [1e-12, 1e-5]: above 1e-5 the bench has fewer measurements (at 1e-3 a near-critical
+/// ray's outcome changed), below 1e-12 the reference itself is not tighter.
+/// </para>
+/// </remarks>
+public static class PictureTolerance
+{
+    /// <summary>The largest landing error allowed, in pixels.</summary>
+    public const double PixelFraction = 0.1;
+
+    /// <summary>The largest measured direction error per unit tolerance, over every ray class of the accuracy bench.</summary>
+    public const double Amplification = 40;
+
+    /// <summary>The loosest tolerance the rule gives.</summary>
+    public const double Loosest = 1e-5;
+
+    /// <summary>The tightest tolerance the rule gives.</summary>
+    public const double Tightest = 1e-12;
+
+    /// <summary>The angle of the frame's smallest pixel, radians: at the corners, where the image plane is steepest.</summary>
+    /// <param name="scene">The scene (its field of view).</param>
+    /// <param name="width">The frame's width in pixels.</param>
+    /// <param name="height">The frame's height in pixels.</param>
+    /// <returns>The angle.</returns>
+    public static double SmallestPixel(SceneDescription scene, int width, int height)
+    {
+        ArgumentNullException.ThrowIfNull(scene);
+        double tanHalf = scene.FieldOfView is null && scene.Framing2015 ? 0.02 * scene.ViewDistance / scene.CameraAperture : Math.Tan(scene.HalfFieldOfView);
+        double step = 2 * tanHalf / width;
+
+        // A pixel at image-plane distance d from the centre subtends step / (1 + d^2) radians across it; the corner
+        // is farthest out (yaw shifts the picture sideways by up to 10 widths).
+        double x = tanHalf * (1 + (2 * Math.Abs(scene.CameraYaw))), y = tanHalf * height / width;
+        return step / (1 + (x * x) + (y * y));
+    }
+
+    /// <summary>The tolerance for a frame.</summary>
+    /// <param name="scene">The scene.</param>
+    /// <param name="width">The frame's width in pixels.</param>
+    /// <param name="height">The frame's height in pixels.</param>
+    /// <returns>The tolerance, in [<see cref="Tightest"/>, <see cref="Loosest"/>].</returns>
+    public static double For(SceneDescription scene, int width, int height)
+    {
+        double tolerance = PixelFraction * SmallestPixel(scene, width, height) / Amplification;
+        return double.IsFinite(tolerance) ? Math.Clamp(tolerance, Tightest, Loosest) : TraceSettings.DefaultTolerance;
+    }
+
+    /// <summary>The tolerance a frame is traced with: the scene's own, else the picture's.</summary>
+    /// <param name="scene">The scene.</param>
+    /// <param name="width">The frame's width in pixels.</param>
+    /// <param name="height">The frame's height in pixels.</param>
+    /// <returns>The tolerance.</returns>
+    public static double Of(SceneDescription scene, int width, int height)
+    {
+        ArgumentNullException.ThrowIfNull(scene);
+        return scene.Tolerance ?? For(scene, width, height);
+    }
+}
