@@ -29,20 +29,20 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     where TState : struct
 {
     // Cash-Karp coupling coefficients. The nodes (1/5, 3/10, 3/5, 1, 7/8) are not needed: systems are autonomous.
-    private const double A21 = 1.0 / 5.0;
-    private const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
-    private const double A41 = 3.0 / 10.0, A42 = -9.0 / 10.0, A43 = 6.0 / 5.0;
-    private const double A51 = -11.0 / 54.0, A52 = 5.0 / 2.0, A53 = -70.0 / 27.0, A54 = 35.0 / 27.0;
-    private const double A61 = 1631.0 / 55296.0, A62 = 175.0 / 512.0, A63 = 575.0 / 13824.0;
-    private const double A64 = 44275.0 / 110592.0, A65 = 253.0 / 4096.0;
+    internal const double A21 = 1.0 / 5.0;
+    internal const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
+    internal const double A41 = 3.0 / 10.0, A42 = -9.0 / 10.0, A43 = 6.0 / 5.0;
+    internal const double A51 = -11.0 / 54.0, A52 = 5.0 / 2.0, A53 = -70.0 / 27.0, A54 = 35.0 / 27.0;
+    internal const double A61 = 1631.0 / 55296.0, A62 = 175.0 / 512.0, A63 = 575.0 / 13824.0;
+    internal const double A64 = 44275.0 / 110592.0, A65 = 253.0 / 4096.0;
 
     // Fifth-order weights (propagated) and the differences to the fourth-order weights (error estimate).
-    private const double B1 = 37.0 / 378.0, B3 = 250.0 / 621.0, B4 = 125.0 / 594.0, B6 = 512.0 / 1771.0;
-    private const double E1 = B1 - (2825.0 / 27648.0);
-    private const double E3 = B3 - (18575.0 / 48384.0);
-    private const double E4 = B4 - (13525.0 / 55296.0);
-    private const double E5 = -277.0 / 14336.0;
-    private const double E6 = B6 - 0.25;
+    internal const double B1 = 37.0 / 378.0, B3 = 250.0 / 621.0, B4 = 125.0 / 594.0, B6 = 512.0 / 1771.0;
+    internal const double E1 = B1 - (2825.0 / 27648.0);
+    internal const double E3 = B3 - (18575.0 / 48384.0);
+    internal const double E4 = B4 - (13525.0 / 55296.0);
+    internal const double E5 = -277.0 / 14336.0;
+    internal const double E6 = B6 - 0.25;
 
     // Not readonly on purpose: calling a method of a readonly field of an unconstrained-readonly
     // generic struct makes a defensive copy of the system on every evaluation.
@@ -113,6 +113,28 @@ public ref struct CashKarpIntegrator<TSystem, TState>
         _y = y0;
         _system.Evaluate(in _y, ref _dydt);
         Evaluations++;
+    }
+
+    /// <summary>
+    /// Puts the integrator where another left off (the packet tracer hands a ray to the scalar code for an event and
+    /// takes it back): state, derivative, proposed step and counters, with no evaluation.
+    /// </summary>
+    /// <param name="y">The state.</param>
+    /// <param name="dydt">Its derivative (as the system evaluates it).</param>
+    /// <param name="proposed">The last step's proposal.</param>
+    /// <param name="evaluations">Evaluations so far.</param>
+    /// <param name="accepted">Accepted steps so far.</param>
+    /// <param name="rejected">Rejected steps so far.</param>
+    /// <param name="maxProjection">The largest projection so far.</param>
+    internal void Restore(in TState y, in TState dydt, in TState proposed, long evaluations, int accepted, int rejected, double maxProjection)
+    {
+        _y = y;
+        _dydt = dydt;
+        _yNew = proposed;
+        Evaluations = evaluations;
+        AcceptedSteps = accepted;
+        RejectedSteps = rejected;
+        MaxProjection = maxProjection;
     }
 
     /// <summary>

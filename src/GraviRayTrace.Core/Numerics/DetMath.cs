@@ -14,7 +14,7 @@ namespace GraviRayTrace.Numerics;
 /// that range, which only arise in trial stages of a step that will be rejected, give NaN, which
 /// the step control treats as a rejection. Exp and Log are fdlibm's e_exp.c and e_log.c (below 1 ulp).
 /// </remarks>
-public static class DetMath
+public static partial class DetMath
 {
     private const double S1 = -1.66666666666666324348e-01;
     private const double S2 = 8.33333333332248946124e-03;

@@ -23,7 +23,7 @@ namespace GraviRayTrace.Tracing;
 /// hold two of them, however close to the equator the polar turning point lies.</para>
 /// <para>Nothing here allocates: the state and the integrator's stages are fixed-size values on the stack.</para>
 /// </remarks>
-public static class RayTracer
+public static partial class RayTracer
 {
     private const double HalfPi = Math.PI / 2;
 
@@ -257,6 +257,8 @@ public static class RayTracer
             return kind;
         }
 
+        // (AnyEvent below is this test alone, for the packet tracer; the two must stay the same.)
+
         Consider(ref integrator, escape, KerrPhotonSystem.Radial, 0, hTaken, EventKind.Escape, ref kind, ref tEvent);
         Consider(ref integrator, horizon, KerrPhotonSystem.Radial, bounds.UStop, hTaken, EventKind.Horizon, ref kind, ref tEvent);
         Consider(ref integrator, equator, KerrPhotonSystem.Polar, HalfPi, hTaken, EventKind.Equator, ref kind, ref tEvent);
@@ -264,6 +266,15 @@ public static class RayTracer
         Consider(ref integrator, outerEdge, KerrPhotonSystem.Radial, uOuter, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
         Consider(ref integrator, innerEdge, KerrPhotonSystem.Radial, uInner, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
         return kind;
+    }
+
+    /// <summary>Whether a step from u0 to (u1, chi1) crosses anything <see cref="FirstEvent"/> would locate.</summary>
+    private static bool AnyEvent(double u0, double u1, double chi1, in RayProgress ray, in TraceBounds bounds)
+    {
+        double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
+        bool discEdges = ray.Equatorial && bounds.HasDisc;
+        return u1 <= 0 || u1 >= bounds.UStop || (!ray.Equatorial && chi1 >= HalfPi) || (ray.ThroughPoles && chi1 < 0)
+            || (discEdges && u0 < uOuter && u1 >= uOuter) || (discEdges && u0 > uInner && u1 <= uInner);
     }
 
     private static void Consider(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, bool flagged, EventCoordinate coordinate, double target, double hTaken, EventKind candidate, ref EventKind kind, ref double tEvent)

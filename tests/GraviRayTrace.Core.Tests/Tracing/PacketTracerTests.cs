@@ -1,0 +1,215 @@
+using System;
+using System.Collections.Generic;
+using System.Runtime.Intrinsics;
+using GraviRayTrace.Numerics;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
+using GraviRayTrace.Spacetime;
+using GraviRayTrace.Tracing;
+using Xunit;
+
+namespace GraviRayTrace.Tests.Tracing;
+
+public class PacketTracerTests
+{
+    public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera" };
+
+    [Fact]
+    public void VectorSinCosIsTheScalarOneBitForBit()
+    {
+        var random = new Random(1216);
+        var xs = new List<double> { 0, -0.0, 1e-300, -1e-12, 7.450580596923828e-9, 7.45e-9, Math.PI / 4, -Math.PI / 4, Math.BitIncrement(Math.PI / 4), Math.PI / 2, Math.PI, 3 * Math.PI / 2, 2 * Math.PI, 823549.6, 823549.7, 1e7, double.NaN, double.PositiveInfinity, double.NegativeInfinity };
+        for (int k = -40; k <= 40; k++)
+        {
+            // Next to multiples of pi/2, where the reduction cancels and refines.
+            double m = k * Math.PI / 2;
+            xs.Add(m);
+            xs.Add(Math.BitIncrement(m));
+            xs.Add(Math.BitDecrement(m));
+            xs.Add(m + 1e-9);
+        }
+
+        for (int i = 0; i < 4000; i++)
+        {
+            double scale = Math.Pow(10, random.Next(-10, 6));
+            xs.Add((random.NextDouble() - 0.5) * 2 * scale);
+        }
+
+        Span<double> lanes = stackalloc double[8];
+        for (int start = 0; start < xs.Count; start += 8)
+        {
+            for (int l = 0; l < 8; l++)
+            {
+                lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
+            }
+
+            (Vector512<double> sin, Vector512<double> cos) = DetMath.SinCos(Vector512.Create((ReadOnlySpan<double>)lanes));
+            for (int l = 0; l < 8; l++)
+            {
+                (double s, double c) = DetMath.SinCos(lanes[l]);
+                Assert.True(BitConverter.DoubleToInt64Bits(s) == BitConverter.DoubleToInt64Bits(sin.GetElement(l)), $"sin({lanes[l]:R}): {s:R} scalar, {sin.GetElement(l):R} vector");
+                Assert.True(BitConverter.DoubleToInt64Bits(c) == BitConverter.DoubleToInt64Bits(cos.GetElement(l)), $"cos({lanes[l]:R}): {c:R} scalar, {cos.GetElement(l):R} vector");
+            }
+        }
+    }
+
+    [Theory]
+    [MemberData(nameof(Classes))]
+    public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(string name)
+    {
+        (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class(name);
+        var scalar = new RayResult[starts.Length];
+        var packed = new RayResult[starts.Length];
+        for (int i = 0; i < starts.Length; i++)
+        {
+            scalar[i] = RayTracer.Trace(starts[i], bounds, settings);
+        }
+
+        RayTracer.TracePackets(starts, bounds, settings, packed);
+        var outcomes = new HashSet<RayOutcome>();
+        for (int i = 0; i < starts.Length; i++)
+        {
+            AssertSameBits(scalar[i], packed[i], $"{name} ray {i}");
+            outcomes.Add(scalar[i].Outcome);
+        }
+
+        // Lanes refill as rays end: a batch that is not a multiple of the width, in another order, gives the same.
+        int n = starts.Length - 3;
+        var reversed = new RayStart[n];
+        for (int i = 0; i < n; i++)
+        {
+            reversed[i] = starts[n - 1 - i];
+        }
+
+        var again = new RayResult[n];
+        RayTracer.TracePackets(reversed, bounds, settings, again);
+        for (int i = 0; i < n; i++)
+        {
+            AssertSameBits(scalar[n - 1 - i], again[i], $"{name} ray {n - 1 - i} reordered");
+        }
+
+        Assert.True(name != "camera" || outcomes.Count >= 3, "the camera class should reach the sky, the disc and the horizon");
+    }
+
+    [Fact]
+    public void AStepBudgetAndAnUndeterminedRayEndTheSameWay()
+    {
+        (RayStart[] starts, TraceBounds bounds, _) = Class("near-critical");
+        TraceSettings settings = TraceSettings.Default with { MaxSteps = 30 };
+        var packed = new RayResult[starts.Length];
+        RayTracer.TracePackets(starts, bounds, settings, packed);
+        int undetermined = 0;
+        for (int i = 0; i < starts.Length; i++)
+        {
+            RayResult scalar = RayTracer.Trace(starts[i], bounds, settings);
+            AssertSameBits(scalar, packed[i], $"ray {i}");
+            undetermined += scalar.Outcome == RayOutcome.Undetermined ? 1 : 0;
+        }
+
+        Assert.True(undetermined > 10, $"{undetermined} rays ran out of steps");
+    }
+
+    private static (RayStart[] Starts, TraceBounds Bounds, TraceSettings Settings) Class(string name)
+    {
+        var starts = new List<RayStart>();
+        TraceBounds bounds = default;
+        TraceSettings settings = TraceSettings.Default;
+        void Add(RayRequest request)
+        {
+            starts.Add(request.Start());
+            bounds = request.Bounds(settings);
+        }
+
+        switch (name)
+        {
+            case "near-critical":
+            {
+                // 1e-7 and 1e-4 outside Bardeen's critical curve of a = 0.9 seen from inclination 80: rays that wind
+                // round the photon shell, with and without a disc.
+                double a = 0.9, sin = Math.Sin(80 * Math.PI / 180), cos = Math.Cos(80 * Math.PI / 180);
+                double rMin = Kerr.EquatorialPhotonOrbit(a, true), rMax = Kerr.EquatorialPhotonOrbit(a, false);
+                for (int i = 0; i <= 30; i++)
+                {
+                    (double lambda, double eta) = Kerr.CriticalConstants(a, rMin + ((rMax - rMin) * i / 30));
+                    double beta2 = eta + (a * a * cos * cos) - (lambda * lambda * cos * cos / (sin * sin));
+                    if (beta2 <= 0)
+                    {
+                        continue;
+                    }
+
+                    foreach (double epsilon in new[] { 1e-7, 1e-4 })
+                    {
+                        Add(new RayRequest(a, 1000, 80, (1 + epsilon) * -lambda / sin, (1 + epsilon) * Math.Sqrt(beta2)));
+                        Add(new RayRequest(a, 1000, 80, (1 + epsilon) * -lambda / sin, -(1 + epsilon) * Math.Sqrt(beta2), 0, 20));
+                    }
+                }
+
+                break;
+            }
+
+            case "polar":
+                foreach (double inclination in new[] { 0.0, 1e-4, 180.0 })
+                {
+                    for (int i = 0; i < 16; i++)
+                    {
+                        Add(new RayRequest(0.9, 1000, inclination, 0, -12 + (24 * i / 15.0), 0, 20, null));
+                    }
+                }
+
+                break;
+            case "near-extremal":
+                for (int i = 0; i < 40; i++)
+                {
+                    Add(new RayRequest(0.9999, 500, 60, -8 + (16 * (i % 8) / 7.0), -8 + (16 * (i / 8) / 4.0), null, 20, null));
+                }
+
+                break;
+            case "equatorial":
+                for (int i = 0; i < 32; i++)
+                {
+                    Add(new RayRequest(0.9, 50, 90, -12 + (24 * i / 31.0), i % 4 == 0 ? 0 : 1e-3 * i, null, 30, null));
+                }
+
+                break;
+            case "far":
+                foreach (double r0 in new[] { 1e4, 1e6 })
+                {
+                    for (int i = 0; i < 20; i++)
+                    {
+                        Add(new RayRequest(0.9, r0, 80, -12 + (24 * (i % 5) / 4.0), -12 + (24 * (i / 5) / 3.0), 0, 20, null));
+                    }
+                }
+
+                break;
+            default:
+            {
+                // Pixels of a frame of the 2015 path, at the picture's tolerance.
+                SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 5000, 25);
+                var camera = new Camera(scene, 64, 48);
+                settings = TraceSettings.Default with { Tolerance = camera.Tolerance };
+                bounds = camera.Bounds(settings);
+                for (int y = 0; y < 48; y += 3)
+                {
+                    for (int x = 0; x < 64; x += 3)
+                    {
+                        starts.Add(camera.RayThrough(x + 0.5, y + 0.5).Start);
+                    }
+                }
+
+                break;
+            }
+        }
+
+        return (starts.ToArray(), bounds, settings);
+    }
+
+    private static void AssertSameBits(in RayResult a, in RayResult b, string what)
+    {
+        Assert.True(
+            a.Outcome == b.Outcome && a.Reason == b.Reason && a.Crossings == b.Crossings && a.Steps == b.Steps && a.RejectedSteps == b.RejectedSteps
+            && a.RhsEvaluations == b.RhsEvaluations && Same(a.Theta, b.Theta) && Same(a.Phi, b.Phi) && Same(a.R, b.R) && Same(a.Drift, b.Drift) && Same(a.MinoTime, b.MinoTime),
+            $"{what}: scalar {a}, packet {b}");
+    }
+
+    private static bool Same(double x, double y) => BitConverter.DoubleToInt64Bits(x) == BitConverter.DoubleToInt64Bits(y);
+}
