@@ -50,7 +50,9 @@ public sealed record EffectRow(Effects Effects, double Seconds, long Rays);
 /// <param name="PixelsDiffering">Pixels whose 8-bit sRGB colour differs from the reference's at all.</param>
 /// <param name="MaxDifference">The largest per-channel difference, in 8-bit levels.</param>
 /// <param name="Pixels">Pixels in the frame.</param>
-public sealed record PathFrameRow(int Frame, double Distance, double Tolerance, double Seconds, double DefaultSeconds, int PixelsDiffering, int MaxDifference, int Pixels);
+/// <param name="DefaultPixelsDiffering">The same count for the frame at 1e-9.</param>
+/// <param name="DefaultMaxDifference">The largest difference at 1e-9.</param>
+public sealed record PathFrameRow(int Frame, double Distance, double Tolerance, double Seconds, double DefaultSeconds, int PixelsDiffering, int MaxDifference, int Pixels, int DefaultPixelsDiffering, int DefaultMaxDifference);
 
 /// <summary>What <c>graviray bench accuracy</c> measured.</summary>
 /// <param name="RayTolerances">The tolerances judged on rays.</param>
@@ -177,21 +179,29 @@ public static class AccuracyBench
             Frame reference = new FrameRenderer(frameScene with { Tolerance = ImageReferenceTolerance }, settings, sky, disc).Render();
             var picture = new FrameRenderer(frameScene, settings, sky, disc);
             (Frame frame, double seconds) = Timed(options.Runs, picture.Render);
-            (Frame _, double fixedSeconds) = Timed(options.Runs, () => new FrameRenderer(frameScene with { Tolerance = TraceSettings.DefaultTolerance }, settings, sky, disc).Render());
-            int differing = 0, worst = 0;
-            for (int i = 0; i < frame.Pixels.Length; i++)
-            {
-                Rgb a = frame.Pixels[i], b = reference.Pixels[i];
-                int d = Math.Max(Math.Abs(Srgb.ToCode(a.R) - Srgb.ToCode(b.R)), Math.Max(Math.Abs(Srgb.ToCode(a.G) - Srgb.ToCode(b.G)), Math.Abs(Srgb.ToCode(a.B) - Srgb.ToCode(b.B))));
-                differing += d > 0 ? 1 : 0;
-                worst = Math.Max(worst, d);
-            }
-
-            pathRows.Add(new PathFrameRow(f, frameScene.ViewDistance, picture.Camera.Tolerance, seconds, fixedSeconds, differing, worst, frame.Pixels.Length));
-            Step(FormattableString.Invariant($"path frame {f} at {picture.Camera.Tolerance:0.0e0}: {seconds:F2} s against {fixedSeconds:F2} s at 1e-9, {differing} pixels differ from 1e-12"));
+            (Frame fixedFrame, double fixedSeconds) = Timed(options.Runs, () => new FrameRenderer(frameScene with { Tolerance = TraceSettings.DefaultTolerance }, settings, sky, disc).Render());
+            (int differing, int worst) = Differences(frame, reference);
+            (int fixedDiffering, int fixedWorst) = Differences(fixedFrame, reference);
+            pathRows.Add(new PathFrameRow(f, frameScene.ViewDistance, picture.Camera.Tolerance, seconds, fixedSeconds, differing, worst, frame.Pixels.Length, fixedDiffering, fixedWorst));
+            Step(FormattableString.Invariant($"path frame {f} at {picture.Camera.Tolerance:0.0e0}: {seconds:F2} s against {fixedSeconds:F2} s at 1e-9; pixels differing from 1e-12: {differing} against {fixedDiffering}"));
         }
 
         return new AccuracyReport(rayTolerances, RayReference, rayRows, (w, h), (QualityMode.UltraHigh, ImageReferenceTolerance), imageRows, effectRows, options.Runs, pathRows, (pw, ph));
+    }
+
+    /// <summary>Pixels whose 8-bit sRGB colour differs from the reference's at all, and the largest difference in levels.</summary>
+    private static (int Differing, int Worst) Differences(Frame frame, Frame reference)
+    {
+        int differing = 0, worst = 0;
+        for (int i = 0; i < frame.Pixels.Length; i++)
+        {
+            Rgb a = frame.Pixels[i], b = reference.Pixels[i];
+            int d = Math.Max(Math.Abs(Srgb.ToCode(a.R) - Srgb.ToCode(b.R)), Math.Max(Math.Abs(Srgb.ToCode(a.G) - Srgb.ToCode(b.G)), Math.Abs(Srgb.ToCode(a.B) - Srgb.ToCode(b.B))));
+            differing += d > 0 ? 1 : 0;
+            worst = Math.Max(worst, d);
+        }
+
+        return (differing, worst);
     }
 
     /// <summary>Each pixel's outcome class at its centre ray (the colour-free part of the comparison).</summary>

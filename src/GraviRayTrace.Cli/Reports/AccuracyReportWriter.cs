@@ -2,6 +2,7 @@ using System;
 using System.Globalization;
 using System.Text;
 using GraviRayTrace.Scenes;
+using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Cli.Reports;
 
@@ -40,10 +41,10 @@ public static class AccuracyReportWriter
 
         (int pw, int ph) = report.PathSize;
         text.Append(CultureInfo.InvariantCulture, $"\nFrames of the 2015 path (DefaultPath, 25 fps) at {pw} x {ph} High, at the tolerance the picture chose, against the same frame at 1e-12; time against the old fixed 1e-9:\n\n");
-        text.Append("| frame | r | picture tolerance | pixels that differ | largest difference (of 255) | seconds | at 1e-9 | time saved |\n|---|---|---|---|---|---|---|---|\n");
+        text.Append("| frame | r | picture tolerance | pixels that differ (at 1e-9) | largest difference of 255 (at 1e-9) | seconds | at 1e-9 | time saved |\n|---|---|---|---|---|---|---|---|\n");
         foreach (PathFrameRow r in report.PathFrames)
         {
-            text.Append(CultureInfo.InvariantCulture, $"| {r.Frame} | {r.Distance:0.#} | {r.Tolerance:0.0e0} | {r.PixelsDiffering} of {r.Pixels} | {r.MaxDifference} | {r.Seconds:F2} | {r.DefaultSeconds:F2} | {1 - (r.Seconds / r.DefaultSeconds):P0} |\n");
+            text.Append(CultureInfo.InvariantCulture, $"| {r.Frame} | {r.Distance:0.#} | {r.Tolerance:0.0e0} | {r.PixelsDiffering} of {r.Pixels} ({r.DefaultPixelsDiffering}) | {r.MaxDifference} ({r.DefaultMaxDifference}) | {r.Seconds:F2} | {r.DefaultSeconds:F2} | {1 - (r.Seconds / r.DefaultSeconds):P0} |\n");
         }
 
         return text.ToString();
@@ -74,6 +75,7 @@ public static class AccuracyReportWriter
         foreach (PathFrameRow r in report.PathFrames)
         {
             text.Append(CultureInfo.InvariantCulture, $"path,{r.Frame},{r.Tolerance:R},1e-12,{r.Seconds:R},,,,,{r.MaxDifference},,,{r.PixelsDiffering}\n");
+            text.Append(CultureInfo.InvariantCulture, $"path,{r.Frame},{TraceSettings.DefaultTolerance:R},1e-12,{r.DefaultSeconds:R},,,,,{r.DefaultMaxDifference},,,{r.DefaultPixelsDiffering}\n");
         }
 
         return text.ToString();

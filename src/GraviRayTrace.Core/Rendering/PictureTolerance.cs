@@ -12,11 +12,11 @@ namespace GraviRayTrace.Rendering;
 /// <para>
 /// The rule rests on a measurement, not on theory: <c>graviray bench accuracy</c> judges rays of every hard class
 /// (generic, polar, far, and near-critical ones 1e-3, 1e-5 and 1e-7 outside Bardeen's critical curve, which wind
-/// round the photon shell) against their own solutions at 1e-14. From tolerance 1e-4 to 1e-12 the largest
-/// direction error of any class was at most <see cref="Amplification"/> times the tolerance (the worst: 38 times,
-/// near-critical 1e-7 at 1e-5 and 1e-6), and no ray's outcome or number of disc crossings changed. So a tolerance
-/// of <c>PixelFraction * pixel / Amplification</c> keeps every landing point within a tenth of a pixel, measured as
-/// an angle at the camera.
+/// round the photon shell) against their own solutions at 1e-14. From tolerance 1e-10 to 1e-4 the largest direction
+/// error of any class was at most 38 times the tolerance (near-critical 1e-7 at 1e-5 and 1e-6; README, "What
+/// accuracy costs"), so <see cref="Amplification"/> is 40; no ray's outcome or number of disc crossings changed. So
+/// a tolerance of <c>PixelFraction * pixel / Amplification</c> keeps every landing point within a tenth of a pixel,
+/// measured as an angle at the camera.
 /// </para>
 /// <para>
 /// Near the shadow's edge, where errors grow: a ray's landing error there is still within the measured bound (the
@@ -27,8 +27,10 @@ namespace GraviRayTrace.Rendering;
 /// 1e-7 (unmeasured) land in the thin photon ring, where the image is already a blend of many windings.
 /// </para>
 /// <para>
-/// The tolerance is clamped to [1e-12, 1e-5]: above 1e-5 the bench has fewer measurements (at 1e-3 a near-critical
-/// ray's outcome changed), below 1e-12 the reference itself is not tighter.
+/// The tolerance is clamped to [1e-10, 1e-5], the range where the ratio was measured: at 1e-3 a near-critical ray's
+/// outcome changed, and at 1e-11 and 1e-12 the ratio grows past 40 as the reference reaches its own limit. A frame
+/// whose pixels are finer than about 4e-8 rad (a field under a degree at 16,000 pixels across) gets 1e-10, and its
+/// errors may pass a tenth of a pixel: give it <c>--tolerance</c>.
 /// </para>
 /// </remarks>
 public static class PictureTolerance
@@ -43,7 +45,7 @@ public static class PictureTolerance
     public const double Loosest = 1e-5;
 
     /// <summary>The tightest tolerance the rule gives.</summary>
-    public const double Tightest = 1e-12;
+    public const double Tightest = 1e-10;
 
     /// <summary>The angle of the frame's smallest pixel, radians: at the corners, where the image plane is steepest.</summary>
     /// <param name="scene">The scene (its field of view).</param>
