@@ -77,15 +77,7 @@ internal static class Charts
         AddCurve(plot, RayFan.Curve(a, _ => outer), Colors.Orange, 1, null, dashed: true);
         if (settings.DiscOuter is double rout)
         {
-            double rin = settings.DiscInner ?? Kerr.Isco(a, true);
-            foreach (double side in new[] { 1.0, -1.0 })
-            {
-                double x0 = side * Math.Sqrt((rin * rin) + (a * a)), x1 = side * Math.Sqrt((rout * rout) + (a * a));
-                var disc = plot.Add.Line(x0, 0, x1, 0);
-                disc.Color = Colors.DarkGoldenRod;
-                disc.LineWidth = 4;
-                disc.LegendText = side > 0 ? "disc" : string.Empty;
-            }
+            DiscInPlane(plot, a, settings.DiscInner ?? Kerr.Isco(a, true), rout);
         }
 
         bool[] labelled = new bool[4];
@@ -151,35 +143,15 @@ internal static class Charts
             AddCurve(top, Circle(Math.Sqrt((inner * inner) + (a * a))), Colors.DarkGoldenRod, 1.5f, null);
         }
 
-        AddCurve(top, Circle(horizon), Colors.Black, 1, "horizon", filled: true);
-        Track(top, track.Select(p => p.X).ToArray(), track.Select(p => p.Y).ToArray());
-        top.Axes.SquareUnits();
-        top.XLabel("x (M)");
-        top.YLabel("y (M)");
-        top.Title("track from above (spin axis out of the page)");
-        top.ShowLegend(Alignment.UpperRight);
-        panels.Add(top.GetImageBytes(600, 420, ImageFormat.Png));
+        panels.Add(TrackPanel(top, track.Select(p => p.X).ToArray(), track.Select(p => p.Y).ToArray(), horizon, "y (M)", "track from above (spin axis out of the page)"));
 
         var side = new Plot();
         if (disc)
         {
-            foreach (double sign in new[] { 1.0, -1.0 })
-            {
-                var line = side.Add.Line(sign * Math.Sqrt((inner * inner) + (a * a)), 0, sign * Math.Sqrt((outer * outer) + (a * a)), 0);
-                line.Color = Colors.DarkGoldenRod;
-                line.LineWidth = 4;
-                line.LegendText = sign > 0 ? "disc" : string.Empty;
-            }
+            DiscInPlane(side, a, inner, outer);
         }
 
-        AddCurve(side, Circle(horizon), Colors.Black, 1, "horizon", filled: true);
-        Track(side, track.Select(p => p.X).ToArray(), track.Select(p => p.Z).ToArray());
-        side.Axes.SquareUnits();
-        side.XLabel("x (M)");
-        side.YLabel("z (M, along the spin axis)");
-        side.Title("track from the side");
-        side.ShowLegend(Alignment.UpperRight);
-        panels.Add(side.GetImageBytes(600, 420, ImageFormat.Png));
+        panels.Add(TrackPanel(side, track.Select(p => p.X).ToArray(), track.Select(p => p.Z).ToArray(), horizon, "z (M, along the spin axis)", "track from the side"));
 
         using var sheet = new SixLabors.ImageSharp.Image<SixLabors.ImageSharp.PixelFormats.Rgb24>(1200, 1260, new SixLabors.ImageSharp.PixelFormats.Rgb24(255, 255, 255));
         for (int i = 0; i < panels.Count; i++)
@@ -190,6 +162,32 @@ internal static class Charts
         }
 
         AtomicFile.Write(path, s => SixLabors.ImageSharp.ImageExtensions.SaveAsPng(sheet, s));
+    }
+
+    /// <summary>The camera's track over the horizon (a filled circle), square units, as PNG bytes of a panel.</summary>
+    private static byte[] TrackPanel(Plot plot, double[] x, double[] y, double horizon, string yLabel, string title)
+    {
+        AddCurve(plot, Circle(horizon), Colors.Black, 1, "horizon", filled: true);
+        Track(plot, x, y);
+        plot.Axes.SquareUnits();
+        plot.XLabel("x (M)");
+        plot.YLabel(yLabel);
+        plot.Title(title);
+        plot.ShowLegend(Alignment.UpperRight);
+        return plot.GetImageBytes(600, 420, ImageFormat.Png);
+    }
+
+    /// <summary>The disc seen edge-on in a plane through the spin axis: two thick segments from rin to rout.</summary>
+    private static void DiscInPlane(Plot plot, double a, double rin, double rout)
+    {
+        foreach (double side in new[] { 1.0, -1.0 })
+        {
+            double x0 = side * Math.Sqrt((rin * rin) + (a * a)), x1 = side * Math.Sqrt((rout * rout) + (a * a));
+            var disc = plot.Add.Line(x0, 0, x1, 0);
+            disc.Color = Colors.DarkGoldenRod;
+            disc.LineWidth = 4;
+            disc.LegendText = side > 0 ? "disc" : string.Empty;
+        }
     }
 
     private static byte[] TimePanel(double[] t, double[] y, string label, string title)

@@ -448,7 +448,7 @@ public sealed class SceneFile
             if (given.ContainsKey(Parameters.CameraAperture))
             {
                 // The aperture frames the picture only without an explicit field of view.
-                channels.Add(new StepChannel(Parameters.FieldOfView, [times[0]], ["0"]));
+                channels.Add(new StepChannel(Parameters.FieldOfView, [double.NegativeInfinity], ["0"]));
             }
 
             return new SceneFile(_path, description, byFrame ?? false, times[^1], channels);
