@@ -29,6 +29,7 @@ public sealed class BenchCommand : Command
         film.Options.Add(FilmToleranceOption);
         film.Options.Add(FilmThreadsOption);
         film.Options.Add(FilmOutputOption);
+        film.Options.Add(FilmNoPacketsOption);
         film.SetAction(ExecuteFilm);
         Subcommands.Add(film);
     }
@@ -44,6 +45,9 @@ public sealed class BenchCommand : Command
 
     /// <summary>Gets bench film's --threads.</summary>
     public Option<int> FilmThreadsOption { get; } = new("--threads") { Description = "Threads; 0 means all cores.", DefaultValueFactory = _ => 0 };
+
+    /// <summary>Gets bench film's --no-packets.</summary>
+    public Option<bool> FilmNoPacketsOption { get; } = new("--no-packets") { Description = "Trace one ray at a time (the images are the same; to compare speeds)." };
 
     /// <summary>Gets bench film's --output.</summary>
     public Option<FileInfo?> FilmOutputOption { get; } = new("--output") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
@@ -96,7 +100,9 @@ public sealed class BenchCommand : Command
         IReadOnlyList<FilmBenchRow> rows;
         try
         {
-            rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, Textures.For, row =>
+            bool packets = !parse.GetValue(FilmNoPacketsOption);
+            output.WriteLine($"packets: {(packets ? (Tracing.RayTracer.PacketsAvailable ? "on (AVX-512)" : "off: this machine or runtime does not accelerate Vector512 (DOTNET_PreferredVectorBitWidth=512 may)") : "off (--no-packets)")}");
+            rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
             {
                 string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
                 if (GravirayCli.Interactive)

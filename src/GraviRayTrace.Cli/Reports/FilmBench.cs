@@ -40,10 +40,11 @@ public static class FilmBench
     /// <param name="frames">The frames.</param>
     /// <param name="threads">Threads (0: all cores).</param>
     /// <param name="tolerance">A tolerance for every frame instead of the film's, or null.</param>
+    /// <param name="packets">Trace in packets where the machine has them.</param>
     /// <param name="textures">Loads a scene's textures.</param>
     /// <param name="done">Called after each frame.</param>
     /// <returns>One row per frame.</returns>
-    public static IReadOnlyList<FilmBenchRow> Run(RenderJob job, IReadOnlyList<int> frames, int threads, double? tolerance, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, Action<FilmBenchRow> done)
+    public static IReadOnlyList<FilmBenchRow> Run(RenderJob job, IReadOnlyList<int> frames, int threads, double? tolerance, bool packets, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, Action<FilmBenchRow> done)
     {
         ArgumentNullException.ThrowIfNull(job);
         ArgumentNullException.ThrowIfNull(frames);
@@ -59,7 +60,7 @@ public static class FilmBench
             }
 
             (Texture? sky, Texture? disc) = textures(scene);
-            var renderer = new FrameRenderer(scene, settings, sky, disc);
+            var renderer = new FrameRenderer(scene, settings with { Packets = packets }, sky, disc);
             Frame image = renderer.Render();
             var row = new FilmBenchRow(frame, scene.ViewDistance, image.Report.Elapsed.TotalSeconds, image.Report.Rays, image.Report.Undetermined, renderer.Camera.Tolerance);
             rows.Add(row);

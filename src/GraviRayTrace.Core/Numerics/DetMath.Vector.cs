@@ -47,6 +47,39 @@ public static partial class DetMath
         return (sin, cos);
     }
 
+    /// <summary>
+    /// x^(-1/5) per lane, bit for bit <see cref="InverseFifthRoot(double)"/> for lanes that are zero, infinite, NaN or
+    /// normal; a subnormal lane is flagged in <paramref name="scalar"/> (all bits set) and must be taken from the
+    /// scalar function (its binary exponent is not in its exponent bits).
+    /// </summary>
+    /// <param name="x">The values.</param>
+    /// <param name="scalar">Set where a lane needs the scalar function.</param>
+    /// <returns>1 / x^(1/5) per lane.</returns>
+    public static Vector512<double> InverseFifthRoot(Vector512<double> x, out Vector512<double> scalar)
+    {
+        // Root(x, 5): x itself for 0, infinities and NaN; else Newton from 2^(ilogb(x) / 5) until a step changes
+        // nothing (each lane stops where the scalar loop breaks: once next == y, y stays), at most 60 steps.
+        Vector512<double> special = Vector512.Equals(x, Vector512<double>.Zero) | ~Vector512.LessThan(Vector512.Abs(x), Vector512.Create(double.PositiveInfinity));
+        Vector512<long> bits = Vector512.ShiftRightLogical(x.AsInt64(), 52) & Vector512.Create(0x7ffL);
+        scalar = Vector512.Equals(bits, Vector512<long>.Zero).AsDouble() & ~special;
+        Vector512<long> e = bits - Vector512.Create(1023L);
+
+        // C# integer division truncates toward zero, as the conversion does; e / 5 is exact or far from a whole number.
+        Vector512<long> k = Vector512.ConvertToInt64(Vector512.ConvertToDouble(e) / Vector512.Create(5.0));
+        Vector512<double> y = Vector512.ShiftLeft(k + Vector512.Create(1023L), 52).AsDouble();
+        Vector512<double> done = special | scalar;
+        Vector512<double> five = Vector512.Create(5.0);
+        for (int i = 0; i < 60 && !Vector512.EqualsAll(done.AsInt64(), Vector512<long>.AllBitsSet); i++)
+        {
+            Vector512<double> yn1 = ((y * y) * y) * y;
+            Vector512<double> next = y - (((yn1 * y) - x) / (five * yn1));
+            done |= Vector512.Equals(next, y);
+            y = Vector512.ConditionalSelect(done, y, next);
+        }
+
+        return Vector512<double>.One / Vector512.ConditionalSelect(special, x, y);
+    }
+
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector512<double> KernelSin(Vector512<double> x)
     {

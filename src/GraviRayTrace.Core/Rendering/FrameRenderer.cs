@@ -1,4 +1,5 @@
 using System;
+using System.Buffers;
 using System.Collections.Concurrent;
 using System.Collections.Generic;
 using System.Diagnostics;
@@ -17,7 +18,8 @@ namespace GraviRayTrace.Rendering;
 /// <param name="Threshold">Largest channel difference of sqrt(linear light), 0..1, that counts as "the same colour".</param>
 /// <param name="Threads">Threads to use, 0 for all cores. The image does not depend on it.</param>
 /// <param name="MaxSteps">Step budget per ray.</param>
-public sealed record RenderSettings(int Width, int Height, QualityMode Quality, double Threshold = RenderSettings.DefaultThreshold, int Threads = 0, int MaxSteps = TraceSettings.DefaultMaxSteps)
+/// <param name="Packets">Trace each row's rays together, in packets where the machine has them (the image is the same either way).</param>
+public sealed record RenderSettings(int Width, int Height, QualityMode Quality, double Threshold = RenderSettings.DefaultThreshold, int Threads = 0, int MaxSteps = TraceSettings.DefaultMaxSteps, bool Packets = true)
 {
     /// <summary>The default threshold: about 10 of 255 levels on a perceptual (sqrt of linear) scale.</summary>
     public const double DefaultThreshold = 0.04;
@@ -271,6 +273,50 @@ public sealed class FrameRenderer
 
         public void AddRays(long rays) => Interlocked.Add(ref _rays, rays);
 
+        /// <summary>
+        /// Traces and shades a row's worth of points at once (so the tracer can take them in packets), each exactly as
+        /// <see cref="Sample"/> would: the same rays, results and colours, in order.
+        /// </summary>
+        public void SampleMany(ReadOnlySpan<double> xs, ReadOnlySpan<double> ys, Span<Rgb> colours, ref long rays)
+        {
+            int n = xs.Length;
+            if (renderer._bounds.Translucent || !renderer._settings.Packets)
+            {
+                for (int i = 0; i < n; i++)
+                {
+                    colours[i] = Sample(xs[i], ys[i], ref rays);
+                }
+
+                return;
+            }
+
+            PixelRay[] pixelRays = ArrayPool<PixelRay>.Shared.Rent(n);
+            RayStart[] starts = ArrayPool<RayStart>.Shared.Rent(n);
+            RayResult[] results = ArrayPool<RayResult>.Shared.Rent(n);
+            try
+            {
+                for (int i = 0; i < n; i++)
+                {
+                    pixelRays[i] = renderer._camera.RayThrough(xs[i], ys[i]);
+                    starts[i] = pixelRays[i].Start;
+                }
+
+                RayTracer.TraceMany(starts.AsSpan(0, n), renderer._bounds, renderer._trace, results.AsSpan(0, n));
+                for (int i = 0; i < n; i++)
+                {
+                    colours[i] = Shaded(pixelRays[i], results[i], renderer._shader.Shade(pixelRays[i], results[i]), xs[i], ys[i]);
+                }
+
+                rays += n;
+            }
+            finally
+            {
+                ArrayPool<PixelRay>.Shared.Return(pixelRays);
+                ArrayPool<RayStart>.Shared.Return(starts);
+                ArrayPool<RayResult>.Shared.Return(results);
+            }
+        }
+
         public Rgb Sample(double x, double y, ref long rays)
         {
             PixelRay ray = renderer._camera.RayThrough(x, y);
@@ -289,6 +335,12 @@ public sealed class FrameRenderer
             }
 
             rays++;
+            return Shaded(ray, result, colour, x, y);
+        }
+
+        /// <summary>A traced ray's colour, or magenta (counted and kept with its request) when it is undetermined.</summary>
+        private Rgb Shaded(in PixelRay ray, in RayResult result, Rgb colour, double x, double y)
+        {
             if (result.Outcome == RayOutcome.Undetermined || !colour.IsFinite)
             {
                 Interlocked.Increment(ref _undetermined);
@@ -322,15 +374,79 @@ public sealed class FrameRenderer
             int w = pass.Width;
             Rgb[] pixels = pass.Pixels;
             long rays = 0;
+            var batch = new RowBatch(w * n * n);
             for (int x = 0; x < w; x++)
             {
                 if (marked is null || marked[(y * w) + x])
                 {
-                    pixels[(y * w) + x] = pass.Supersample(x, y, n, ref rays);
+                    // The sub-pixel points in Supersample's order, so the sums below add in its order.
+                    for (int j = 0; j < n; j++)
+                    {
+                        for (int i = 0; i < n; i++)
+                        {
+                            batch.Add(x + ((i + 0.5) / n), y + ((j + 0.5) / n), x);
+                        }
+                    }
                 }
             }
 
+            batch.Trace(pass, ref rays);
+            for (int k = 0; k < batch.Count; k += n * n)
+            {
+                Rgb sum = Rgb.Black;
+                for (int m = 0; m < n * n; m++)
+                {
+                    sum += batch.Colour(k + m);
+                }
+
+                pixels[(y * w) + batch.Target(k)] = sum * (1.0 / (n * n));
+            }
+
+            batch.Return();
             pass.AddRays(rays);
+        }
+    }
+
+    /// <summary>A row's sample points, traced together; pooled buffers, returned by <see cref="Return"/>.</summary>
+    private struct RowBatch
+    {
+        private readonly double[] _xs;
+        private readonly double[] _ys;
+        private readonly int[] _targets;
+        private readonly Rgb[] _colours;
+
+        public RowBatch(int capacity)
+        {
+            _xs = ArrayPool<double>.Shared.Rent(Math.Max(1, capacity));
+            _ys = ArrayPool<double>.Shared.Rent(Math.Max(1, capacity));
+            _targets = ArrayPool<int>.Shared.Rent(Math.Max(1, capacity));
+            _colours = ArrayPool<Rgb>.Shared.Rent(Math.Max(1, capacity));
+            Count = 0;
+        }
+
+        public int Count { get; private set; }
+
+        public void Add(double x, double y, int target)
+        {
+            int i = Count++;
+            _xs[i] = x;
+            _ys[i] = y;
+            _targets[i] = target;
+        }
+
+        public readonly int Target(int i) => _targets[i];
+
+        public readonly Rgb Colour(int i) => _colours[i];
+
+        public readonly void Trace(Pass pass, ref long rays) =>
+            pass.SampleMany(_xs.AsSpan(0, Count), _ys.AsSpan(0, Count), _colours.AsSpan(0, Count), ref rays);
+
+        public readonly void Return()
+        {
+            ArrayPool<double>.Shared.Return(_xs);
+            ArrayPool<double>.Shared.Return(_ys);
+            ArrayPool<int>.Shared.Return(_targets);
+            ArrayPool<Rgb>.Shared.Return(_colours);
         }
     }
 
@@ -340,11 +456,19 @@ public sealed class FrameRenderer
         public void Invoke(int j)
         {
             long rays = 0;
+            var batch = new RowBatch(nx);
             for (int i = 0; i < nx; i++)
             {
-                nodes[(j * nx) + i] = pass.Sample((i * Block) + 0.5, (j * Block) + 0.5, ref rays);
+                batch.Add((i * Block) + 0.5, (j * Block) + 0.5, (j * nx) + i);
             }
 
+            batch.Trace(pass, ref rays);
+            for (int k = 0; k < batch.Count; k++)
+            {
+                nodes[batch.Target(k)] = batch.Colour(k);
+            }
+
+            batch.Return();
             pass.AddRays(rays);
         }
     }
@@ -360,6 +484,7 @@ public sealed class FrameRenderer
             int w = pass.Width, h = pass.Height;
             Rgb[] pixels = pass.Pixels;
             long rays = 0;
+            var batch = new RowBatch(medium ? Block * w : 0);
             for (int bi = 0; bi < nx; bi++)
             {
                 Rgb c00 = nodes[(bj * nx) + bi];
@@ -382,17 +507,32 @@ public sealed class FrameRenderer
                     }
                 }
 
-                // Corners disagree, or the block has no right or lower neighbour: a ray per pixel (its corner is reused).
+                // Corners disagree, or the block has no right or lower neighbour: a ray per pixel (its corner is reused),
+                // gathered for the whole row of blocks.
                 for (int dy = 0; dy < Block && (bj * Block) + dy < h; dy++)
                 {
                     for (int dx = 0; dx < Block && (bi * Block) + dx < w; dx++)
                     {
                         int x = (bi * Block) + dx, y = (bj * Block) + dy;
-                        pixels[(y * w) + x] = dx == 0 && dy == 0 ? c00 : pass.Sample(x + 0.5, y + 0.5, ref rays);
+                        if (dx == 0 && dy == 0)
+                        {
+                            pixels[(y * w) + x] = c00;
+                        }
+                        else
+                        {
+                            batch.Add(x + 0.5, y + 0.5, (y * w) + x);
+                        }
                     }
                 }
             }
 
+            batch.Trace(pass, ref rays);
+            for (int k = 0; k < batch.Count; k++)
+            {
+                pixels[batch.Target(k)] = batch.Colour(k);
+            }
+
+            batch.Return();
             pass.AddRays(rays);
         }
 

@@ -29,6 +29,12 @@ public static partial class RayTracer
     /// <summary>Gets a value indicating whether this machine traces in packets (AVX-512 in hardware).</summary>
     public static bool PacketsAvailable => Vector512.IsHardwareAccelerated;
 
+    /// <summary>
+    /// Gets or sets a value indicating whether packets are used even without AVX-512 in hardware (slowly, in software):
+    /// for tests of whole renders on any machine. Results do not depend on it, so tests running meanwhile are unaffected.
+    /// </summary>
+    internal static bool PacketsForced { get; set; }
+
     /// <summary>Traces many rays of one frame: in packets where the hardware has them, else one by one.</summary>
     /// <param name="starts">The rays.</param>
     /// <param name="bounds">What ends them (one frame's).</param>
@@ -42,7 +48,7 @@ public static partial class RayTracer
             throw new ArgumentException("need a result per ray", nameof(results));
         }
 
-        if (!packets || !PacketsAvailable || starts.Length < 2)
+        if (!packets || !(PacketsAvailable || PacketsForced) || starts.Length < 2)
         {
             for (int i = 0; i < starts.Length; i++)
             {
@@ -160,6 +166,8 @@ public static partial class RayTracer
         private LaneState _yNew;
         private LaneDoubles _hTry;
         private LaneDoubles _error;
+        private LaneDoubles _growth;
+        private LaneDoubles _growthScalar;
         private LaneDoubles _projection;
         private LaneConstants _constants;
         private LaneRays _lanes;
@@ -223,7 +231,9 @@ public static partial class RayTracer
                     {
                         // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
                         double hTry = lane.HTry;
-                        double growth = err == 0 ? StepControl.MaxGrowth : StepControl.Safety * DetMath.InverseFifthRoot(err);
+                        double growth = err == 0 ? StepControl.MaxGrowth
+                            : _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err)
+                            : _growth[l];
                         lane.H = hTry * Math.Min(StepControl.MaxGrowth, Math.Max(1.0, growth));
                         lane.HTaken = hTry;
                         lane.Trying = false;
@@ -483,6 +493,10 @@ public static partial class RayTracer
             Component(ref _yNew[4], ref norm, h, y4, k14, k34, k44, k54, k64, absolute, relative);
             norm = Vector512.ConditionalSelect(Vector512.IsNaN(norm), V(double.PositiveInfinity), norm);
             Store(norm, ref _error);
+
+            // TryAdvance's growth factor, Safety * err^(-1/5), for every lane at once (used where the step is accepted).
+            Store(V(StepControl.Safety) * DetMath.InverseFifthRoot(norm, out Vector512<double> scalarLanes), ref _growth);
+            Store(scalarLanes, ref _growthScalar);
         }
 
         /// <summary>One component's fifth-order proposal and its share of the error norm, in the scalar order.</summary>

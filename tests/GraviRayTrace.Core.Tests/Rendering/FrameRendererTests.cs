@@ -55,6 +55,37 @@ public class FrameRendererTests
 
     [Theory]
     [InlineData(QualityMode.Low)]
+    [InlineData(QualityMode.Medium)]
+    [InlineData(QualityMode.High)]
+    [InlineData(QualityMode.UltraHigh)]
+    public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality)
+    {
+        // A frame of the 2015 path with the shadow's edge, the disc and the sky, one ray at a time and in packets
+        // (forced, so it runs in software where the machine has no AVX-512), and with the report's counts.
+        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift }, 5000, 25);
+        var settings = new RenderSettings(48, 36, quality, Threads: 2);
+        Frame scalar = new FrameRenderer(scene, settings with { Packets = false }, s_sky, s_disc).Render();
+        Frame packed;
+        GraviRayTrace.Tracing.RayTracer.PacketsForced = true;
+        try
+        {
+            packed = new FrameRenderer(scene, settings, s_sky, s_disc).Render();
+        }
+        finally
+        {
+            GraviRayTrace.Tracing.RayTracer.PacketsForced = false;
+        }
+
+        Assert.Equal(scalar.Report.Rays, packed.Report.Rays);
+        Assert.Equal(scalar.Report.Undetermined, packed.Report.Undetermined);
+        for (int i = 0; i < scalar.Pixels.Length; i++)
+        {
+            Assert.True(scalar.Pixels[i] == packed.Pixels[i], $"pixel {i}: {scalar.Pixels[i]} one at a time, {packed.Pixels[i]} in packets");
+        }
+    }
+
+    [Theory]
+    [InlineData(QualityMode.Low)]
     [InlineData(QualityMode.High)]
     [InlineData(QualityMode.UltraHigh)]
     public void ProgressRisesToOneAndChangesNothing(QualityMode quality)

@@ -53,6 +53,44 @@ public class PacketTracerTests
         }
     }
 
+    [Fact]
+    public void VectorInverseFifthRootIsTheScalarOneBitForBit()
+    {
+        var random = new Random(5);
+        var xs = new List<double> { 0, 1, 0.5, 1e-300, 2.2250738585072014E-308, double.Epsilon, 1e-30, 32, 3.2e7, double.PositiveInfinity, double.NaN, 0.9999999999999999 };
+        for (int i = 0; i < 4000; i++)
+        {
+            xs.Add(random.NextDouble() * Math.Pow(10, random.Next(-40, 3)));
+        }
+
+        Span<double> lanes = stackalloc double[8];
+        int flagged = 0;
+        for (int start = 0; start < xs.Count; start += 8)
+        {
+            for (int l = 0; l < 8; l++)
+            {
+                lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
+            }
+
+            Vector512<double> root = DetMath.InverseFifthRoot(Vector512.Create((ReadOnlySpan<double>)lanes), out Vector512<double> scalar);
+            for (int l = 0; l < 8; l++)
+            {
+                if (scalar.GetElement(l) != 0)
+                {
+                    // Subnormal: the caller takes the scalar function.
+                    Assert.True(lanes[l] < 2.2250738585072014E-308, $"{lanes[l]:R} was flagged");
+                    flagged++;
+                    continue;
+                }
+
+                double expected = DetMath.InverseFifthRoot(lanes[l]);
+                Assert.True(BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(root.GetElement(l)), $"{lanes[l]:R}: {expected:R} scalar, {root.GetElement(l):R} vector");
+            }
+        }
+
+        Assert.True(flagged >= 1, "the subnormal input was not flagged");
+    }
+
     [Theory]
     [MemberData(nameof(Classes))]
     public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(string name)
@@ -107,6 +145,18 @@ public class PacketTracerTests
         }
 
         Assert.True(undetermined > 10, $"{undetermined} rays ran out of steps");
+    }
+
+    [Fact]
+    public void PacketsAllocateNothing()
+    {
+        (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class("camera");
+        var results = new RayResult[starts.Length];
+        RayTracer.TracePackets(starts, bounds, settings, results); // JIT and first-use allocations
+        long before = GC.GetAllocatedBytesForCurrentThread();
+        RayTracer.TracePackets(starts, bounds, settings, results);
+        long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+        Assert.Equal(0, allocated);
     }
 
     private static (RayStart[] Starts, TraceBounds Bounds, TraceSettings Settings) Class(string name)
