@@ -1,6 +1,7 @@
 using System;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
+using GraviRayTrace.Tests.Tracing;
 using GraviRayTrace.Tracing;
 using Xunit;
 
@@ -29,7 +30,7 @@ public class PictureToleranceTests
             if (b.Outcome == RayOutcome.Escaped)
             {
                 escaped++;
-                Assert.True(Angle(a, b) <= PictureTolerance.PixelFraction * pixel, $"pixel {x}: the sky direction is off by {Angle(a, b) / pixel:F3} pixels");
+                Assert.True(Rays.AngleBetween(a, b) <= PictureTolerance.PixelFraction * pixel, $"pixel {x}: the sky direction is off by {Rays.AngleBetween(a, b) / pixel:F3} pixels");
             }
             else if (b.Outcome == RayOutcome.Disc)
             {
@@ -60,13 +61,5 @@ public class PictureToleranceTests
         Assert.Null(Parameters.Tolerance.TryApply(values, "1e-7"));
         Assert.Equal(1e-7, values.Scene.Tolerance);
         Assert.Equal("auto", Parameters.Tolerance.DefaultText());
-    }
-
-    private static double Angle(in RayResult a, in RayResult b)
-    {
-        double ax = Math.Sin(a.Theta) * Math.Cos(a.Phi), ay = Math.Sin(a.Theta) * Math.Sin(a.Phi), az = Math.Cos(a.Theta);
-        double bx = Math.Sin(b.Theta) * Math.Cos(b.Phi), by = Math.Sin(b.Theta) * Math.Sin(b.Phi), bz = Math.Cos(b.Theta);
-        double d = Math.Sqrt(((ax - bx) * (ax - bx)) + ((ay - by) * (ay - by)) + ((az - bz) * (az - bz)));
-        return 2 * Math.Asin(Math.Min(1, d / 2));
     }
 }
