@@ -361,7 +361,14 @@ public sealed class ControlCommand : Command
         }
 
         string folder = Path.GetFullPath(Path.Combine(store.Folder, file.Header[1].Text));
-        FrameNaming naming = file.Settings.Any(x => x.Key == Parameters.FrameNames.Key && x.Value.Trim().Equals("render", StringComparison.OrdinalIgnoreCase)) ? FrameNaming.Render : FrameNaming.Frame;
+        // The file's naming as the job reads it (a wrong value is status's own error elsewhere; here it is the default).
+        var values = new ParameterValues();
+        foreach (ControlSetting setting in file.Settings.Where(x => x.Key == Parameters.FrameNames.Key))
+        {
+            Parameters.FrameNames.TryApply(values, setting.Value);
+        }
+
+        FrameNaming naming = values.FrameNames;
         DateTime[] times = file.Frames.Where(f => f.Value.Status == FrameStatus.Finished)
             .Select(f => RenderJob.FramePath(folder, f.Key, naming))
             .Where(File.Exists)

@@ -70,16 +70,7 @@ public sealed class Camera
         _zamo = Metric.Zamo(scene.ViewDistance, s, c);
         _sqrtSigma = Math.Sqrt(_zamo.Sigma);
         _observer = new ObserverPosition(scene.Spin, scene.ViewDistance, _inclination);
-        if (scene.FieldOfView is null && scene.Framing2015)
-        {
-            // The 2015 program put 0.02 r / A at the image edge of its image plane: that is the tangent itself.
-            _tanHalf = 0.02 * scene.ViewDistance / scene.CameraAperture;
-        }
-        else
-        {
-            (double halfSin, double halfCos) = DetMath.SinCos(scene.HalfFieldOfView);
-            _tanHalf = halfSin / halfCos;
-        }
+        _tanHalf = scene.TanHalfFieldOfView;
         (_tiltSin, _tiltCos) = DetMath.SinCosPi(scene.CameraTilt / 180);
         Tolerance = PictureTolerance.Of(scene, width, height);
     }

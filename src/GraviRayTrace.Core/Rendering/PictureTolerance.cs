@@ -55,7 +55,7 @@ public static class PictureTolerance
     public static double SmallestPixel(SceneDescription scene, int width, int height)
     {
         ArgumentNullException.ThrowIfNull(scene);
-        double tanHalf = scene.FieldOfView is null && scene.Framing2015 ? 0.02 * scene.ViewDistance / scene.CameraAperture : Math.Tan(scene.HalfFieldOfView);
+        double tanHalf = scene.TanHalfFieldOfView;
         double step = 2 * tanHalf / width;
 
         // A pixel at image-plane distance d from the centre subtends step / (1 + d^2) radians across it; the corner

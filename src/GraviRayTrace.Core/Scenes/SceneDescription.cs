@@ -1,4 +1,5 @@
 using System;
+using GraviRayTrace.Numerics;
 using GraviRayTrace.Spacetime;
 
 namespace GraviRayTrace.Scenes;
@@ -82,6 +83,25 @@ public sealed record SceneDescription
 
     /// <summary>Gets the horizontal half-angle of the view, radians.</summary>
     public double HalfFieldOfView => FieldOfView is double fov ? fov * Math.PI / 360 : Framing2015 ? Math.Atan(ApertureRatio) : ApertureRatio;
+
+    /// <summary>
+    /// Gets the tangent of <see cref="HalfFieldOfView"/>, the image plane's half-width at unit distance: for the 2015
+    /// framing exactly 0.02 r / A (the 2015 program put that ratio on its image plane), else from the deterministic
+    /// sine and cosine, so every machine frames the same.
+    /// </summary>
+    public double TanHalfFieldOfView
+    {
+        get
+        {
+            if (FieldOfView is null && Framing2015)
+            {
+                return ApertureRatio;
+            }
+
+            (double sin, double cos) = DetMath.SinCos(HalfFieldOfView);
+            return sin / cos;
+        }
+    }
 
     private double ApertureRatio => 0.02 * ViewDistance / CameraAperture;
 

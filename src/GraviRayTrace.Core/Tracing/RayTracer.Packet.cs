@@ -249,7 +249,7 @@ public static partial class RayTracer
                             continue;
                         }
 
-                        if (!AnyEvent(_y[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.Chi][l], lane.Progress, bounds))
+                        if (!new EventFlags(_y[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.Chi][l], lane.Progress, bounds).Any)
                         {
                             lane.Commit = true;
                             anyCommit = true;
@@ -374,7 +374,7 @@ public static partial class RayTracer
             RayResult? result;
             if (kind == EventKind.None)
             {
-                // Not reached: the flags said an event is crossed, and FirstEvent locates every flagged one.
+                // As the scalar loop does when no located time is finite (a NaN step): commit and go on.
                 integrator.Commit();
                 lane.Progress.Mino += lane.HTaken;
                 result = null;

@@ -241,40 +241,46 @@ public static partial class RayTracer
         double u0 = integrator.State[KerrPhotonSystem.U];
 
         // Flags first (cheap), then locate only what was flagged; locating overwrites Proposed.
-        bool escape = u1 <= 0;
-        bool horizon = u1 >= bounds.UStop;
-        bool equator = !ray.Equatorial && chi1 >= HalfPi;
-        bool pole = ray.ThroughPoles && chi1 < 0;
-        double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
-        bool discEdges = ray.Equatorial && bounds.HasDisc;
-        bool outerEdge = discEdges && u0 < uOuter && u1 >= uOuter;
-        bool innerEdge = discEdges && u0 > uInner && u1 <= uInner;
-
+        var flags = new EventFlags(u0, u1, chi1, ray, bounds);
         EventKind kind = EventKind.None;
         tEvent = double.PositiveInfinity;
-        if (!(escape || horizon || equator || pole || outerEdge || innerEdge))
+        if (!flags.Any)
         {
             return kind;
         }
 
-        // (AnyEvent below is this test alone, for the packet tracer; the two must stay the same.)
-
-        Consider(ref integrator, escape, KerrPhotonSystem.Radial, 0, hTaken, EventKind.Escape, ref kind, ref tEvent);
-        Consider(ref integrator, horizon, KerrPhotonSystem.Radial, bounds.UStop, hTaken, EventKind.Horizon, ref kind, ref tEvent);
-        Consider(ref integrator, equator, KerrPhotonSystem.Polar, HalfPi, hTaken, EventKind.Equator, ref kind, ref tEvent);
-        Consider(ref integrator, pole, KerrPhotonSystem.Polar, 0, hTaken, EventKind.Pole, ref kind, ref tEvent);
-        Consider(ref integrator, outerEdge, KerrPhotonSystem.Radial, uOuter, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
-        Consider(ref integrator, innerEdge, KerrPhotonSystem.Radial, uInner, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
+        Consider(ref integrator, flags.Escape, KerrPhotonSystem.Radial, 0, hTaken, EventKind.Escape, ref kind, ref tEvent);
+        Consider(ref integrator, flags.Horizon, KerrPhotonSystem.Radial, bounds.UStop, hTaken, EventKind.Horizon, ref kind, ref tEvent);
+        Consider(ref integrator, flags.Equator, KerrPhotonSystem.Polar, HalfPi, hTaken, EventKind.Equator, ref kind, ref tEvent);
+        Consider(ref integrator, flags.Pole, KerrPhotonSystem.Polar, 0, hTaken, EventKind.Pole, ref kind, ref tEvent);
+        Consider(ref integrator, flags.OuterEdge, KerrPhotonSystem.Radial, flags.UOuter, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
+        Consider(ref integrator, flags.InnerEdge, KerrPhotonSystem.Radial, flags.UInner, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
         return kind;
     }
 
-    /// <summary>Whether a step from u0 to (u1, chi1) crosses anything <see cref="FirstEvent"/> would locate.</summary>
-    private static bool AnyEvent(double u0, double u1, double chi1, in RayProgress ray, in TraceBounds bounds)
+    /// <summary>
+    /// What a step from u0 to (u1, chi1) crosses, from the coordinates alone (cheap): what <see cref="FirstEvent"/>
+    /// then locates, and what the packet tracer tests to hand a lane to it.
+    /// </summary>
+    private readonly struct EventFlags
     {
-        double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
-        bool discEdges = ray.Equatorial && bounds.HasDisc;
-        return u1 <= 0 || u1 >= bounds.UStop || (!ray.Equatorial && chi1 >= HalfPi) || (ray.ThroughPoles && chi1 < 0)
-            || (discEdges && u0 < uOuter && u1 >= uOuter) || (discEdges && u0 > uInner && u1 <= uInner);
+        public readonly bool Escape, Horizon, Equator, Pole, OuterEdge, InnerEdge;
+        public readonly double UOuter, UInner;
+
+        public EventFlags(double u0, double u1, double chi1, in RayProgress ray, in TraceBounds bounds)
+        {
+            Escape = u1 <= 0;
+            Horizon = u1 >= bounds.UStop;
+            Equator = !ray.Equatorial && chi1 >= HalfPi;
+            Pole = ray.ThroughPoles && chi1 < 0;
+            UOuter = 1 / bounds.DiscOuter;
+            UInner = 1 / bounds.DiscInner;
+            bool discEdges = ray.Equatorial && bounds.HasDisc;
+            OuterEdge = discEdges && u0 < UOuter && u1 >= UOuter;
+            InnerEdge = discEdges && u0 > UInner && u1 <= UInner;
+        }
+
+        public bool Any => Escape || Horizon || Equator || Pole || OuterEdge || InnerEdge;
     }
 
     private static void Consider(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, bool flagged, EventCoordinate coordinate, double target, double hTaken, EventKind candidate, ref EventKind kind, ref double tEvent)
