@@ -173,6 +173,9 @@ public sealed class ControlCommand : Command
         return command;
     }
 
+    /// <summary>How many reads in a row <c>control status --watch</c> tries before it reports the file as bad.</summary>
+    private const int WatchReadAttempts = 3;
+
     private static Command Status()
     {
         Argument<FileInfo> control = ControlArgument();
@@ -189,9 +192,26 @@ public sealed class ControlCommand : Command
             }
 
             var store = new ControlStore(parse.GetValue(control)!.FullName);
+            int unreadable = 0;
             while (true)
             {
-                ControlFile file = Read(store);
+                ControlFile file;
+                try
+                {
+                    file = store.Read();
+                }
+                catch (ControlFileException) when (every is double retry && ++unreadable < WatchReadAttempts)
+                {
+                    // Workers replace the file by renaming, but a person saving it in an editor writes it in place, so
+                    // a watcher may catch it half written. It is read again; only a file that stays bad ends the watch.
+                    System.Threading.Thread.Sleep(TimeSpan.FromSeconds(retry));
+                    continue;
+                }
+                catch (ControlFileException e)
+                {
+                    throw new UsageException(e.Message, e);
+                }
+
                 string? problem = null;
                 try
                 {
@@ -202,6 +222,11 @@ public sealed class ControlCommand : Command
                 catch (ControlFileException e)
                 {
                     problem = e.Message;
+                }
+
+                if (problem is null)
+                {
+                    unreadable = 0;
                 }
 
                 StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem);
@@ -215,7 +240,13 @@ public sealed class ControlCommand : Command
                 if (problem is not null)
                 {
                     parse.InvocationConfiguration.Error.WriteLine("error: workers will refuse this file: " + problem);
-                    return GravirayCli.ExitBadInput;
+                    if (every is not double again || ++unreadable >= WatchReadAttempts)
+                    {
+                        return GravirayCli.ExitBadInput;
+                    }
+
+                    System.Threading.Thread.Sleep(TimeSpan.FromSeconds(again));
+                    continue;
                 }
 
                 if (every is not double wait || report.Left == 0)

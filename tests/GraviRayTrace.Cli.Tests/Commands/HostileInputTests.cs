@@ -278,12 +278,23 @@ public sealed class HostileInputTests : IDisposable
         }
 
         Assert.False(watching.IsCompleted, "--watch ended before the film was done");
-        File.WriteAllText(Path0, File.ReadAllText(Path0).Replace($"57 2 pc-1:7 {stale}", "57 3", StringComparison.Ordinal).Replace("171 1", "171 3", StringComparison.Ordinal));
+        // Replaced by a rename, as workers write it: a watcher never sees it half written.
+        File.WriteAllText(Path0 + ".new", File.ReadAllText(Path0).Replace($"57 2 pc-1:7 {stale}", "57 3", StringComparison.Ordinal).Replace("171 1", "171 3", StringComparison.Ordinal));
+        File.Move(Path0 + ".new", Path0, overwrite: true);
         Assert.True(await System.Threading.Tasks.Task.WhenAny(watching, System.Threading.Tasks.Task.Delay(TimeSpan.FromSeconds(30))) == watching, "--watch did not end when the film was done");
         CliRun watched = await watching;
         Assert.Equal(0, watched.ExitCode);
         Assert.Contains("1 pending, 1 processing (1 stale)", watched.Output);
         Assert.Contains("0 pending, 0 processing (0 stale), 3 finished, 1 failed", watched.Output);
         Assert.EndsWith("ETA: done\n", watched.Output.Replace("\r", string.Empty, StringComparison.Ordinal));
+    }
+
+    [Fact]
+    public void WatchingAFileThatStaysBadEndsWithItsErrorAndExitCode2()
+    {
+        File.WriteAllText(Path0, "DefaultPath\nframes\n16 twelve\n25\nLow\n0 1\n");
+        CliRun run = CliRunner.Run("control", "status", Path0, "--watch", "0.1");
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains("x.control:3:", run.Error);
     }
 }
