@@ -8,7 +8,7 @@ namespace GraviRayTrace.Benchmarks;
 /// <summary>
 /// Packets against one ray at a time, on one core: the pixel-centre rays of a 64 x 48 grid over a frame of the 2015
 /// path (frame 4648, r = 130, 1600 x 1200), at that frame's picture tolerance and at 1e-9. Rays per second per core
-/// = 3,072 / mean time.
+/// = 3,072 / mean time. Both packet widths run, whatever this machine would choose.
 /// </summary>
 [MemoryDiagnoser]
 public class PacketBenchmarks
@@ -43,6 +43,11 @@ public class PacketBenchmarks
     [Benchmark(Baseline = true)]
     public void Scalar() => RayTracer.TraceMany(_starts, _bounds, _settings, _results, packets: false);
 
+    /// <summary>Eight lanes in one AVX-512 register (in software where the processor has no AVX-512).</summary>
     [Benchmark]
-    public void Packets() => RayTracer.TraceMany(_starts, _bounds, _settings, _results);
+    public void Packets512() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.One512);
+
+    /// <summary>Eight lanes in two 256-bit registers (AVX2).</summary>
+    [Benchmark]
+    public void Packets256() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.Two256);
 }

@@ -101,7 +101,7 @@ public sealed class BenchCommand : Command
         try
         {
             bool packets = !parse.GetValue(FilmNoPacketsOption);
-            output.WriteLine($"packets: {(packets ? (Tracing.RayTracer.PacketsAvailable ? "on (AVX-512)" : "off: this machine or runtime does not accelerate Vector512 (DOTNET_PreferredVectorBitWidth=512 may)") : "off (--no-packets)")}");
+            output.WriteLine($"packets: {(packets ? Tracing.RayTracer.PacketDescription : "off (--no-packets)")}");
             rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
             {
                 string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");

@@ -212,14 +212,13 @@ public ref struct CashKarpIntegrator<TSystem, TState>
             if (err <= 1.0)
             {
                 hTaken = hTry;
-                // err^(-1/5) and err^(-1/4) from basic operations only, so step sequences are the same on every machine.
-                double growth = err == 0 ? StepControl.MaxGrowth : StepControl.Safety * DetMath.InverseFifthRoot(err);
-                h = hTry * Math.Min(StepControl.MaxGrowth, Math.Max(1.0, growth));
+                h = hTry * StepControl.Growth(err);
                 return true;
             }
 
             RejectedSteps++;
 
+            // err^(-1/4) from basic operations only, so step sequences are the same on every machine.
             // NaN or infinite error (a stage left the domain): shrink as hard as allowed. A NaN step (from a NaN cap or
             // state) fails at once: "not at least the minimum" is true for NaN, where "below the minimum" is not, and
             // the loop must end whatever the input.

@@ -1,5 +1,4 @@
 using System.Runtime.CompilerServices;
-using System.Runtime.Intrinsics;
 
 namespace GraviRayTrace.Numerics;
 
@@ -13,37 +12,47 @@ namespace GraviRayTrace.Numerics;
 public static partial class DetMath
 {
     /// <summary>Sine and cosine of each lane, bit for bit <see cref="SinCos(double)"/>.</summary>
+    /// <typeparam name="TLanes">The register width.</typeparam>
     /// <param name="x">Radians.</param>
     /// <returns>(sin, cos) per lane.</returns>
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static (Vector512<double> Sin, Vector512<double> Cos) SinCos(Vector512<double> x)
+    [MethodImpl(MethodImplOptions.NoInlining)]
+    internal static (TLanes Sin, TLanes Cos) SinCos<TLanes>(TLanes x)
+        where TLanes : struct, ILanes<TLanes>
     {
-        Vector512<double> ax = Vector512.Abs(x);
-        Vector512<double> tiny = Vector512.LessThan(ax, Vector512.Create(7.450580596923828e-9));
-        Vector512<double> small = Vector512.LessThanOrEqual(ax, Vector512.Create(PiOver4));
-        Vector512<double> reducible = Vector512.LessThan(ax, Vector512.Create(MaxReducible));
+        TLanes ax = TLanes.Abs(x);
+        TLanes tiny = TLanes.Less(ax, TLanes.Create(7.450580596923828e-9));
+        TLanes small = TLanes.LessOrEqual(ax, TLanes.Create(PiOver4));
+        TLanes reducible = TLanes.Less(ax, TLanes.Create(MaxReducible));
 
-        // |x| <= pi/4: the kernels without a tail.
-        Vector512<double> sSmall = KernelSin(x);
-        Vector512<double> cSmall = KernelCos(x, Vector512<double>.Zero);
+        // Each side is computed only when a lane takes it: the selections below give every lane its own side's bits.
+        TLanes sin = TLanes.Create(double.NaN), cos = sin;
+        if (!TLanes.All(small))
+        {
+            // Otherwise x = n pi/2 + (y0 + y1), then the kernels and the quadrant's swap. The quadrant is n mod 4 (the
+            // scalar code's (long)n & 3), here n - 4 floor(n / 4): every step exact for the whole numbers n can be.
+            TLanes fn = TLanes.Round(x * TLanes.Create(InvPio2));
+            (TLanes y0, TLanes y1) = Reduce(x, fn);
+            TLanes s = KernelSin(y0, y1);
+            TLanes c = KernelCos(y0, y1);
+            TLanes quadrant = fn - (TLanes.Create(4) * TLanes.Floor(fn * TLanes.Create(0.25)));
+            TLanes q1 = TLanes.Equal(quadrant, TLanes.Create(1));
+            TLanes q2 = TLanes.Equal(quadrant, TLanes.Create(2));
+            TLanes q3 = TLanes.Equal(quadrant, TLanes.Create(3));
+            TLanes sinReduced = TLanes.Select(q1, c, TLanes.Select(q2, -s, TLanes.Select(q3, -c, s)));
+            TLanes cosReduced = TLanes.Select(q1, -s, TLanes.Select(q2, -c, TLanes.Select(q3, s, c)));
+            sin = TLanes.Select(reducible, sinReduced, sin);
+            cos = TLanes.Select(reducible, cosReduced, cos);
+        }
 
-        // Otherwise x = n pi/2 + (y0 + y1), then the kernels and the quadrant's swap.
-        Vector512<double> fn = Vector512.Round(x * Vector512.Create(InvPio2));
-        (Vector512<double> y0, Vector512<double> y1) = Reduce(x, fn);
-        Vector512<double> s = KernelSin(y0, y1);
-        Vector512<double> c = KernelCos(y0, y1);
-        Vector512<long> quadrant = Vector512.ConvertToInt64(fn) & Vector512.Create(3L);
-        Vector512<double> q1 = Vector512.Equals(quadrant, Vector512.Create(1L)).AsDouble();
-        Vector512<double> q2 = Vector512.Equals(quadrant, Vector512.Create(2L)).AsDouble();
-        Vector512<double> q3 = Vector512.Equals(quadrant, Vector512.Create(3L)).AsDouble();
-        Vector512<double> sinReduced = Vector512.ConditionalSelect(q1, c, Vector512.ConditionalSelect(q2, -s, Vector512.ConditionalSelect(q3, -c, s)));
-        Vector512<double> cosReduced = Vector512.ConditionalSelect(q1, -s, Vector512.ConditionalSelect(q2, -c, Vector512.ConditionalSelect(q3, s, c)));
+        if (!TLanes.All(~small))
+        {
+            // |x| <= pi/4: the kernels without a tail.
+            TLanes sSmall = KernelSin(x);
+            TLanes cSmall = KernelCos(x, TLanes.Create(0));
+            sin = TLanes.Select(small, TLanes.Select(tiny, x, sSmall), sin);
+            cos = TLanes.Select(small, TLanes.Select(tiny, TLanes.Create(1), cSmall), cos);
+        }
 
-        Vector512<double> nan = Vector512.Create(double.NaN);
-        Vector512<double> sin = Vector512.ConditionalSelect(reducible, sinReduced, nan);
-        Vector512<double> cos = Vector512.ConditionalSelect(reducible, cosReduced, nan);
-        sin = Vector512.ConditionalSelect(small, Vector512.ConditionalSelect(tiny, x, sSmall), sin);
-        cos = Vector512.ConditionalSelect(small, Vector512.ConditionalSelect(tiny, Vector512<double>.One, cSmall), cos);
         return (sin, cos);
     }
 
@@ -52,92 +61,103 @@ public static partial class DetMath
     /// normal; a subnormal lane is flagged in <paramref name="scalar"/> (all bits set) and must be taken from the
     /// scalar function (its binary exponent is not in its exponent bits).
     /// </summary>
+    /// <typeparam name="TLanes">The register width.</typeparam>
     /// <param name="x">The values.</param>
     /// <param name="scalar">Set where a lane needs the scalar function.</param>
     /// <returns>1 / x^(1/5) per lane.</returns>
-    public static Vector512<double> InverseFifthRoot(Vector512<double> x, out Vector512<double> scalar)
+    internal static TLanes InverseFifthRoot<TLanes>(TLanes x, out TLanes scalar)
+        where TLanes : struct, ILanes<TLanes>
     {
         // Root(x, 5): x itself for 0, infinities and NaN; else Newton from 2^(ilogb(x) / 5) until a step changes
         // nothing (each lane stops where the scalar loop breaks: once next == y, y stays), at most 60 steps.
-        Vector512<double> special = Vector512.Equals(x, Vector512<double>.Zero) | ~Vector512.LessThan(Vector512.Abs(x), Vector512.Create(double.PositiveInfinity));
-        Vector512<long> bits = Vector512.ShiftRightLogical(x.AsInt64(), 52) & Vector512.Create(0x7ffL);
-        scalar = Vector512.Equals(bits, Vector512<long>.Zero).AsDouble() & ~special;
-        Vector512<long> e = bits - Vector512.Create(1023L);
+        TLanes zero = TLanes.Create(0);
+        TLanes special = TLanes.Equal(x, zero) | ~TLanes.Less(TLanes.Abs(x), TLanes.Create(double.PositiveInfinity));
+        TLanes bits = TLanes.Exponent(x);
+        scalar = TLanes.Equal(bits, zero) & ~special;
 
-        // C# integer division truncates toward zero, as the conversion does; e / 5 is exact or far from a whole number.
-        Vector512<long> k = Vector512.ConvertToInt64(Vector512.ConvertToDouble(e) / Vector512.Create(5.0));
-        Vector512<double> y = Vector512.ShiftLeft(k + Vector512.Create(1023L), 52).AsDouble();
-        Vector512<double> done = special | scalar;
-        Vector512<double> five = Vector512.Create(5.0);
-        for (int i = 0; i < 60 && !Vector512.EqualsAll(done.AsInt64(), Vector512<long>.AllBitsSet); i++)
+        // C# integer division truncates toward zero, as Truncate does; e / 5 is exact or far from a whole number.
+        TLanes k = TLanes.Truncate((bits - TLanes.Create(1023)) / TLanes.Create(5.0));
+        TLanes y = TLanes.Pow2(TLanes.Select(special | scalar, zero, k));
+        TLanes done = special | scalar;
+        TLanes five = TLanes.Create(5.0);
+        for (int i = 0; i < 60 && !TLanes.All(done); i++)
         {
-            Vector512<double> yn1 = ((y * y) * y) * y;
-            Vector512<double> next = y - (((yn1 * y) - x) / (five * yn1));
-            done |= Vector512.Equals(next, y);
-            y = Vector512.ConditionalSelect(done, y, next);
+            TLanes yn1 = ((y * y) * y) * y;
+            TLanes next = y - (((yn1 * y) - x) / (five * yn1));
+            done |= TLanes.Equal(next, y);
+            y = TLanes.Select(done, y, next);
         }
 
-        return Vector512<double>.One / Vector512.ConditionalSelect(special, x, y);
+        return TLanes.Create(1) / TLanes.Select(special, x, y);
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static Vector512<double> KernelSin(Vector512<double> x)
+    private static TLanes KernelSin<TLanes>(TLanes x)
+        where TLanes : struct, ILanes<TLanes>
     {
-        Vector512<double> z = x * x;
-        Vector512<double> v = z * x;
-        Vector512<double> r = Vector512.Create(S2) + (z * (Vector512.Create(S3) + (z * (Vector512.Create(S4) + (z * (Vector512.Create(S5) + (z * Vector512.Create(S6))))))));
-        return x + (v * (Vector512.Create(S1) + (z * r)));
+        TLanes z = x * x;
+        TLanes v = z * x;
+        TLanes r = TLanes.Create(S2) + (z * (TLanes.Create(S3) + (z * (TLanes.Create(S4) + (z * (TLanes.Create(S5) + (z * TLanes.Create(S6))))))));
+        return x + (v * (TLanes.Create(S1) + (z * r)));
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static Vector512<double> KernelSin(Vector512<double> x, Vector512<double> y)
+    private static TLanes KernelSin<TLanes>(TLanes x, TLanes y)
+        where TLanes : struct, ILanes<TLanes>
     {
-        Vector512<double> z = x * x;
-        Vector512<double> v = z * x;
-        Vector512<double> r = Vector512.Create(S2) + (z * (Vector512.Create(S3) + (z * (Vector512.Create(S4) + (z * (Vector512.Create(S5) + (z * Vector512.Create(S6))))))));
-        return x - (((z * ((Vector512.Create(0.5) * y) - (v * r))) - y) - (v * Vector512.Create(S1)));
+        TLanes z = x * x;
+        TLanes v = z * x;
+        TLanes r = TLanes.Create(S2) + (z * (TLanes.Create(S3) + (z * (TLanes.Create(S4) + (z * (TLanes.Create(S5) + (z * TLanes.Create(S6))))))));
+        return x - (((z * ((TLanes.Create(0.5) * y) - (v * r))) - y) - (v * TLanes.Create(S1)));
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static Vector512<double> KernelCos(Vector512<double> x, Vector512<double> y)
+    private static TLanes KernelCos<TLanes>(TLanes x, TLanes y)
+        where TLanes : struct, ILanes<TLanes>
     {
-        Vector512<double> z = x * x;
-        Vector512<double> w = z * z;
-        Vector512<double> r = (z * (Vector512.Create(C1) + (z * (Vector512.Create(C2) + (z * Vector512.Create(C3)))))) + (w * w * (Vector512.Create(C4) + (z * (Vector512.Create(C5) + (z * Vector512.Create(C6))))));
-        Vector512<double> hz = Vector512.Create(0.5) * z;
-        w = Vector512<double>.One - hz;
-        return w + (((Vector512<double>.One - w) - hz) + ((z * r) - (x * y)));
+        TLanes z = x * x;
+        TLanes w = z * z;
+        TLanes r = (z * (TLanes.Create(C1) + (z * (TLanes.Create(C2) + (z * TLanes.Create(C3)))))) + (w * w * (TLanes.Create(C4) + (z * (TLanes.Create(C5) + (z * TLanes.Create(C6))))));
+        TLanes hz = TLanes.Create(0.5) * z;
+        TLanes one = TLanes.Create(1);
+        w = one - hz;
+        return w + (((one - w) - hz) + ((z * r) - (x * y)));
     }
 
     /// <summary>The scalar Reduce's three refinements, each lane taking the one its cancellation calls for.</summary>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static (Vector512<double> Y0, Vector512<double> Y1) Reduce(Vector512<double> x, Vector512<double> fn)
+    private static (TLanes Y0, TLanes Y1) Reduce<TLanes>(TLanes x, TLanes fn)
+        where TLanes : struct, ILanes<TLanes>
     {
-        Vector512<double> r = x - (fn * Vector512.Create(Pio2A));
-        Vector512<double> w = fn * Vector512.Create(Pio2AT);
-        Vector512<double> y0 = r - w;
-        Vector512<long> j = Exponent(x);
+        TLanes r = x - (fn * TLanes.Create(Pio2A));
+        TLanes w = fn * TLanes.Create(Pio2AT);
+        TLanes y0 = r - w;
+        TLanes j = TLanes.Exponent(x);
 
-        Vector512<double> t = r;
-        Vector512<double> w2 = fn * Vector512.Create(Pio2B);
-        Vector512<double> r2 = t - w2;
-        w2 = (fn * Vector512.Create(Pio2BT)) - ((t - r2) - w2);
-        Vector512<double> y02 = r2 - w2;
+        // The second and third refinements only where a lane's cancellation calls for them (rare: x within about
+        // 2^-16 of a multiple of pi/2), as the scalar code's branches.
+        TLanes second = TLanes.Greater(j - TLanes.Exponent(y0), TLanes.Create(16));
+        if (!TLanes.All(~second))
+        {
+            TLanes t = r;
+            TLanes w2 = fn * TLanes.Create(Pio2B);
+            TLanes r2 = t - w2;
+            w2 = (fn * TLanes.Create(Pio2BT)) - ((t - r2) - w2);
+            TLanes y02 = r2 - w2;
 
-        t = r2;
-        Vector512<double> w3 = fn * Vector512.Create(Pio2C);
-        Vector512<double> r3 = t - w3;
-        w3 = (fn * Vector512.Create(Pio2CT)) - ((t - r3) - w3);
-        Vector512<double> y03 = r3 - w3;
+            t = r2;
+            TLanes w3 = fn * TLanes.Create(Pio2C);
+            TLanes r3 = t - w3;
+            w3 = (fn * TLanes.Create(Pio2CT)) - ((t - r3) - w3);
+            TLanes y03 = r3 - w3;
 
-        Vector512<double> second = Vector512.GreaterThan(j - Exponent(y0), Vector512.Create(16L)).AsDouble();
-        Vector512<double> third = second & Vector512.GreaterThan(j - Exponent(y02), Vector512.Create(49L)).AsDouble();
-        r = Vector512.ConditionalSelect(third, r3, Vector512.ConditionalSelect(second, r2, r));
-        w = Vector512.ConditionalSelect(third, w3, Vector512.ConditionalSelect(second, w2, w));
-        y0 = Vector512.ConditionalSelect(third, y03, Vector512.ConditionalSelect(second, y02, y0));
+            // The exponents' differences are whole numbers below 2048, exact in doubles.
+            TLanes third = second & TLanes.Greater(j - TLanes.Exponent(y02), TLanes.Create(49));
+            r = TLanes.Select(third, r3, TLanes.Select(second, r2, r));
+            w = TLanes.Select(third, w3, TLanes.Select(second, w2, w));
+            y0 = TLanes.Select(third, y03, TLanes.Select(second, y02, y0));
+        }
+
         return (y0, (r - y0) - w);
     }
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static Vector512<long> Exponent(Vector512<double> x) => Vector512.ShiftRightLogical(x.AsInt64(), 52) & Vector512.Create(0x7ffL);
 }

@@ -60,4 +60,29 @@ public readonly record struct StepControl
 
     /// <summary>The most a rejected step shrinks in one retry.</summary>
     public const double MaxShrink = 0.1;
+
+    /// <summary>
+    /// At or below this error norm an accepted step grows by <see cref="MaxGrowth"/> whatever its root: Safety x
+    /// err^(-1/5) is at least 5.005 there (the bound is (Safety / MaxGrowth)^5 = 1.8896e-4 less 0.5 %), far more than
+    /// the root's rounding can move it, so the root need not be taken.
+    /// </summary>
+    public const double FullGrowthError = 1.88e-4;
+
+    /// <summary>
+    /// At or above this error norm an accepted step keeps its size whatever its root: Safety x err^(-1/5) is at most
+    /// 0.99989 there (the bound is Safety^5 = 0.59049 plus 0.02 %), below the floor of 1.
+    /// </summary>
+    public const double NoGrowthError = 0.5906;
+
+    /// <summary>
+    /// The factor an accepted step of error norm <paramref name="err"/> (0 to 1) grows by: Safety x err^(-1/5), kept
+    /// within 1 to <see cref="MaxGrowth"/>. The root, the costly part, is taken only between the two bounds where
+    /// the clamp does not decide, and from basic operations only, so step sequences are the same on every machine.
+    /// </summary>
+    /// <param name="err">The accepted step's error norm.</param>
+    /// <returns>From 1 to <see cref="MaxGrowth"/>.</returns>
+    public static double Growth(double err) =>
+        err <= FullGrowthError ? MaxGrowth
+        : err >= NoGrowthError ? 1.0
+        : Math.Min(MaxGrowth, Math.Max(1.0, Safety * DetMath.InverseFifthRoot(err)));
 }

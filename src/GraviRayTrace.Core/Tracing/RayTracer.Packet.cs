@@ -7,18 +7,23 @@ using GraviRayTrace.Spacetime;
 namespace GraviRayTrace.Tracing;
 
 /// <summary>
-/// Rays in packets: eight rays at once in AVX-512 registers (Vector512 of doubles), each lane with its own step size,
-/// its own accept or reject and its own events, and a finished lane refilled with the next ray.
+/// Rays in packets of eight, each lane with its own step size, its own accept or reject and its own events, and a
+/// finished lane refilled with the next ray: in one AVX-512 register where the processor has AVX-512, else in two
+/// 256-bit registers (AVX2, or NEON pairs), else one ray at a time.
 /// </summary>
 /// <remarks>
 /// <para>
 /// Every ray's result is bit for bit what <see cref="Trace(in RayStart, in TraceBounds, in TraceSettings)"/> gives it,
-/// whatever its lane mates: the packet runs the scalar tracer's own state machine per lane, and only the arithmetic
-/// that dominates the time (the right-hand side with its sine and cosine, the six Cash-Karp stages, the error norm,
-/// the projection and the commit) is done on whole packets, with the same operations in the same order (no fused
-/// multiply-add on either path). What is rare or branchy (a ray's start, the step-size update, event location and
-/// the event itself) is the scalar code, called on one lane's numbers. So images stay bit-identical for any thread
-/// count and on any machine, with or without AVX-512.
+/// whatever its lane mates and whatever the width: the packet runs the scalar tracer's own state machine per lane,
+/// and only the arithmetic that dominates the time (the right-hand side with its sine and cosine, the six Cash-Karp
+/// stages, the error norm, the projection and the commit) is done on whole packets, with the same operations in the
+/// same order (no fused multiply-add on either path). What is rare or branchy (a ray's start, the step-size update,
+/// event location and the event itself) is the scalar code, called on one lane's numbers. So images stay
+/// bit-identical for any thread count and on any machine.
+/// </para>
+/// <para>
+/// The packet code is written once against <see cref="ILanes{TSelf}"/> and compiled for each width (a struct type
+/// argument), as TensorPrimitives does with its operators.
 /// </para>
 /// <para>Invariant: a lane's scalar fields and its vector lanes always hold one ray's state at the same point.</para>
 /// </remarks>
@@ -26,14 +31,49 @@ public static partial class RayTracer
 {
     private const int Lanes = 8;
 
-    /// <summary>Gets a value indicating whether this machine traces in packets (AVX-512 in hardware).</summary>
-    public static bool PacketsAvailable => Vector512.IsHardwareAccelerated;
+    /// <summary>The register widths a packet can run in.</summary>
+    public enum PacketWidth
+    {
+        /// <summary>One ray at a time (no packets).</summary>
+        None,
+
+        /// <summary>Eight lanes in two 256-bit registers.</summary>
+        Two256,
+
+        /// <summary>Eight lanes in one 512-bit register.</summary>
+        One512,
+    }
 
     /// <summary>
-    /// Gets or sets a value indicating whether packets are used even without AVX-512 in hardware (slowly, in software):
-    /// for tests of whole renders on any machine. Results do not depend on it, so tests running meanwhile are unaffected.
+    /// Gets a value indicating whether this machine traces in packets: its processor has AVX-512, or 256-bit vectors
+    /// (AVX2 on x64; on Arm64, NEON registers in pairs).
     /// </summary>
-    internal static bool PacketsForced { get; set; }
+    /// <remarks>
+    /// AVX-512 is used wherever the processor has it, also where the runtime prefers 256-bit vectors by default
+    /// (<see cref="Vector512.IsHardwareAccelerated"/> false): the Vector512 operations still run in AVX-512
+    /// registers there, and were measured faster than two 256-bit halves on such a Xeon (see the README).
+    /// </remarks>
+    public static bool PacketsAvailable => Width != PacketWidth.None;
+
+    /// <summary>Gets what the packets run in on this machine, for reports.</summary>
+    public static string PacketDescription => Width switch
+    {
+        PacketWidth.One512 => "8 lanes in one AVX-512 register",
+        PacketWidth.Two256 => "8 lanes in two 256-bit registers",
+        _ => "none: this processor has no 256-bit vectors, rays are traced one at a time",
+    };
+
+    /// <summary>
+    /// Gets or sets the width packets are forced to (null: the machine's), in software where the machine lacks it: for
+    /// tests of whole renders and for benchmarks of both widths. Results do not depend on it.
+    /// </summary>
+    internal static PacketWidth? ForcedWidth { get; set; }
+
+    /// <summary>Gets the width the renderer's packets run in.</summary>
+    public static PacketWidth Width => ForcedWidth ?? MachineWidth;
+
+    private static PacketWidth MachineWidth =>
+        Lanes512.IsHardwareAccelerated ? PacketWidth.One512 : Lanes256.IsHardwareAccelerated ? PacketWidth.Two256 : PacketWidth.None;
 
     /// <summary>Traces many rays of one frame: in packets where the hardware has them, else one by one.</summary>
     /// <param name="starts">The rays.</param>
@@ -48,7 +88,8 @@ public static partial class RayTracer
             throw new ArgumentException("need a result per ray", nameof(results));
         }
 
-        if (!packets || !(PacketsAvailable || PacketsForced) || starts.Length < 2)
+        PacketWidth width = packets && starts.Length >= 2 ? Width : PacketWidth.None;
+        if (width == PacketWidth.None)
         {
             for (int i = 0; i < starts.Length; i++)
             {
@@ -58,18 +99,27 @@ public static partial class RayTracer
             return;
         }
 
-        TracePackets(starts, bounds, settings, results);
+        TracePackets(starts, bounds, settings, results, width);
     }
 
-    /// <summary>The packet path itself, with or without AVX-512 in hardware (without it, slowly; tests use this).</summary>
+    /// <summary>The packet path itself, in the width given (where the machine lacks it, slowly, in software; tests use this).</summary>
     /// <param name="starts">The rays.</param>
     /// <param name="bounds">What ends them.</param>
     /// <param name="settings">Tolerance and budget.</param>
     /// <param name="results">One result per ray.</param>
-    internal static void TracePackets(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results)
+    /// <param name="width">The registers: <see cref="PacketWidth.One512"/> or <see cref="PacketWidth.Two256"/>.</param>
+    internal static void TracePackets(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, PacketWidth width)
     {
-        var packet = new Packet();
-        packet.Run(starts, bounds, settings, results);
+        if (width == PacketWidth.One512)
+        {
+            var packet = new Packet<Lanes512>();
+            packet.Run(starts, bounds, settings, results);
+        }
+        else
+        {
+            var packet = new Packet<Lanes256>();
+            packet.Run(starts, bounds, settings, results);
+        }
     }
 
     [InlineArray(Lanes)]
@@ -128,38 +178,43 @@ public static partial class RayTracer
     }
 
     /// <summary>The equations' constants as vectors, loaded once per step.</summary>
-    private readonly struct VectorConstants
+    private readonly struct VectorConstants<TLanes>
+        where TLanes : struct, ILanes<TLanes>
     {
-        public readonly Vector512<double> A, Lambda, ALambda, C1, C2, C3, MetricA2, A2, Lambda2, Eta, U2, U3, U4, LambdaZero, Lambda2Zero;
+        public readonly TLanes A, Lambda, ALambda, C1, C2, C3, MetricA2, A2, Lambda2, Eta, U2, U3, U4, LambdaZero, Lambda2Zero;
 
         public VectorConstants(ref LaneConstants c)
         {
-            A = Load(ref c.A);
-            Lambda = Load(ref c.Lambda);
-            ALambda = Load(ref c.ALambda);
-            C1 = Load(ref c.C1);
-            C2 = Load(ref c.C2);
-            C3 = Load(ref c.C3);
-            MetricA2 = Load(ref c.MetricA2);
-            A2 = Load(ref c.A2);
-            Lambda2 = Load(ref c.Lambda2);
-            Eta = Load(ref c.Eta);
-            U2 = Load(ref c.U2);
-            U3 = Load(ref c.U3);
-            U4 = Load(ref c.U4);
-            LambdaZero = Vector512.Equals(Lambda, Vector512<double>.Zero);
-            Lambda2Zero = Vector512.Equals(Lambda2, Vector512<double>.Zero);
+            A = Load<TLanes>(ref c.A);
+            Lambda = Load<TLanes>(ref c.Lambda);
+            ALambda = Load<TLanes>(ref c.ALambda);
+            C1 = Load<TLanes>(ref c.C1);
+            C2 = Load<TLanes>(ref c.C2);
+            C3 = Load<TLanes>(ref c.C3);
+            MetricA2 = Load<TLanes>(ref c.MetricA2);
+            A2 = Load<TLanes>(ref c.A2);
+            Lambda2 = Load<TLanes>(ref c.Lambda2);
+            Eta = Load<TLanes>(ref c.Eta);
+            U2 = Load<TLanes>(ref c.U2);
+            U3 = Load<TLanes>(ref c.U3);
+            U4 = Load<TLanes>(ref c.U4);
+            LambdaZero = TLanes.Equal(Lambda, TLanes.Create(0));
+            Lambda2Zero = TLanes.Equal(Lambda2, TLanes.Create(0));
         }
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static Vector512<double> Load(ref LaneDoubles lanes) => Vector512.LoadUnsafe(ref lanes[0]);
+    private static TLanes Load<TLanes>(ref LaneDoubles lanes)
+        where TLanes : struct, ILanes<TLanes> => TLanes.Load(ref lanes[0]);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static void Store(Vector512<double> v, ref LaneDoubles lanes) => v.StoreUnsafe(ref lanes[0]);
+    private static void Store<TLanes>(TLanes v, ref LaneDoubles lanes)
+        where TLanes : struct, ILanes<TLanes> => TLanes.Store(v, ref lanes[0]);
 
     /// <summary>The packet: lanes of state, constants and scalar bookkeeping.</summary>
-    private struct Packet
+    /// <typeparam name="TLanes">The registers the arithmetic runs in.</typeparam>
+    private struct Packet<TLanes>
+        where TLanes : struct, ILanes<TLanes>
     {
         private LaneState _y;
         private LaneState _dydt;
@@ -231,10 +286,11 @@ public static partial class RayTracer
                     {
                         // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
                         double hTry = lane.HTry;
-                        double growth = err == 0 ? StepControl.MaxGrowth
-                            : _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err)
-                            : _growth[l];
-                        lane.H = hTry * Math.Min(StepControl.MaxGrowth, Math.Max(1.0, growth));
+                        // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
+                        double growth = err <= StepControl.FullGrowthError ? StepControl.MaxGrowth
+                            : err >= StepControl.NoGrowthError ? 1.0
+                            : Math.Min(StepControl.MaxGrowth, Math.Max(1.0, _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err) : _growth[l]));
+                        lane.H = hTry * growth;
                         lane.HTaken = hTry;
                         lane.Trying = false;
                         if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
@@ -422,91 +478,96 @@ public static partial class RayTracer
         /// </summary>
         private void StepExact(in StepControl control)
         {
-            var c = new VectorConstants(ref _constants);
-            Vector512<double> h = Load(ref _hTry);
-            Vector512<double> y0 = Load(ref _y[0]), y1 = Load(ref _y[1]), y2 = Load(ref _y[2]), y3 = Load(ref _y[3]), y4 = Load(ref _y[4]);
-            Vector512<double> k10 = Load(ref _dydt[0]), k11 = Load(ref _dydt[1]), k12 = Load(ref _dydt[2]), k13 = Load(ref _dydt[3]), k14 = Load(ref _dydt[4]);
-            Vector512<double> a21 = Vector512.Create(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A21);
+            var c = new VectorConstants<TLanes>(ref _constants);
+            TLanes h = Load<TLanes>(ref _hTry);
+            TLanes y0 = Load<TLanes>(ref _y[0]), y1 = Load<TLanes>(ref _y[1]), y2 = Load<TLanes>(ref _y[2]), y3 = Load<TLanes>(ref _y[3]), y4 = Load<TLanes>(ref _y[4]);
+            TLanes k10 = Load<TLanes>(ref _dydt[0]), k11 = Load<TLanes>(ref _dydt[1]), k12 = Load<TLanes>(ref _dydt[2]), k13 = Load<TLanes>(ref _dydt[3]), k14 = Load<TLanes>(ref _dydt[4]);
+            TLanes a21 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A21);
 
-            Vector512<double> hA21 = h * a21;
-            Evaluate(c, y0 + (hA21 * k10), y1 + (hA21 * k11), y2 + (hA21 * k12), y3 + (hA21 * k13), out Vector512<double> k20, out Vector512<double> k21, out Vector512<double> k22, out Vector512<double> k23, out _);
+            TLanes hA21 = h * a21;
+            Evaluate(c, y0 + (hA21 * k10), y1 + (hA21 * k11), y2 + (hA21 * k12), y3 + (hA21 * k13), out TLanes k20, out TLanes k21, out TLanes k22, out TLanes k23, out _);
 
-            Vector512<double> a31 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A31), a32 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A32);
+            TLanes a31 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A31), a32 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A32);
             Evaluate(
                 c,
                 y0 + (h * ((a31 * k10) + (a32 * k20))),
                 y1 + (h * ((a31 * k11) + (a32 * k21))),
                 y2 + (h * ((a31 * k12) + (a32 * k22))),
                 y3 + (h * ((a31 * k13) + (a32 * k23))),
-                out Vector512<double> k30,
-                out Vector512<double> k31,
-                out Vector512<double> k32,
-                out Vector512<double> k33,
-                out Vector512<double> k34);
+                out TLanes k30,
+                out TLanes k31,
+                out TLanes k32,
+                out TLanes k33,
+                out TLanes k34);
 
-            Vector512<double> a41 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A41), a42 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A42), a43 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A43);
+            TLanes a41 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A41), a42 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A42), a43 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A43);
             Evaluate(
                 c,
                 y0 + (h * (((a41 * k10) + (a42 * k20)) + (a43 * k30))),
                 y1 + (h * (((a41 * k11) + (a42 * k21)) + (a43 * k31))),
                 y2 + (h * (((a41 * k12) + (a42 * k22)) + (a43 * k32))),
                 y3 + (h * (((a41 * k13) + (a42 * k23)) + (a43 * k33))),
-                out Vector512<double> k40,
-                out Vector512<double> k41,
-                out Vector512<double> k42,
-                out Vector512<double> k43,
-                out Vector512<double> k44);
+                out TLanes k40,
+                out TLanes k41,
+                out TLanes k42,
+                out TLanes k43,
+                out TLanes k44);
 
-            Vector512<double> a51 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A51), a52 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A52), a53 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A53), a54 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A54);
+            TLanes a51 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A51), a52 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A52), a53 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A53), a54 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A54);
             Evaluate(
                 c,
                 y0 + (h * ((((a51 * k10) + (a52 * k20)) + (a53 * k30)) + (a54 * k40))),
                 y1 + (h * ((((a51 * k11) + (a52 * k21)) + (a53 * k31)) + (a54 * k41))),
                 y2 + (h * ((((a51 * k12) + (a52 * k22)) + (a53 * k32)) + (a54 * k42))),
                 y3 + (h * ((((a51 * k13) + (a52 * k23)) + (a53 * k33)) + (a54 * k43))),
-                out Vector512<double> k50,
-                out Vector512<double> k51,
-                out Vector512<double> k52,
-                out Vector512<double> k53,
-                out Vector512<double> k54);
+                out TLanes k50,
+                out TLanes k51,
+                out TLanes k52,
+                out TLanes k53,
+                out TLanes k54);
 
-            Vector512<double> a61 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A61), a62 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A62), a63 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A63), a64 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A64), a65 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A65);
+            TLanes a61 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A61), a62 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A62), a63 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A63), a64 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A64), a65 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A65);
             Evaluate(
                 c,
                 y0 + (h * (((((a61 * k10) + (a62 * k20)) + (a63 * k30)) + (a64 * k40)) + (a65 * k50))),
                 y1 + (h * (((((a61 * k11) + (a62 * k21)) + (a63 * k31)) + (a64 * k41)) + (a65 * k51))),
                 y2 + (h * (((((a61 * k12) + (a62 * k22)) + (a63 * k32)) + (a64 * k42)) + (a65 * k52))),
                 y3 + (h * (((((a61 * k13) + (a62 * k23)) + (a63 * k33)) + (a64 * k43)) + (a65 * k53))),
-                out Vector512<double> k60,
-                out Vector512<double> k61,
-                out Vector512<double> k62,
-                out Vector512<double> k63,
-                out Vector512<double> k64);
+                out TLanes k60,
+                out TLanes k61,
+                out TLanes k62,
+                out TLanes k63,
+                out TLanes k64);
 
             // Phi is not an input of the equations: its stage values are used only here, as in the scalar step.
-            Vector512<double> norm = Vector512<double>.Zero;
-            Vector512<double> absolute = V(control.Absolute), relative = V(control.Relative);
+            TLanes norm = TLanes.Create(0);
+            TLanes absolute = V(control.Absolute), relative = V(control.Relative);
             Component(ref _yNew[0], ref norm, h, y0, k10, k30, k40, k50, k60, absolute, relative);
             Component(ref _yNew[1], ref norm, h, y1, k11, k31, k41, k51, k61, absolute, relative);
             Component(ref _yNew[2], ref norm, h, y2, k12, k32, k42, k52, k62, absolute, relative);
             Component(ref _yNew[3], ref norm, h, y3, k13, k33, k43, k53, k63, absolute, relative);
             Component(ref _yNew[4], ref norm, h, y4, k14, k34, k44, k54, k64, absolute, relative);
-            norm = Vector512.ConditionalSelect(Vector512.IsNaN(norm), V(double.PositiveInfinity), norm);
+            norm = TLanes.Select(TLanes.IsNaN(norm), V(double.PositiveInfinity), norm);
             Store(norm, ref _error);
 
-            // TryAdvance's growth factor, Safety * err^(-1/5), for every lane at once (used where the step is accepted).
-            Store(V(StepControl.Safety) * DetMath.InverseFifthRoot(norm, out Vector512<double> scalarLanes), ref _growth);
-            Store(scalarLanes, ref _growthScalar);
+            // TryAdvance's growth factor, Safety * err^(-1/5), for the lanes where StepControl.Growth takes the root
+            // (read only for those): the others take the root of 1, which ends the Newton loop at once.
+            TLanes band = TLanes.Greater(norm, V(StepControl.FullGrowthError)) & TLanes.Less(norm, V(StepControl.NoGrowthError));
+            if (!TLanes.All(~band))
+            {
+                Store(V(StepControl.Safety) * DetMath.InverseFifthRoot(TLanes.Select(band, norm, V(1)), out TLanes scalarLanes), ref _growth);
+                Store(scalarLanes, ref _growthScalar);
+            }
         }
 
         /// <summary>One component's fifth-order proposal and its share of the error norm, in the scalar order.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static void Component(ref LaneDoubles proposed, ref Vector512<double> norm, Vector512<double> h, Vector512<double> y, Vector512<double> k1, Vector512<double> k3, Vector512<double> k4, Vector512<double> k5, Vector512<double> k6, Vector512<double> absolute, Vector512<double> relative)
+        private static void Component(ref LaneDoubles proposed, ref TLanes norm, TLanes h, TLanes y, TLanes k1, TLanes k3, TLanes k4, TLanes k5, TLanes k6, TLanes absolute, TLanes relative)
         {
-            Vector512<double> yNew = y + (h * ((((V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B1) * k1) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B3) * k3)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B4) * k4)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B6) * k6)));
-            Vector512<double> err = h * (((((V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E1) * k1) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E3) * k3)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E4) * k4)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E5) * k5)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E6) * k6));
-            Vector512<double> scale = absolute + (relative * Vector512.Max(Vector512.Abs(y), Vector512.Abs(yNew)));
-            norm = Vector512.Max(norm, Vector512.Abs(err) / scale);
+            TLanes yNew = y + (h * ((((V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B1) * k1) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B3) * k3)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B4) * k4)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B6) * k6)));
+            TLanes err = h * (((((V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E1) * k1) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E3) * k3)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E4) * k4)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E5) * k5)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E6) * k6));
+            TLanes scale = absolute + (relative * TLanes.Max(TLanes.Abs(y), TLanes.Abs(yNew)));
+            norm = TLanes.Max(norm, TLanes.Abs(err) / scale);
             Store(yNew, ref proposed);
         }
 
@@ -516,18 +577,18 @@ public static partial class RayTracer
         /// </summary>
         private void CommitMarked()
         {
-            var c = new VectorConstants(ref _constants);
-            Vector512<double> u = Load(ref _yNew[0]), pu = Load(ref _yNew[1]), chi = Load(ref _yNew[2]), pChi = Load(ref _yNew[3]), phi = Load(ref _yNew[4]);
-            Project(c, ref u, ref pu, ref chi, ref pChi, out Vector512<double> projection);
-            Evaluate(c, u, pu, chi, pChi, out Vector512<double> d0, out Vector512<double> d1, out Vector512<double> d2, out Vector512<double> d3, out Vector512<double> d4);
+            var c = new VectorConstants<TLanes>(ref _constants);
+            TLanes u = Load<TLanes>(ref _yNew[0]), pu = Load<TLanes>(ref _yNew[1]), chi = Load<TLanes>(ref _yNew[2]), pChi = Load<TLanes>(ref _yNew[3]), phi = Load<TLanes>(ref _yNew[4]);
+            Project(c, ref u, ref pu, ref chi, ref pChi, out TLanes projection);
+            Evaluate(c, u, pu, chi, pChi, out TLanes d0, out TLanes d1, out TLanes d2, out TLanes d3, out TLanes d4);
             Store(projection, ref _projection);
-            Span<double> mask = stackalloc double[Lanes];
+            LaneDoubles mask = default;
             for (int l = 0; l < Lanes; l++)
             {
                 mask[l] = _lanes[l].Commit ? BitConverter.Int64BitsToDouble(-1) : 0;
             }
 
-            Vector512<double> m = Vector512.Create((ReadOnlySpan<double>)mask);
+            TLanes m = Load<TLanes>(ref mask);
             Blend(ref _y[0], m, u);
             Blend(ref _y[1], m, pu);
             Blend(ref _y[2], m, chi);
@@ -555,69 +616,69 @@ public static partial class RayTracer
         }
 
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static void Blend(ref LaneDoubles lanes, Vector512<double> mask, Vector512<double> value) =>
-            Store(Vector512.ConditionalSelect(mask, value, Load(ref lanes)), ref lanes);
+        private static void Blend(ref LaneDoubles lanes, TLanes mask, TLanes value) =>
+            Store(TLanes.Select(mask, value, Load<TLanes>(ref lanes)), ref lanes);
 
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static Vector512<double> V(double x) => Vector512.Create(x);
+        private static TLanes V(double x) => TLanes.Create(x);
 
         /// <summary><see cref="KerrPhotonSystem.Evaluate"/> on every lane (phi is not an input).</summary>
-        [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static void Evaluate(in VectorConstants c, Vector512<double> u, Vector512<double> pu, Vector512<double> chi, Vector512<double> pChi, out Vector512<double> du, out Vector512<double> dpu, out Vector512<double> dchi, out Vector512<double> dpChi, out Vector512<double> dphi)
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private static void Evaluate(in VectorConstants<TLanes> c, TLanes u, TLanes pu, TLanes chi, TLanes pChi, out TLanes du, out TLanes dpu, out TLanes dchi, out TLanes dpChi, out TLanes dphi)
         {
-            (Vector512<double> sin, Vector512<double> cos) = DetMath.SinCos(chi);
-            Vector512<double> inverseSin2 = Vector512<double>.One / (sin * sin);
-            Vector512<double> deltaOverR2 = (Vector512<double>.One - (V(2) * u)) + ((c.MetricA2 * u) * u);
+            (TLanes sin, TLanes cos) = DetMath.SinCos(chi);
+            TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
+            TLanes deltaOverR2 = (TLanes.Create(1) - (V(2) * u)) + ((c.MetricA2 * u) * u);
             du = pu;
             dpu = u * (c.C1 + (u * (c.C2 + (u * c.C3))));
             dchi = pChi;
             dpChi = PolarForce(c, sin, cos, inverseSin2);
-            Vector512<double> lambdaTwist = Vector512.ConditionalSelect(c.LambdaZero, Vector512<double>.Zero, c.Lambda * inverseSin2);
+            TLanes lambdaTwist = TLanes.Select(c.LambdaZero, TLanes.Create(0), c.Lambda * inverseSin2);
             dphi = ((((c.A * u) * (V(2) - (c.ALambda * u))) / deltaOverR2)) + lambdaTwist;
         }
 
         /// <summary><see cref="PhotonConstants.PolarForce"/> on every lane.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static Vector512<double> PolarForce(in VectorConstants c, Vector512<double> sin, Vector512<double> cos, Vector512<double> inverseSin2)
+        private static TLanes PolarForce(in VectorConstants<TLanes> c, TLanes sin, TLanes cos, TLanes inverseSin2)
         {
-            Vector512<double> lambdaForce = Vector512.ConditionalSelect(c.Lambda2Zero, Vector512<double>.Zero, ((c.Lambda2 * cos) * inverseSin2) / sin);
+            TLanes lambdaForce = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), ((c.Lambda2 * cos) * inverseSin2) / sin);
             return (((-c.A2) * sin) * cos) + lambdaForce;
         }
 
         /// <summary><see cref="KerrPhotonSystem.Project"/> on every lane.</summary>
-        [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static void Project(in VectorConstants c, ref Vector512<double> u, ref Vector512<double> pu, ref Vector512<double> chi, ref Vector512<double> pChi, out Vector512<double> projection)
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private static void Project(in VectorConstants<TLanes> c, ref TLanes u, ref TLanes pu, ref TLanes chi, ref TLanes pChi, out TLanes projection)
         {
-            Vector512<double> u2 = u * u;
-            Vector512<double> potential = Vector512<double>.One + (u2 * (c.U2 + (u * (c.U3 + (u * c.U4)))));
-            Vector512<double> g = (pu * pu) - potential;
-            Vector512<double> dU = u * ((V(2) * c.U2) + (u * ((V(3) * c.U3) + ((V(4) * c.U4) * u))));
-            Vector512<double> norm2 = (dU * dU) + ((V(4) * pu) * pu);
-            Vector512<double> radial = Vector512.GreaterThan(norm2, Vector512<double>.Zero) & IsFinite(g);
-            Vector512<double> k = g / norm2;
-            Vector512<double> uNew = u + (k * dU);
-            Vector512<double> puNew = pu - ((V(2) * k) * pu);
-            u = Vector512.ConditionalSelect(radial, uNew, u);
-            pu = Vector512.ConditionalSelect(radial, puNew, pu);
+            TLanes u2 = u * u;
+            TLanes potential = TLanes.Create(1) + (u2 * (c.U2 + (u * (c.U3 + (u * c.U4)))));
+            TLanes g = (pu * pu) - potential;
+            TLanes dU = u * ((V(2) * c.U2) + (u * ((V(3) * c.U3) + ((V(4) * c.U4) * u))));
+            TLanes norm2 = (dU * dU) + ((V(4) * pu) * pu);
+            TLanes radial = TLanes.Greater(norm2, TLanes.Create(0)) & IsFinite(g);
+            TLanes k = g / norm2;
+            TLanes uNew = u + (k * dU);
+            TLanes puNew = pu - ((V(2) * k) * pu);
+            u = TLanes.Select(radial, uNew, u);
+            pu = TLanes.Select(radial, puNew, pu);
 
-            (Vector512<double> sin, Vector512<double> cos) = DetMath.SinCos(chi);
-            Vector512<double> inverseSin2 = Vector512<double>.One / (sin * sin);
-            Vector512<double> c2 = cos * cos;
-            Vector512<double> lambdaTerm = Vector512.ConditionalSelect(c.Lambda2Zero, Vector512<double>.Zero, (c.Lambda2 * c2) * inverseSin2);
-            Vector512<double> theta = (c.Eta + (c.A2 * c2)) - lambdaTerm;
-            Vector512<double> dTheta = V(2) * PolarForce(c, sin, cos, inverseSin2);
-            Vector512<double> gPolar = (pChi * pChi) - theta;
-            Vector512<double> normPolar2 = (dTheta * dTheta) + ((V(4) * pChi) * pChi);
-            Vector512<double> polar = Vector512.GreaterThan(normPolar2, Vector512<double>.Zero) & IsFinite(gPolar) & IsFinite(normPolar2);
-            Vector512<double> kPolar = gPolar / normPolar2;
-            Vector512<double> chiNew = chi + (kPolar * dTheta);
-            Vector512<double> pChiNew = pChi - ((V(2) * kPolar) * pChi);
-            chi = Vector512.ConditionalSelect(polar, chiNew, chi);
-            pChi = Vector512.ConditionalSelect(polar, pChiNew, pChi);
-            projection = Vector512.Max(Vector512.Abs(g), Vector512.Abs(gPolar));
+            (TLanes sin, TLanes cos) = DetMath.SinCos(chi);
+            TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
+            TLanes c2 = cos * cos;
+            TLanes lambdaTerm = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), (c.Lambda2 * c2) * inverseSin2);
+            TLanes theta = (c.Eta + (c.A2 * c2)) - lambdaTerm;
+            TLanes dTheta = V(2) * PolarForce(c, sin, cos, inverseSin2);
+            TLanes gPolar = (pChi * pChi) - theta;
+            TLanes normPolar2 = (dTheta * dTheta) + ((V(4) * pChi) * pChi);
+            TLanes polar = TLanes.Greater(normPolar2, TLanes.Create(0)) & IsFinite(gPolar) & IsFinite(normPolar2);
+            TLanes kPolar = gPolar / normPolar2;
+            TLanes chiNew = chi + (kPolar * dTheta);
+            TLanes pChiNew = pChi - ((V(2) * kPolar) * pChi);
+            chi = TLanes.Select(polar, chiNew, chi);
+            pChi = TLanes.Select(polar, pChiNew, pChi);
+            projection = TLanes.Max(TLanes.Abs(g), TLanes.Abs(gPolar));
         }
 
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static Vector512<double> IsFinite(Vector512<double> x) => Vector512.LessThan(Vector512.Abs(x), V(double.PositiveInfinity));
+        private static TLanes IsFinite(TLanes x) => TLanes.Less(TLanes.Abs(x), V(double.PositiveInfinity));
     }
 }

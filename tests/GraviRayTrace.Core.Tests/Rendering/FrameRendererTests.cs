@@ -54,26 +54,27 @@ public class FrameRendererTests
     }
 
     [Theory]
-    [InlineData(QualityMode.Low)]
-    [InlineData(QualityMode.Medium)]
-    [InlineData(QualityMode.High)]
-    [InlineData(QualityMode.UltraHigh)]
-    public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality)
+    [InlineData(QualityMode.Low, GraviRayTrace.Tracing.RayTracer.PacketWidth.One512)]
+    [InlineData(QualityMode.Medium, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.One512)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
+    [InlineData(QualityMode.UltraHigh, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
+    public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality, GraviRayTrace.Tracing.RayTracer.PacketWidth width)
     {
         // A frame of the 2015 path with the shadow's edge, the disc and the sky, one ray at a time and in packets
-        // (forced, so it runs in software where the machine has no AVX-512), and with the report's counts.
+        // (forced to a width, in software where the machine lacks it), and with the report's counts.
         SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift }, 5000, 25);
         var settings = new RenderSettings(48, 36, quality, Threads: 2);
         Frame scalar = new FrameRenderer(scene, settings with { Packets = false }, s_sky, s_disc).Render();
         Frame packed;
-        GraviRayTrace.Tracing.RayTracer.PacketsForced = true;
+        GraviRayTrace.Tracing.RayTracer.ForcedWidth = width;
         try
         {
             packed = new FrameRenderer(scene, settings, s_sky, s_disc).Render();
         }
         finally
         {
-            GraviRayTrace.Tracing.RayTracer.PacketsForced = false;
+            GraviRayTrace.Tracing.RayTracer.ForcedWidth = null;
         }
 
         Assert.Equal(scalar.Report.Rays, packed.Report.Rays);

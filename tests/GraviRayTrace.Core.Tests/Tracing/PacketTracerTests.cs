@@ -1,6 +1,5 @@
 using System;
 using System.Collections.Generic;
-using System.Runtime.Intrinsics;
 using GraviRayTrace.Numerics;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
@@ -14,8 +13,38 @@ public class PacketTracerTests
 {
     public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera" };
 
+    public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.One512, RayTracer.PacketWidth.Two256 };
+
+    public static TheoryData<RayTracer.PacketWidth, string> WidthsAndClasses()
+    {
+        var data = new TheoryData<RayTracer.PacketWidth, string>();
+        foreach (RayTracer.PacketWidth width in Widths)
+        {
+            foreach (string name in Classes)
+            {
+                data.Add(width, name);
+            }
+        }
+
+        return data;
+    }
+
     [Fact]
-    public void VectorSinCosIsTheScalarOneBitForBit()
+    public void VectorSinCosIsTheScalarOneBitForBitInEveryWidth()
+    {
+        SinCosBits<Lanes512>();
+        SinCosBits<Lanes256>();
+    }
+
+    [Fact]
+    public void VectorInverseFifthRootIsTheScalarOneBitForBitInEveryWidth()
+    {
+        InverseFifthRootBits<Lanes512>();
+        InverseFifthRootBits<Lanes256>();
+    }
+
+    private static void SinCosBits<TLanes>()
+        where TLanes : struct, ILanes<TLanes>
     {
         var random = new Random(1216);
         var xs = new List<double> { 0, -0.0, 1e-300, -1e-12, 7.450580596923828e-9, 7.45e-9, Math.PI / 4, -Math.PI / 4, Math.BitIncrement(Math.PI / 4), Math.PI / 2, Math.PI, 3 * Math.PI / 2, 2 * Math.PI, 823549.6, 823549.7, 1e7, double.NaN, double.PositiveInfinity, double.NegativeInfinity };
@@ -35,7 +64,7 @@ public class PacketTracerTests
             xs.Add((random.NextDouble() - 0.5) * 2 * scale);
         }
 
-        Span<double> lanes = stackalloc double[8];
+        double[] lanes = new double[8], sins = new double[8], coses = new double[8];
         for (int start = 0; start < xs.Count; start += 8)
         {
             for (int l = 0; l < 8; l++)
@@ -43,18 +72,20 @@ public class PacketTracerTests
                 lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
 
-            (Vector512<double> sin, Vector512<double> cos) = DetMath.SinCos(Vector512.Create((ReadOnlySpan<double>)lanes));
+            (TLanes sin, TLanes cos) = DetMath.SinCos(TLanes.Load(ref lanes[0]));
+            TLanes.Store(sin, ref sins[0]);
+            TLanes.Store(cos, ref coses[0]);
             for (int l = 0; l < 8; l++)
             {
                 (double s, double c) = DetMath.SinCos(lanes[l]);
-                Assert.True(BitConverter.DoubleToInt64Bits(s) == BitConverter.DoubleToInt64Bits(sin.GetElement(l)), $"sin({lanes[l]:R}): {s:R} scalar, {sin.GetElement(l):R} vector");
-                Assert.True(BitConverter.DoubleToInt64Bits(c) == BitConverter.DoubleToInt64Bits(cos.GetElement(l)), $"cos({lanes[l]:R}): {c:R} scalar, {cos.GetElement(l):R} vector");
+                Assert.True(BitConverter.DoubleToInt64Bits(s) == BitConverter.DoubleToInt64Bits(sins[l]), $"{typeof(TLanes).Name}: sin({lanes[l]:R}): {s:R} scalar, {sins[l]:R} vector");
+                Assert.True(BitConverter.DoubleToInt64Bits(c) == BitConverter.DoubleToInt64Bits(coses[l]), $"{typeof(TLanes).Name}: cos({lanes[l]:R}): {c:R} scalar, {coses[l]:R} vector");
             }
         }
     }
 
-    [Fact]
-    public void VectorInverseFifthRootIsTheScalarOneBitForBit()
+    private static void InverseFifthRootBits<TLanes>()
+        where TLanes : struct, ILanes<TLanes>
     {
         var random = new Random(5);
         var xs = new List<double> { 0, 1, 0.5, 1e-300, 2.2250738585072014E-308, double.Epsilon, 1e-30, 32, 3.2e7, double.PositiveInfinity, double.NaN, 0.9999999999999999 };
@@ -63,7 +94,7 @@ public class PacketTracerTests
             xs.Add(random.NextDouble() * Math.Pow(10, random.Next(-40, 3)));
         }
 
-        Span<double> lanes = stackalloc double[8];
+        double[] lanes = new double[8], roots = new double[8], flags = new double[8];
         int flagged = 0;
         for (int start = 0; start < xs.Count; start += 8)
         {
@@ -72,10 +103,11 @@ public class PacketTracerTests
                 lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
 
-            Vector512<double> root = DetMath.InverseFifthRoot(Vector512.Create((ReadOnlySpan<double>)lanes), out Vector512<double> scalar);
+            TLanes.Store(DetMath.InverseFifthRoot(TLanes.Load(ref lanes[0]), out TLanes scalar), ref roots[0]);
+            TLanes.Store(scalar, ref flags[0]);
             for (int l = 0; l < 8; l++)
             {
-                if (scalar.GetElement(l) != 0)
+                if (BitConverter.DoubleToInt64Bits(flags[l]) != 0)
                 {
                     // Subnormal: the caller takes the scalar function.
                     Assert.True(lanes[l] < 2.2250738585072014E-308, $"{lanes[l]:R} was flagged");
@@ -84,7 +116,7 @@ public class PacketTracerTests
                 }
 
                 double expected = DetMath.InverseFifthRoot(lanes[l]);
-                Assert.True(BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(root.GetElement(l)), $"{lanes[l]:R}: {expected:R} scalar, {root.GetElement(l):R} vector");
+                Assert.True(BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(roots[l]), $"{typeof(TLanes).Name}: {lanes[l]:R}: {expected:R} scalar, {roots[l]:R} vector");
             }
         }
 
@@ -92,8 +124,8 @@ public class PacketTracerTests
     }
 
     [Theory]
-    [MemberData(nameof(Classes))]
-    public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(string name)
+    [MemberData(nameof(WidthsAndClasses))]
+    public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(RayTracer.PacketWidth width, string name)
     {
         (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class(name);
         var scalar = new RayResult[starts.Length];
@@ -103,7 +135,7 @@ public class PacketTracerTests
             scalar[i] = RayTracer.Trace(starts[i], bounds, settings);
         }
 
-        RayTracer.TracePackets(starts, bounds, settings, packed);
+        RayTracer.TracePackets(starts, bounds, settings, packed, width);
         var outcomes = new HashSet<RayOutcome>();
         for (int i = 0; i < starts.Length; i++)
         {
@@ -120,7 +152,7 @@ public class PacketTracerTests
         }
 
         var again = new RayResult[n];
-        RayTracer.TracePackets(reversed, bounds, settings, again);
+        RayTracer.TracePackets(reversed, bounds, settings, again, width);
         for (int i = 0; i < n; i++)
         {
             AssertSameBits(scalar[n - 1 - i], again[i], $"{name} ray {n - 1 - i} reordered");
@@ -129,13 +161,14 @@ public class PacketTracerTests
         Assert.True(name != "camera" || outcomes.Count >= 3, "the camera class should reach the sky, the disc and the horizon");
     }
 
-    [Fact]
-    public void AStepBudgetAndAnUndeterminedRayEndTheSameWay()
+    [Theory]
+    [MemberData(nameof(Widths))]
+    public void AStepBudgetAndAnUndeterminedRayEndTheSameWay(RayTracer.PacketWidth width)
     {
         (RayStart[] starts, TraceBounds bounds, _) = Class("near-critical");
         TraceSettings settings = TraceSettings.Default with { MaxSteps = 30 };
         var packed = new RayResult[starts.Length];
-        RayTracer.TracePackets(starts, bounds, settings, packed);
+        RayTracer.TracePackets(starts, bounds, settings, packed, width);
         int undetermined = 0;
         for (int i = 0; i < starts.Length; i++)
         {
@@ -147,14 +180,15 @@ public class PacketTracerTests
         Assert.True(undetermined > 10, $"{undetermined} rays ran out of steps");
     }
 
-    [Fact]
-    public void PacketsAllocateNothing()
+    [Theory]
+    [MemberData(nameof(Widths))]
+    public void PacketsAllocateNothing(RayTracer.PacketWidth width)
     {
         (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class("camera");
         var results = new RayResult[starts.Length];
-        RayTracer.TracePackets(starts, bounds, settings, results); // JIT and first-use allocations
+        RayTracer.TracePackets(starts, bounds, settings, results, width); // JIT and first-use allocations
         long before = GC.GetAllocatedBytesForCurrentThread();
-        RayTracer.TracePackets(starts, bounds, settings, results);
+        RayTracer.TracePackets(starts, bounds, settings, results, width);
         long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
         Assert.Equal(0, allocated);
     }
