@@ -78,14 +78,20 @@ public static partial class DetMath
         // C# integer division truncates toward zero, as Truncate does; e / 5 is exact or far from a whole number.
         TLanes k = TLanes.Truncate((bits - TLanes.Create(1023)) / TLanes.Create(5.0));
         TLanes y = TLanes.Pow2(TLanes.Select(special | scalar, zero, k));
+        // A lane that alternates between two neighbours ends with the value of the 60th step, as the scalar loop.
         TLanes done = special | scalar;
         TLanes five = TLanes.Create(5.0);
+        TLanes previous = TLanes.Create(double.NaN);
         for (int i = 0; i < 60 && !TLanes.All(done); i++)
         {
             TLanes yn1 = ((y * y) * y) * y;
             TLanes next = y - (((yn1 * y) - x) / (five * yn1));
-            done |= TLanes.Equal(next, y);
-            y = TLanes.Select(done, y, next);
+            TLanes converged = TLanes.Equal(next, y);
+            TLanes cycle = TLanes.Equal(next, previous) & ~converged;
+            TLanes stepped = TLanes.Select(cycle, (61 - i) % 2 == 0 ? previous : y, TLanes.Select(converged, y, next));
+            previous = y;
+            y = TLanes.Select(done, y, stepped);
+            done |= converged | cycle;
         }
 
         return TLanes.Create(1) / TLanes.Select(special, x, y);

@@ -260,9 +260,11 @@ public static partial class DetMath
             return x;
         }
 
-        // Start within a factor 2 from the binary exponent, then Newton y <- y - (y^n - x) / (n y^(n-1)).
+        // Start within a factor 2 from the binary exponent, then Newton y <- y - (y^n - x) / (n y^(n-1)), at most 60
+        // steps, until a step changes nothing.
         int e = Math.ILogB(x);
         double y = Math.ScaleB(1.0, e / n);
+        double previous = double.NaN;
         for (int i = 0; i < 60; i++)
         {
             double yn1 = n == 3 ? y * y : y * y * y * y;
@@ -272,6 +274,14 @@ public static partial class DetMath
                 break;
             }
 
+            if (next == previous)
+            {
+                // Rounding has the iteration alternate between two neighbours (for about 8 % of fifth roots): it
+                // would run to the 60th step. That step's value, known now by the parity, ends it early.
+                return (61 - i) % 2 == 0 ? previous : y;
+            }
+
+            previous = y;
             y = next;
         }
 

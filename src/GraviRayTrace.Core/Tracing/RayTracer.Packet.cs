@@ -67,7 +67,7 @@ public static partial class RayTracer
     /// Gets or sets the width packets are forced to (null: the machine's), in software where the machine lacks it: for
     /// tests of whole renders and for benchmarks of both widths. Results do not depend on it.
     /// </summary>
-    internal static PacketWidth? ForcedWidth { get; set; }
+    public static PacketWidth? ForcedWidth { get; set; }
 
     /// <summary>Gets the width the renderer's packets run in.</summary>
     public static PacketWidth Width => ForcedWidth ?? MachineWidth;
@@ -145,12 +145,46 @@ public static partial class RayTracer
         public double HTry;
         public double StepCap;
         public double HTaken;
-        public bool Trying;
+        public LaneMode Mode;
         public bool Commit;
+        public bool EventPending;
+
+        // FirstEvent's progress through the flagged events: the next to consider, the first found so far.
+        public EventFlags Flags;
+        public int Candidate;
+        public EventKind Kind;
+        public double TEvent;
+
+        // Locate's iteration for the event being located.
+        public EventKind Locating;
+        public int X;
+        public int P;
+        public double Target;
+        public double Lo;
+        public double Hi;
+        public double GLo;
+        public double T;
+        public int Iteration;
         public long Evaluations;
         public int Accepted;
         public int Rejected;
         public double MaxProjection;
+    }
+
+    /// <summary>Where a lane is in the scalar tracer's loop, that is, what its next packet step is for.</summary>
+    private enum LaneMode
+    {
+        /// <summary>At the top of the loop: the budget, then a new trial step.</summary>
+        Idle,
+
+        /// <summary>TryAdvance's trial (retried after a rejection).</summary>
+        Trying,
+
+        /// <summary>Locate's step to t, for the event being located.</summary>
+        Locating,
+
+        /// <summary>FirstEvent's result: the step to the first event, then its commit and the event.</summary>
+        Final,
     }
 
     [InlineArray(Lanes)]
@@ -244,7 +278,7 @@ public static partial class RayTracer
                 for (int l = 0; l < Lanes; l++)
                 {
                     ref LaneRay lane = ref _lanes[l];
-                    if (lane.Ray < 0 || lane.Trying)
+                    if (lane.Ray < 0 || lane.Mode != LaneMode.Idle)
                     {
                         continue;
                     }
@@ -252,7 +286,7 @@ public static partial class RayTracer
                     if (lane.Accepted >= settings.MaxSteps)
                     {
                         Finish(l, UndeterminedReason.StepBudget, starts, bounds, settings, results, ref active);
-                        if (_lanes[l].Ray < 0 || _lanes[l].Trying)
+                        if (_lanes[l].Ray < 0 || _lanes[l].Mode != LaneMode.Idle)
                         {
                             continue;
                         }
@@ -261,17 +295,24 @@ public static partial class RayTracer
                     ref LaneRay now = ref _lanes[l];
                     double limit = Math.Min(now.StepCap, control.MaxStep);
                     now.HTry = Math.Min(now.H, limit);
-                    now.Trying = true;
+                    now.Mode = LaneMode.Trying;
                 }
 
+                // Every lane steps from its committed state: a trial, a step of event location, or the step to the event.
                 for (int l = 0; l < Lanes; l++)
                 {
-                    _hTry[l] = _lanes[l].Ray < 0 ? 0 : _lanes[l].HTry;
+                    ref LaneRay lane = ref _lanes[l];
+                    _hTry[l] = lane.Ray < 0 ? 0 : lane.Mode switch
+                    {
+                        LaneMode.Locating => lane.T,
+                        LaneMode.Final => lane.TEvent,
+                        _ => lane.HTry,
+                    };
                 }
 
                 StepExact(control);
 
-                bool anyCommit = false;
+                bool anyCommit = false, anyEvent = false;
                 for (int l = 0; l < Lanes; l++)
                 {
                     ref LaneRay lane = ref _lanes[l];
@@ -281,6 +322,25 @@ public static partial class RayTracer
                     }
 
                     lane.Evaluations += 5;
+                    if (lane.Mode == LaneMode.Locating)
+                    {
+                        LocateStep(l, bounds);
+                        anyCommit |= lane.Commit;
+                        continue;
+                    }
+
+                    if (lane.Mode == LaneMode.Final)
+                    {
+                        // OnEventScalar's StepExact(tEvent), then Commit, then OnEvent (after the packet's commit).
+                        lane.HTaken = lane.TEvent;
+                        lane.Mode = LaneMode.Idle;
+                        lane.Commit = true;
+                        lane.EventPending = true;
+                        anyCommit = true;
+                        anyEvent = true;
+                        continue;
+                    }
+
                     double err = _error[l];
                     if (err <= 1.0)
                     {
@@ -292,7 +352,7 @@ public static partial class RayTracer
                             : Math.Min(StepControl.MaxGrowth, Math.Max(1.0, _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err) : _growth[l]));
                         lane.H = hTry * growth;
                         lane.HTaken = hTry;
-                        lane.Trying = false;
+                        lane.Mode = LaneMode.Idle;
                         if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
                         {
                             lane.Progress.ExtraRejections++;
@@ -305,14 +365,21 @@ public static partial class RayTracer
                             continue;
                         }
 
-                        if (!new EventFlags(_y[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.Chi][l], lane.Progress, bounds).Any)
+                        var flags = new EventFlags(_y[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.Chi][l], lane.Progress, bounds);
+                        if (!flags.Any)
                         {
                             lane.Commit = true;
                             anyCommit = true;
                             continue;
                         }
 
-                        OnEventScalar(l, starts, bounds, settings, results, ref active);
+                        // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
+                        lane.Flags = flags;
+                        lane.Candidate = 0;
+                        lane.Kind = EventKind.None;
+                        lane.TEvent = double.PositiveInfinity;
+                        NextCandidate(l, bounds);
+                        anyCommit |= lane.Commit;
                         continue;
                     }
 
@@ -322,7 +389,7 @@ public static partial class RayTracer
                     if (!(lane.HTry >= control.MinStep))
                     {
                         lane.H = lane.HTry;
-                        lane.Trying = false;
+                        lane.Mode = LaneMode.Idle;
                         Finish(l, UndeterminedReason.StepUnderflow, starts, bounds, settings, results, ref active);
                     }
                 }
@@ -331,6 +398,139 @@ public static partial class RayTracer
                 {
                     CommitMarked();
                 }
+
+                if (anyEvent)
+                {
+                    for (int l = 0; l < Lanes; l++)
+                    {
+                        if (_lanes[l].Ray >= 0 && _lanes[l].EventPending)
+                        {
+                            _lanes[l].EventPending = false;
+                            HandleEvent(l, starts, bounds, settings, results, ref active);
+                        }
+                    }
+                }
+            }
+        }
+
+        /// <summary>
+        /// FirstEvent's loop over the flagged events, from the lane's next candidate: starts Locate on the next flagged
+        /// one (leaving the lane to step to its first t), or, when none is left, sets up the step to the first event
+        /// found (or, as the scalar loop does when no located time is finite, marks the proposal for commit).
+        /// </summary>
+        private void NextCandidate(int l, in TraceBounds bounds)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            while (lane.Candidate < 6)
+            {
+                int candidate = lane.Candidate++;
+                (bool flagged, EventCoordinate coordinate, double target, EventKind kind) = candidate switch
+                {
+                    0 => (lane.Flags.Escape, KerrPhotonSystem.Radial, 0.0, EventKind.Escape),
+                    1 => (lane.Flags.Horizon, KerrPhotonSystem.Radial, bounds.UStop, EventKind.Horizon),
+                    2 => (lane.Flags.Equator, KerrPhotonSystem.Polar, HalfPi, EventKind.Equator),
+                    3 => (lane.Flags.Pole, KerrPhotonSystem.Polar, 0.0, EventKind.Pole),
+                    4 => (lane.Flags.OuterEdge, KerrPhotonSystem.Radial, lane.Flags.UOuter, EventKind.DiscEdge),
+                    _ => (lane.Flags.InnerEdge, KerrPhotonSystem.Radial, lane.Flags.UInner, EventKind.DiscEdge),
+                };
+                if (!flagged)
+                {
+                    continue;
+                }
+
+                // Locate's start. Its gHi is what the last step proposed (the trial, or the last event's located
+                // step: locating overwrites the proposal, in the scalar tracer too).
+                int x = coordinate.Coordinate;
+                double lo = 0, hi = lane.HTaken;
+                double gLo = _y[x][l] - target;
+                double gHi = _yNew[x][l] - target;
+                if (gLo == 0)
+                {
+                    Consider(ref lane, 0, kind);
+                    continue;
+                }
+
+                lane.Locating = kind;
+                lane.X = x;
+                lane.P = coordinate.Momentum;
+                lane.Target = target;
+                lane.Lo = lo;
+                lane.Hi = hi;
+                lane.GLo = gLo;
+                lane.T = gLo == gHi ? hi : lo + ((hi - lo) * gLo / (gLo - gHi));
+                lane.Iteration = 0;
+                lane.Mode = LaneMode.Locating;
+                return;
+            }
+
+            if (lane.Kind == EventKind.None)
+            {
+                // OnEventScalar when no located time is finite (a NaN step): commit and go on.
+                lane.Mode = LaneMode.Idle;
+                lane.Commit = true;
+                return;
+            }
+
+            lane.Mode = LaneMode.Final;
+        }
+
+        /// <summary>One iteration of Locate after its step to t: bracket, Newton, convergence.</summary>
+        private void LocateStep(int l, in TraceBounds bounds)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            double t = lane.T;
+            double g = _yNew[lane.X][l] - lane.Target;
+            double slope = _yNew[lane.P][l];
+            if (g == 0)
+            {
+                Located(l, t, bounds);
+                return;
+            }
+
+            if ((g > 0) == (lane.GLo > 0))
+            {
+                lane.Lo = t;
+                lane.GLo = g;
+            }
+            else
+            {
+                lane.Hi = t;
+            }
+
+            double next = t - (g / slope);
+            if (!(next > lane.Lo && next < lane.Hi))
+            {
+                next = 0.5 * (lane.Lo + lane.Hi);
+            }
+
+            if (Math.Abs(next - t) <= 4 * double.Epsilon + (2e-16 * Math.Abs(t)) || lane.Hi - lane.Lo <= 2e-16 * lane.Hi)
+            {
+                Located(l, next, bounds);
+                return;
+            }
+
+            lane.T = next;
+            if (++lane.Iteration >= 40)
+            {
+                Located(l, next, bounds);
+            }
+        }
+
+        /// <summary>Locate's result for the event being located, then FirstEvent's next candidate.</summary>
+        private void Located(int l, double t, in TraceBounds bounds)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            Consider(ref lane, t, lane.Locating);
+            NextCandidate(l, bounds);
+        }
+
+        /// <summary>Consider's update: the earliest located time so far, and its event.</summary>
+        private static void Consider(ref LaneRay lane, double t, EventKind kind)
+        {
+            if (t < lane.TEvent)
+            {
+                lane.TEvent = t;
+                lane.Kind = kind;
             }
         }
 
@@ -420,29 +620,13 @@ public static partial class RayTracer
             return integrator;
         }
 
-        /// <summary>The scalar tracer's event step for one lane: locate, step there, commit, handle.</summary>
-        private void OnEventScalar(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
+        /// <summary>OnEventScalar's last part, for a lane whose step to its event is committed: the event itself.</summary>
+        private void HandleEvent(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
             var integrator = Resume(l, bounds, settings);
             ref LaneRay lane = ref _lanes[l];
-            EventKind kind = FirstEvent(ref integrator, lane.Progress, bounds, lane.HTaken, out double tEvent);
             NoRayObserver none = default;
-            RayResult? result;
-            if (kind == EventKind.None)
-            {
-                // As the scalar loop does when no located time is finite (a NaN step): commit and go on.
-                integrator.Commit();
-                lane.Progress.Mino += lane.HTaken;
-                result = null;
-            }
-            else
-            {
-                integrator.StepExact(tEvent);
-                integrator.Commit();
-                lane.Progress.Mino += tEvent;
-                result = OnEvent(ref integrator, ref lane.Progress, ref none, bounds, kind);
-            }
-
+            RayResult? result = OnEvent(ref integrator, ref lane.Progress, ref none, bounds, lane.Kind);
             if (result is RayResult done)
             {
                 results[lane.Ray] = done;

@@ -96,6 +96,44 @@ public class DetMathTests
     }
 
     [Fact]
+    public void RootsEndedAtATwoCycleAreTheSixtyStepLoopsBitForBit()
+    {
+        // The roots end early where Newton alternates between two neighbours; the loop run to its 60 steps is the
+        // reference. Step sequences, and so every image, depend on these bits.
+        var random = new Random(60);
+        int cycled = 0;
+        for (int i = 0; i < 40_000; i++)
+        {
+            double x = Math.Pow(10, -12 + (14 * random.NextDouble()));
+            (double fifth, bool fifthCycled) = FullLoopRoot(x, 5);
+            (double cube, bool cubeCycled) = FullLoopRoot(x, 3);
+            cycled += (fifthCycled ? 1 : 0) + (cubeCycled ? 1 : 0);
+            Assert.True(BitConverter.DoubleToInt64Bits(1.0 / fifth) == BitConverter.DoubleToInt64Bits(DetMath.InverseFifthRoot(x)), $"fifth root of {x:R}");
+            Assert.True(BitConverter.DoubleToInt64Bits(cube) == BitConverter.DoubleToInt64Bits(DetMath.Cbrt(x)), $"cube root of {x:R}");
+        }
+
+        Assert.True(cycled > 1000, $"only {cycled} inputs alternated");
+    }
+
+    private static (double Root, bool Cycled) FullLoopRoot(double x, int n)
+    {
+        double y = Math.ScaleB(1.0, Math.ILogB(x) / n);
+        for (int i = 0; i < 60; i++)
+        {
+            double yn1 = n == 3 ? y * y : y * y * y * y;
+            double next = y - (((yn1 * y) - x) / (n * yn1));
+            if (next == y)
+            {
+                return (y, false);
+            }
+
+            y = next;
+        }
+
+        return (y, true);
+    }
+
+    [Fact]
     public void ExpAndLogAgreeWithTheRuntimeWithinOneUlp()
     {
         var random = new Random(7);
