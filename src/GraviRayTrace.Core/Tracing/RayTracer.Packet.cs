@@ -3,6 +3,7 @@ using System.Runtime.CompilerServices;
 using System.Runtime.Intrinsics;
 using GraviRayTrace.Numerics;
 using GraviRayTrace.Spacetime;
+using CA = GraviRayTrace.Numerics.CashKarpIntegrator<GraviRayTrace.Spacetime.KerrPhotonSystem, GraviRayTrace.Spacetime.KerrState>;
 
 namespace GraviRayTrace.Tracing;
 
@@ -253,6 +254,11 @@ public static partial class RayTracer
         private LaneState _y;
         private LaneState _dydt;
         private LaneState _yNew;
+        private LaneState _k2;
+        private LaneState _k3;
+        private LaneState _k4;
+        private LaneState _k5;
+        private LaneState _k6;
         private LaneDoubles _hTry;
         private LaneDoubles _error;
         private LaneDoubles _growth;
@@ -660,77 +666,127 @@ public static partial class RayTracer
         /// <see cref="CashKarpIntegrator{TSystem, TState}.StepExact"/> on every lane with its own step: the proposal
         /// and the error norm.
         /// </summary>
+        /// <remarks>
+        /// One method per stage, each reading its inputs from the packet: so every one stays small enough for the JIT
+        /// to inline all of its lane operations (one method for all six stages made it give up and call them).
+        /// </remarks>
         private void StepExact(in StepControl control)
         {
             var c = new VectorConstants<TLanes>(ref _constants);
+            Stage2(c);
+            Stage3(c);
+            Stage4(c);
+            Stage5(c);
+            Stage6(c);
+            Proposal(control);
+        }
+
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void Stage2(in VectorConstants<TLanes> c)
+        {
+            TLanes hA21 = Load<TLanes>(ref _hTry) * V(CA.A21);
+            Evaluate(
+                c,
+                Load<TLanes>(ref _y[0]) + (hA21 * Load<TLanes>(ref _dydt[0])),
+                Load<TLanes>(ref _y[1]) + (hA21 * Load<TLanes>(ref _dydt[1])),
+                Load<TLanes>(ref _y[2]) + (hA21 * Load<TLanes>(ref _dydt[2])),
+                Load<TLanes>(ref _y[3]) + (hA21 * Load<TLanes>(ref _dydt[3])),
+                out TLanes k0,
+                out TLanes k1,
+                out TLanes k2,
+                out TLanes k3,
+                out _);
+            Store(k0, ref _k2[0]);
+            Store(k1, ref _k2[1]);
+            Store(k2, ref _k2[2]);
+            Store(k3, ref _k2[3]);
+        }
+
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void Stage3(in VectorConstants<TLanes> c)
+        {
+            TLanes h = Load<TLanes>(ref _hTry), a31 = V(CA.A31), a32 = V(CA.A32);
+            Evaluate(
+                c,
+                Load<TLanes>(ref _y[0]) + (h * ((a31 * Load<TLanes>(ref _dydt[0])) + (a32 * Load<TLanes>(ref _k2[0])))),
+                Load<TLanes>(ref _y[1]) + (h * ((a31 * Load<TLanes>(ref _dydt[1])) + (a32 * Load<TLanes>(ref _k2[1])))),
+                Load<TLanes>(ref _y[2]) + (h * ((a31 * Load<TLanes>(ref _dydt[2])) + (a32 * Load<TLanes>(ref _k2[2])))),
+                Load<TLanes>(ref _y[3]) + (h * ((a31 * Load<TLanes>(ref _dydt[3])) + (a32 * Load<TLanes>(ref _k2[3])))),
+                out TLanes k0,
+                out TLanes k1,
+                out TLanes k2,
+                out TLanes k3,
+                out TLanes k4);
+            StoreStage(ref _k3, k0, k1, k2, k3, k4);
+        }
+
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void Stage4(in VectorConstants<TLanes> c)
+        {
+            TLanes h = Load<TLanes>(ref _hTry), a41 = V(CA.A41), a42 = V(CA.A42), a43 = V(CA.A43);
+            Evaluate(
+                c,
+                Load<TLanes>(ref _y[0]) + (h * (((a41 * Load<TLanes>(ref _dydt[0])) + (a42 * Load<TLanes>(ref _k2[0]))) + (a43 * Load<TLanes>(ref _k3[0])))),
+                Load<TLanes>(ref _y[1]) + (h * (((a41 * Load<TLanes>(ref _dydt[1])) + (a42 * Load<TLanes>(ref _k2[1]))) + (a43 * Load<TLanes>(ref _k3[1])))),
+                Load<TLanes>(ref _y[2]) + (h * (((a41 * Load<TLanes>(ref _dydt[2])) + (a42 * Load<TLanes>(ref _k2[2]))) + (a43 * Load<TLanes>(ref _k3[2])))),
+                Load<TLanes>(ref _y[3]) + (h * (((a41 * Load<TLanes>(ref _dydt[3])) + (a42 * Load<TLanes>(ref _k2[3]))) + (a43 * Load<TLanes>(ref _k3[3])))),
+                out TLanes k0,
+                out TLanes k1,
+                out TLanes k2,
+                out TLanes k3,
+                out TLanes k4);
+            StoreStage(ref _k4, k0, k1, k2, k3, k4);
+        }
+
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void Stage5(in VectorConstants<TLanes> c)
+        {
+            TLanes h = Load<TLanes>(ref _hTry), a51 = V(CA.A51), a52 = V(CA.A52), a53 = V(CA.A53), a54 = V(CA.A54);
+            Evaluate(
+                c,
+                Load<TLanes>(ref _y[0]) + (h * ((((a51 * Load<TLanes>(ref _dydt[0])) + (a52 * Load<TLanes>(ref _k2[0]))) + (a53 * Load<TLanes>(ref _k3[0]))) + (a54 * Load<TLanes>(ref _k4[0])))),
+                Load<TLanes>(ref _y[1]) + (h * ((((a51 * Load<TLanes>(ref _dydt[1])) + (a52 * Load<TLanes>(ref _k2[1]))) + (a53 * Load<TLanes>(ref _k3[1]))) + (a54 * Load<TLanes>(ref _k4[1])))),
+                Load<TLanes>(ref _y[2]) + (h * ((((a51 * Load<TLanes>(ref _dydt[2])) + (a52 * Load<TLanes>(ref _k2[2]))) + (a53 * Load<TLanes>(ref _k3[2]))) + (a54 * Load<TLanes>(ref _k4[2])))),
+                Load<TLanes>(ref _y[3]) + (h * ((((a51 * Load<TLanes>(ref _dydt[3])) + (a52 * Load<TLanes>(ref _k2[3]))) + (a53 * Load<TLanes>(ref _k3[3]))) + (a54 * Load<TLanes>(ref _k4[3])))),
+                out TLanes k0,
+                out TLanes k1,
+                out TLanes k2,
+                out TLanes k3,
+                out TLanes k4);
+            StoreStage(ref _k5, k0, k1, k2, k3, k4);
+        }
+
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void Stage6(in VectorConstants<TLanes> c)
+        {
+            TLanes h = Load<TLanes>(ref _hTry), a61 = V(CA.A61), a62 = V(CA.A62), a63 = V(CA.A63), a64 = V(CA.A64), a65 = V(CA.A65);
+            Evaluate(
+                c,
+                Load<TLanes>(ref _y[0]) + (h * (((((a61 * Load<TLanes>(ref _dydt[0])) + (a62 * Load<TLanes>(ref _k2[0]))) + (a63 * Load<TLanes>(ref _k3[0]))) + (a64 * Load<TLanes>(ref _k4[0]))) + (a65 * Load<TLanes>(ref _k5[0])))),
+                Load<TLanes>(ref _y[1]) + (h * (((((a61 * Load<TLanes>(ref _dydt[1])) + (a62 * Load<TLanes>(ref _k2[1]))) + (a63 * Load<TLanes>(ref _k3[1]))) + (a64 * Load<TLanes>(ref _k4[1]))) + (a65 * Load<TLanes>(ref _k5[1])))),
+                Load<TLanes>(ref _y[2]) + (h * (((((a61 * Load<TLanes>(ref _dydt[2])) + (a62 * Load<TLanes>(ref _k2[2]))) + (a63 * Load<TLanes>(ref _k3[2]))) + (a64 * Load<TLanes>(ref _k4[2]))) + (a65 * Load<TLanes>(ref _k5[2])))),
+                Load<TLanes>(ref _y[3]) + (h * (((((a61 * Load<TLanes>(ref _dydt[3])) + (a62 * Load<TLanes>(ref _k2[3]))) + (a63 * Load<TLanes>(ref _k3[3]))) + (a64 * Load<TLanes>(ref _k4[3]))) + (a65 * Load<TLanes>(ref _k5[3])))),
+                out TLanes k0,
+                out TLanes k1,
+                out TLanes k2,
+                out TLanes k3,
+                out TLanes k4);
+            StoreStage(ref _k6, k0, k1, k2, k3, k4);
+        }
+
+        /// <summary>The fifth-order proposal, the error norm and the growth root, from the six stages.</summary>
+        /// <remarks>Phi is not an input of the equations: its stage values are used only here, as in the scalar step.</remarks>
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void Proposal(in StepControl control)
+        {
             TLanes h = Load<TLanes>(ref _hTry);
-            TLanes y0 = Load<TLanes>(ref _y[0]), y1 = Load<TLanes>(ref _y[1]), y2 = Load<TLanes>(ref _y[2]), y3 = Load<TLanes>(ref _y[3]), y4 = Load<TLanes>(ref _y[4]);
-            TLanes k10 = Load<TLanes>(ref _dydt[0]), k11 = Load<TLanes>(ref _dydt[1]), k12 = Load<TLanes>(ref _dydt[2]), k13 = Load<TLanes>(ref _dydt[3]), k14 = Load<TLanes>(ref _dydt[4]);
-            TLanes a21 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A21);
-
-            TLanes hA21 = h * a21;
-            Evaluate(c, y0 + (hA21 * k10), y1 + (hA21 * k11), y2 + (hA21 * k12), y3 + (hA21 * k13), out TLanes k20, out TLanes k21, out TLanes k22, out TLanes k23, out _);
-
-            TLanes a31 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A31), a32 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A32);
-            Evaluate(
-                c,
-                y0 + (h * ((a31 * k10) + (a32 * k20))),
-                y1 + (h * ((a31 * k11) + (a32 * k21))),
-                y2 + (h * ((a31 * k12) + (a32 * k22))),
-                y3 + (h * ((a31 * k13) + (a32 * k23))),
-                out TLanes k30,
-                out TLanes k31,
-                out TLanes k32,
-                out TLanes k33,
-                out TLanes k34);
-
-            TLanes a41 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A41), a42 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A42), a43 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A43);
-            Evaluate(
-                c,
-                y0 + (h * (((a41 * k10) + (a42 * k20)) + (a43 * k30))),
-                y1 + (h * (((a41 * k11) + (a42 * k21)) + (a43 * k31))),
-                y2 + (h * (((a41 * k12) + (a42 * k22)) + (a43 * k32))),
-                y3 + (h * (((a41 * k13) + (a42 * k23)) + (a43 * k33))),
-                out TLanes k40,
-                out TLanes k41,
-                out TLanes k42,
-                out TLanes k43,
-                out TLanes k44);
-
-            TLanes a51 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A51), a52 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A52), a53 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A53), a54 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A54);
-            Evaluate(
-                c,
-                y0 + (h * ((((a51 * k10) + (a52 * k20)) + (a53 * k30)) + (a54 * k40))),
-                y1 + (h * ((((a51 * k11) + (a52 * k21)) + (a53 * k31)) + (a54 * k41))),
-                y2 + (h * ((((a51 * k12) + (a52 * k22)) + (a53 * k32)) + (a54 * k42))),
-                y3 + (h * ((((a51 * k13) + (a52 * k23)) + (a53 * k33)) + (a54 * k43))),
-                out TLanes k50,
-                out TLanes k51,
-                out TLanes k52,
-                out TLanes k53,
-                out TLanes k54);
-
-            TLanes a61 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A61), a62 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A62), a63 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A63), a64 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A64), a65 = V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.A65);
-            Evaluate(
-                c,
-                y0 + (h * (((((a61 * k10) + (a62 * k20)) + (a63 * k30)) + (a64 * k40)) + (a65 * k50))),
-                y1 + (h * (((((a61 * k11) + (a62 * k21)) + (a63 * k31)) + (a64 * k41)) + (a65 * k51))),
-                y2 + (h * (((((a61 * k12) + (a62 * k22)) + (a63 * k32)) + (a64 * k42)) + (a65 * k52))),
-                y3 + (h * (((((a61 * k13) + (a62 * k23)) + (a63 * k33)) + (a64 * k43)) + (a65 * k53))),
-                out TLanes k60,
-                out TLanes k61,
-                out TLanes k62,
-                out TLanes k63,
-                out TLanes k64);
-
-            // Phi is not an input of the equations: its stage values are used only here, as in the scalar step.
             TLanes norm = TLanes.Create(0);
             TLanes absolute = V(control.Absolute), relative = V(control.Relative);
-            Component(ref _yNew[0], ref norm, h, y0, k10, k30, k40, k50, k60, absolute, relative);
-            Component(ref _yNew[1], ref norm, h, y1, k11, k31, k41, k51, k61, absolute, relative);
-            Component(ref _yNew[2], ref norm, h, y2, k12, k32, k42, k52, k62, absolute, relative);
-            Component(ref _yNew[3], ref norm, h, y3, k13, k33, k43, k53, k63, absolute, relative);
-            Component(ref _yNew[4], ref norm, h, y4, k14, k34, k44, k54, k64, absolute, relative);
+            for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+            {
+                Component(ref _yNew[i], ref norm, h, Load<TLanes>(ref _y[i]), Load<TLanes>(ref _dydt[i]), Load<TLanes>(ref _k3[i]), Load<TLanes>(ref _k4[i]), Load<TLanes>(ref _k5[i]), Load<TLanes>(ref _k6[i]), absolute, relative);
+            }
+
             norm = TLanes.Select(TLanes.IsNaN(norm), V(double.PositiveInfinity), norm);
             Store(norm, ref _error);
 
@@ -744,12 +800,22 @@ public static partial class RayTracer
             }
         }
 
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        private static void StoreStage(ref LaneState k, TLanes k0, TLanes k1, TLanes k2, TLanes k3, TLanes k4)
+        {
+            Store(k0, ref k[0]);
+            Store(k1, ref k[1]);
+            Store(k2, ref k[2]);
+            Store(k3, ref k[3]);
+            Store(k4, ref k[4]);
+        }
+
         /// <summary>One component's fifth-order proposal and its share of the error norm, in the scalar order.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
         private static void Component(ref LaneDoubles proposed, ref TLanes norm, TLanes h, TLanes y, TLanes k1, TLanes k3, TLanes k4, TLanes k5, TLanes k6, TLanes absolute, TLanes relative)
         {
-            TLanes yNew = y + (h * ((((V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B1) * k1) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B3) * k3)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B4) * k4)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.B6) * k6)));
-            TLanes err = h * (((((V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E1) * k1) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E3) * k3)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E4) * k4)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E5) * k5)) + (V(CashKarpIntegrator<KerrPhotonSystem, KerrState>.E6) * k6));
+            TLanes yNew = y + (h * ((((V(CA.B1) * k1) + (V(CA.B3) * k3)) + (V(CA.B4) * k4)) + (V(CA.B6) * k6)));
+            TLanes err = h * (((((V(CA.E1) * k1) + (V(CA.E3) * k3)) + (V(CA.E4) * k4)) + (V(CA.E5) * k5)) + (V(CA.E6) * k6));
             TLanes scale = absolute + (relative * TLanes.Max(TLanes.Abs(y), TLanes.Abs(yNew)));
             norm = TLanes.Max(norm, TLanes.Abs(err) / scale);
             Store(yNew, ref proposed);
