@@ -29,7 +29,7 @@ public sealed class BenchCommand : Command
         film.Options.Add(FilmToleranceOption);
         film.Options.Add(FilmThreadsOption);
         film.Options.Add(FilmOutputOption);
-        film.Options.Add(FilmNoPacketsOption);
+        film.Options.Add(FilmPacketsOption);
         film.SetAction(ExecuteFilm);
         Subcommands.Add(film);
     }
@@ -46,8 +46,8 @@ public sealed class BenchCommand : Command
     /// <summary>Gets bench film's --threads.</summary>
     public Option<int> FilmThreadsOption { get; } = new("--threads") { Description = "Threads; 0 means all cores.", DefaultValueFactory = _ => 0 };
 
-    /// <summary>Gets bench film's --no-packets.</summary>
-    public Option<bool> FilmNoPacketsOption { get; } = new("--no-packets") { Description = "Trace one ray at a time (the images are the same; to compare speeds)." };
+    /// <summary>Gets bench film's --packets.</summary>
+    public Option<string> FilmPacketsOption { get; } = CreatePacketsOption();
 
     /// <summary>Gets bench film's --output.</summary>
     public Option<FileInfo?> FilmOutputOption { get; } = new("--output") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
@@ -60,6 +60,17 @@ public sealed class BenchCommand : Command
 
     /// <summary>Gets --runs.</summary>
     public Option<int> RunsOption { get; } = new("--runs") { Description = "Timed runs per setting (the median is reported).", DefaultValueFactory = _ => 3 };
+
+    private static Option<string> CreatePacketsOption()
+    {
+        var option = new Option<string>("--packets")
+        {
+            Description = "auto: packets in this machine's widest registers; 512 or 256: that width (in software where the processor lacks it); off: one ray at a time. The images are the same; this compares speeds.",
+            DefaultValueFactory = _ => "auto",
+        };
+        option.AcceptOnlyFromAmong("auto", "512", "256", "off");
+        return option;
+    }
 
     private int ExecuteFilm(ParseResult parse)
     {
@@ -98,10 +109,18 @@ public sealed class BenchCommand : Command
         int[] frames = FilmBench.Sample(Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames), count);
         output.WriteLine($"machine: {FilmBench.Machine()}");
         IReadOnlyList<FilmBenchRow> rows;
+        string packetsUsed;
         try
         {
-            bool packets = !parse.GetValue(FilmNoPacketsOption);
-            output.WriteLine($"packets: {(packets ? Tracing.RayTracer.PacketDescription : "off (--no-packets)")}");
+            string packetChoice = parse.GetValue(FilmPacketsOption)!;
+            bool packets = packetChoice != "off";
+            Tracing.RayTracer.ForcedWidth = packetChoice switch
+            {
+                "512" => Tracing.RayTracer.PacketWidth.One512,
+                "256" => Tracing.RayTracer.PacketWidth.Two256,
+                _ => null,
+            };
+            output.WriteLine($"packets: {(packets ? Tracing.RayTracer.PacketDescription : "off (--packets off)")}");
             rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
             {
                 string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
@@ -121,8 +140,13 @@ public sealed class BenchCommand : Command
         {
             throw new UsageException(e.Message, e);
         }
+        finally
+        {
+            packetsUsed = parse.GetValue(FilmPacketsOption) == "off" ? "off" : Tracing.RayTracer.PacketDescription;
+            Tracing.RayTracer.ForcedWidth = null;
+        }
 
-        string markdown = FilmBench.ToMarkdown(job, rows, threads, tolerance);
+        string markdown = FilmBench.ToMarkdown(job, rows, threads, tolerance, packetsUsed);
         output.WriteLine();
         output.Write(markdown);
         if (report is not null)

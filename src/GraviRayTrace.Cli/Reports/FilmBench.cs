@@ -95,8 +95,9 @@ public static class FilmBench
     /// <param name="rows">The rows.</param>
     /// <param name="threads">Threads used (0: all cores).</param>
     /// <param name="tolerance">The tolerance given, or null for the film's own.</param>
+    /// <param name="packets">What the rays were traced in.</param>
     /// <returns>Markdown.</returns>
-    public static string ToMarkdown(RenderJob job, IReadOnlyList<FilmBenchRow> rows, int threads, double? tolerance)
+    public static string ToMarkdown(RenderJob job, IReadOnlyList<FilmBenchRow> rows, int threads, double? tolerance, string packets)
     {
         ArgumentNullException.ThrowIfNull(job);
         ArgumentNullException.ThrowIfNull(rows);
@@ -104,7 +105,7 @@ public static class FilmBench
         double mean = rows.Average(r => r.Seconds);
         var text = new StringBuilder();
         text.Append(CultureInfo.InvariantCulture, $"Film bench: {Path.GetFileName(job.Path)} ({job.Generator.Name}), {job.Render.Width} x {job.Render.Height} {job.Render.Quality}, tolerance {(tolerance is double t ? t.ToString("0e0", CultureInfo.InvariantCulture) : job.BaseScene.Tolerance is double own ? own.ToString("0e0", CultureInfo.InvariantCulture) + " (the film's)" : "from each frame's pixels")}, {(threads == 0 ? Environment.ProcessorCount : threads)} threads\n");
-        text.Append(CultureInfo.InvariantCulture, $"Machine: {Machine()}\n\n");
+        text.Append(CultureInfo.InvariantCulture, $"Machine: {Machine()}\nPackets: {packets}\n\n");
         text.Append("| frame | r | tolerance | seconds | rays | rays/s | undetermined |\n|---|---|---|---|---|---|---|\n");
         foreach (FilmBenchRow r in rows)
         {

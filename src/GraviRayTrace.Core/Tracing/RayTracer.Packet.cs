@@ -59,8 +59,8 @@ public static partial class RayTracer
     /// <summary>Gets what the packets run in on this machine, for reports.</summary>
     public static string PacketDescription => Width switch
     {
-        PacketWidth.One512 => "8 lanes in one AVX-512 register",
-        PacketWidth.Two256 => "8 lanes in two 256-bit registers",
+        PacketWidth.One512 => "8 lanes in one AVX-512 register" + (Lanes512.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
+        PacketWidth.Two256 => "8 lanes in two 256-bit registers" + (Lanes256.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
         _ => "none: this processor has no 256-bit vectors, rays are traced one at a time",
     };
 

@@ -77,6 +77,29 @@ public sealed class BenchAndPlotCommandTests : IDisposable
     }
 
     [Fact]
+    public void TheFilmBenchTracesTheSameRaysInEveryPacketWidth()
+    {
+        string control = Path.Combine(_folder, "tiny.control");
+        File.WriteAllText(control, "DefaultPath\nframes\n32 24\n25\nHigh\n0 1\n");
+        string Rays(string packets)
+        {
+            CliRun run = CliRunner.Run("bench", "film", "--control", control, "--frames", "2", "--threads", "1", "--packets", packets);
+            Assert.True(run.ExitCode == 0, run.Error);
+            Assert.Contains(packets == "off" ? "Packets: off" : "Packets: 8 lanes in", run.Output, StringComparison.Ordinal);
+            return string.Join(' ', System.Text.RegularExpressions.Regex.Matches(run.Output, @"\d+ rays").Select(m => m.Value));
+        }
+
+        string auto = Rays("auto");
+        Assert.Equal(auto, Rays("off"));
+        Assert.Equal(auto, Rays("256"));
+        Assert.Null(GraviRayTrace.Tracing.RayTracer.ForcedWidth);
+
+        CliRun bad = CliRunner.Run("bench", "film", "--control", control, "--packets", "1024");
+        Assert.Equal(2, bad.ExitCode);
+        Assert.Contains("1024", bad.Error, StringComparison.Ordinal);
+    }
+
+    [Fact]
     public void PlotRaysDrawsTheFanAndWritesItsPoints()
     {
         string png = Path.Combine(_folder, "fan.png");
