@@ -47,7 +47,7 @@ public sealed class BenchCommand : Command
     public Option<int> FilmThreadsOption { get; } = new("--threads") { Description = "Threads; 0 means all cores.", DefaultValueFactory = _ => 0 };
 
     /// <summary>Gets bench film's --packets.</summary>
-    public Option<string> FilmPacketsOption { get; } = CreatePacketsOption();
+    public Option<string> FilmPacketsOption { get; } = PacketChoice.Create();
 
     /// <summary>Gets bench film's --output.</summary>
     public Option<FileInfo?> FilmOutputOption { get; } = new("--output") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
@@ -60,17 +60,6 @@ public sealed class BenchCommand : Command
 
     /// <summary>Gets --runs.</summary>
     public Option<int> RunsOption { get; } = new("--runs") { Description = "Timed runs per setting (the median is reported).", DefaultValueFactory = _ => 3 };
-
-    private static Option<string> CreatePacketsOption()
-    {
-        var option = new Option<string>("--packets")
-        {
-            Description = "auto: packets in this machine's widest registers; 512 or 256: that width (in software where the processor lacks it); off: one ray at a time. The images are the same; this compares speeds.",
-            DefaultValueFactory = _ => "auto",
-        };
-        option.AcceptOnlyFromAmong("auto", "512", "256", "off");
-        return option;
-    }
 
     private int ExecuteFilm(ParseResult parse)
     {
@@ -112,38 +101,28 @@ public sealed class BenchCommand : Command
         string packetsUsed;
         try
         {
-            string packetChoice = parse.GetValue(FilmPacketsOption)!;
-            bool packets = packetChoice != "off";
-            Tracing.RayTracer.ForcedWidth = packetChoice switch
+            (rows, packetsUsed) = PacketChoice.Run(parse.GetValue(FilmPacketsOption)!, packets =>
             {
-                "512" => Tracing.RayTracer.PacketWidth.One512,
-                "256" => Tracing.RayTracer.PacketWidth.Two256,
-                _ => null,
-            };
-            output.WriteLine($"packets: {(packets ? Tracing.RayTracer.PacketDescription : "off (--packets off)")}");
-            rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
-            {
-                string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
-                if (GravirayCli.Interactive)
+                output.WriteLine($"packets: {(packets ? Tracing.RayTracer.PacketDescription : "off (--packets off)")}");
+                return LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
                 {
-                    Spectre.Console.AnsiConsole.WriteLine(line);
-                }
-                else
-                {
-                    output.WriteLine(line);
-                }
+                    string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
+                    if (GravirayCli.Interactive)
+                    {
+                        Spectre.Console.AnsiConsole.WriteLine(line);
+                    }
+                    else
+                    {
+                        output.WriteLine(line);
+                    }
 
-                progress((double)Array.IndexOf(frames, row.Frame) / frames.Length + (1.0 / frames.Length));
-            }));
+                    progress((double)Array.IndexOf(frames, row.Frame) / frames.Length + (1.0 / frames.Length));
+                }));
+            });
         }
         catch (TextureException e)
         {
             throw new UsageException(e.Message, e);
-        }
-        finally
-        {
-            packetsUsed = parse.GetValue(FilmPacketsOption) == "off" ? "off" : Tracing.RayTracer.PacketDescription;
-            Tracing.RayTracer.ForcedWidth = null;
         }
 
         string markdown = FilmBench.ToMarkdown(job, rows, threads, tolerance, packetsUsed);

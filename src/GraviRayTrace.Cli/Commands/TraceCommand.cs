@@ -33,6 +33,7 @@ public sealed class TraceCommand : Command
         Options.Add(SampleOption);
         Options.Add(PathOption);
         Options.Add(ThreadsOption);
+        Options.Add(PacketsOption);
         SetAction(Execute);
     }
 
@@ -115,6 +116,9 @@ public sealed class TraceCommand : Command
         HelpName = "FILE.csv",
     };
 
+    /// <summary>Gets --packets (batches only).</summary>
+    public Option<string> PacketsOption { get; } = PacketChoice.Create();
+
     /// <summary>Gets --threads.</summary>
     public Option<int> ThreadsOption { get; } = new("--threads")
     {
@@ -182,12 +186,12 @@ public sealed class TraceCommand : Command
                 throw new UsageException($"--input: file not found: {input.FullName}");
             }
 
-            return RunBatch(File.ReadLines(input.FullName), input.FullName, settings, threads, output, error);
+            return RunBatch(File.ReadLines(input.FullName), input.FullName, settings, threads, parse.GetValue(PacketsOption)!, output, error);
         }
 
         if (sample)
         {
-            return RunBatch(SampleRays.Lines(), "sample", settings, threads, output, error);
+            return RunBatch(SampleRays.Lines(), "sample", settings, threads, parse.GetValue(PacketsOption)!, output, error);
         }
 
         if (!alpha.HasValue || !beta.HasValue)
@@ -249,14 +253,15 @@ public sealed class TraceCommand : Command
         return text.ToString();
     }
 
-    private static int RunBatch(IEnumerable<string> lines, string source, in TraceSettings settings, int threads, TextWriter output, TextWriter error)
+    private static int RunBatch(IEnumerable<string> lines, string source, TraceSettings settings, int threads, string packetChoice, TextWriter output, TextWriter error)
     {
-        BatchSummary summary = RayBatch.Run(
+        (BatchSummary summary, _) = PacketChoice.Run(packetChoice, packets => RayBatch.Run(
             lines,
             settings,
             threads,
             output.WriteLine,
-            p => error.WriteLine($"{source}:{p.LineNumber}: {p.Field}: {p.Message}"));
+            p => error.WriteLine($"{source}:{p.LineNumber}: {p.Field}: {p.Message}"),
+            packets));
         error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"traced {summary.Rays} rays ({summary.Undetermined} undetermined), rejected {summary.Errors} lines"));
         return GravirayCli.ExitOk;
     }

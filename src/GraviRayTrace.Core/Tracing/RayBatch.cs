@@ -24,19 +24,24 @@ public static class RayBatch
 {
     private const int ChunkSize = 4096;
 
+    /// <summary>Lines traced together: a run of consecutive lines of one scene within such a block goes through <see cref="RayTracer.TraceMany"/>.</summary>
+    private const int BlockSize = 64;
+
     /// <summary>Runs the batch.</summary>
     /// <param name="lines">The input lines.</param>
     /// <param name="settings">Integrator settings (a line's own tolerance wins).</param>
     /// <param name="maxDegreeOfParallelism">Threads to use; results do not depend on it.</param>
     /// <param name="writeLine">Receives each output line, in order.</param>
     /// <param name="reportProblem">Receives each rejected line.</param>
+    /// <param name="packets">False traces one ray at a time (the results are the same bits; to compare speeds).</param>
     /// <returns>Counts.</returns>
     public static BatchSummary Run(
         IEnumerable<string> lines,
         TraceSettings settings,
         int maxDegreeOfParallelism,
         Action<string> writeLine,
-        Action<BatchProblem> reportProblem)
+        Action<BatchProblem> reportProblem,
+        bool packets = true)
     {
         ArgumentNullException.ThrowIfNull(lines);
         ArgumentNullException.ThrowIfNull(writeLine);
@@ -44,6 +49,7 @@ public static class RayBatch
         settings.Check();
 
         var texts = new List<(int Number, string Text)>(ChunkSize);
+        var parsed = new RayLine[ChunkSize];
         string[] outputs = new string[ChunkSize];
         var problems = new BatchProblem?[ChunkSize];
         bool[] unsettled = new bool[ChunkSize];
@@ -53,20 +59,50 @@ public static class RayBatch
         void Flush()
         {
             int count = texts.Count;
-            Parallel.For(0, count, options, i =>
+            Parallel.For(0, (count + BlockSize - 1) / BlockSize, options, block =>
             {
-                RayLine line = RayJson.Parse(texts[i].Text, settings);
-                if (!line.IsValid)
+                int first = block * BlockSize, end = Math.Min(count, first + BlockSize);
+                for (int i = first; i < end; i++)
                 {
-                    outputs[i] = RayJson.FormatError(line.IdJson, line.Field, line.Error!, texts[i].Number);
-                    problems[i] = new BatchProblem(texts[i].Number, line.Field, line.Error!);
-                    return;
+                    parsed[i] = RayJson.Parse(texts[i].Text, settings);
                 }
 
-                RayResult result = RayTracer.Trace(line.Start, line.Bounds, settings.WithTolerance(line.Request.Tolerance));
-                outputs[i] = RayJson.FormatResult(line.IdJson, result);
-                problems[i] = null;
-                unsettled[i] = result.Outcome == RayOutcome.Undetermined;
+                // Runs of valid lines of one scene (all but alpha and beta equal) share their bounds and settings.
+                var starts = new RayStart[end - first];
+                var results = new RayResult[end - first];
+                for (int i = first; i < end;)
+                {
+                    RayLine line = parsed[i];
+                    if (!line.IsValid)
+                    {
+                        outputs[i] = RayJson.FormatError(line.IdJson, line.Field, line.Error!, texts[i].Number);
+                        problems[i] = new BatchProblem(texts[i].Number, line.Field, line.Error!);
+                        i++;
+                        continue;
+                    }
+
+                    int runEnd = i + 1;
+                    while (runEnd < end && parsed[runEnd].IsValid && SameScene(parsed[runEnd].Request, line.Request))
+                    {
+                        runEnd++;
+                    }
+
+                    int n = runEnd - i;
+                    for (int k = 0; k < n; k++)
+                    {
+                        starts[k] = parsed[i + k].Start;
+                    }
+
+                    RayTracer.TraceMany(starts.AsSpan(0, n), line.Bounds, settings.WithTolerance(line.Request.Tolerance), results.AsSpan(0, n), packets);
+                    for (int k = 0; k < n; k++)
+                    {
+                        outputs[i + k] = RayJson.FormatResult(parsed[i + k].IdJson, results[k]);
+                        problems[i + k] = null;
+                        unsettled[i + k] = results[k].Outcome == RayOutcome.Undetermined;
+                    }
+
+                    i = runEnd;
+                }
             });
 
             for (int i = 0; i < count; i++)
@@ -109,4 +145,8 @@ public static class RayBatch
 
         return new BatchSummary(rays, errors, undetermined);
     }
+
+    /// <summary>Whether two lines' rays share one scene, so their bounds and settings: everything but where they start.</summary>
+    private static bool SameScene(in RayRequest a, in RayRequest b) =>
+        a with { Alpha = 0, Beta = 0 } == b with { Alpha = 0, Beta = 0 };
 }

@@ -6,6 +6,8 @@ using Xunit;
 
 namespace GraviRayTrace.Tests.Rendering;
 
+// One collection with RayBatchTests: both force RayTracer.ForcedWidth, a static, so they must not run at once.
+[Collection("Forced packet width")]
 public class FrameRendererTests
 {
     private static readonly Texture s_disc = TextureGenerators.Disc(64, 16);

@@ -6,6 +6,8 @@ using Xunit;
 
 namespace GraviRayTrace.Tests.Tracing;
 
+// One collection with FrameRendererTests: both force RayTracer.ForcedWidth, a static, so they must not run at once.
+[Collection("Forced packet width")]
 public class RayBatchTests
 {
     private static List<string> Lines(int n)
@@ -39,6 +41,41 @@ public class RayBatchTests
         Assert.Equal(18, Assert.Single(problems).LineNumber);
         Assert.StartsWith("{\"id\":0,", one[0]);
         Assert.StartsWith("{\"id\":4999,", one[^1]);
+    }
+
+    [Fact]
+    public void RunsOfOneSceneTracedInPacketsGiveTheSameLinesAsOneRayAtATime()
+    {
+        // Scenes change every few lines (spin, a line's own tolerance, a disc), with bad lines between: the runs of
+        // one scene, traced together, give every line's bits.
+        var lines = new List<string>();
+        for (int i = 0; i < 700; i++)
+        {
+            double spin = (i / 37) % 2 == 0 ? 0.9 : -0.5;
+            string tolerance = (i / 53) % 3 == 0 ? ",\"tolerance\":1e-6" : string.Empty;
+            string disc = (i / 91) % 2 == 0 ? ",\"discOuter\":20" : string.Empty;
+            lines.Add(i % 101 == 50
+                ? "{\"id\":\"bad\",\"spin\":1.5}"
+                : FormattableString.Invariant($"{{\"id\":{i},\"spin\":{spin:R},\"distance\":40,\"inclination\":85,\"alpha\":{-9 + (18.0 * (i % 97) / 97):R},\"beta\":{(i % 5) - 2}{disc}{tolerance}}}"));
+        }
+
+        var scalar = new List<string>();
+        var packed = new List<string>();
+        BatchSummary one = RayBatch.Run(lines, TraceSettings.Default, 2, scalar.Add, _ => { }, packets: false);
+        RayTracer.ForcedWidth = RayTracer.PacketWidth.Two256;
+        BatchSummary many;
+        try
+        {
+            many = RayBatch.Run(lines, TraceSettings.Default, 2, packed.Add, _ => { });
+        }
+        finally
+        {
+            RayTracer.ForcedWidth = null;
+        }
+
+        Assert.Equal(one, many);
+        Assert.Equal(7, one.Errors);
+        Assert.Equal(scalar, packed);
     }
 
     [Fact]
