@@ -16,10 +16,10 @@ internal static class PacketChoice
     {
         var option = new Option<string>("--packets")
         {
-            Description = "auto: rays in packets in this machine's widest registers; 512 or 256: that width (emulated in software where the processor lacks it); off: one ray at a time. The results are the same; this compares speeds.",
+            Description = "auto: rays in packets in this machine's widest registers; 512, 256 or 128: that register width (emulated in software where the processor lacks it); off: one ray at a time. The results are the same; this compares speeds.",
             DefaultValueFactory = _ => "auto",
         };
-        option.AcceptOnlyFromAmong("auto", "512", "256", "off");
+        option.AcceptOnlyFromAmong("auto", "512", "256", "128", "off");
         return option;
     }
 
@@ -35,6 +35,7 @@ internal static class PacketChoice
         {
             "512" => RayTracer.PacketWidth.One512,
             "256" => RayTracer.PacketWidth.Two256,
+            "128" => RayTracer.PacketWidth.Four128,
             _ => null,
         };
         try

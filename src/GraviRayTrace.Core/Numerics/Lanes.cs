@@ -194,11 +194,9 @@ internal readonly struct Lanes512 : ILanes<Lanes512>
     public static Lanes512 Pow2(Lanes512 k) =>
         new(Vector512.ShiftLeft((k._v + Vector512.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble());
 
-    /// <summary>Gets the lane at <paramref name="index"/> (for tests).</summary>
-    public double this[int index] => _v.GetElement(index);
 }
 
-/// <summary>Eight lanes in two AVX2 registers (or NEON pairs, or software): the halves run as two independent chains.</summary>
+/// <summary>Eight lanes in two 256-bit registers (AVX2): the halves run as two independent chains.</summary>
 internal readonly struct Lanes256 : ILanes<Lanes256>
 {
     private readonly Vector256<double> _lo;
@@ -297,8 +295,6 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Pow2(Lanes256 k) => new(Pow2(k._lo), Pow2(k._hi));
 
-    /// <summary>Gets the lane at <paramref name="index"/> (for tests).</summary>
-    public double this[int index] => index < 4 ? _lo.GetElement(index) : _hi.GetElement(index - 4);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector256<double> Exponent(Vector256<double> x) =>
@@ -307,4 +303,119 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector256<double> Pow2(Vector256<double> k) =>
         Vector256.ShiftLeft((k + Vector256.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble();
+}
+
+/// <summary>Eight lanes in four 128-bit registers (NEON on Arm64, SSE on x64 without AVX2): four independent chains.</summary>
+internal readonly struct Lanes128 : ILanes<Lanes128>
+{
+    private readonly Vector128<double> _a;
+    private readonly Vector128<double> _b;
+    private readonly Vector128<double> _c;
+    private readonly Vector128<double> _d;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private Lanes128(Vector128<double> a, Vector128<double> b, Vector128<double> c, Vector128<double> d)
+    {
+        _a = a;
+        _b = b;
+        _c = c;
+        _d = d;
+    }
+
+    public static bool IsHardwareAccelerated => Vector128.IsHardwareAccelerated;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator +(Lanes128 a, Lanes128 b) => new(a._a + b._a, a._b + b._b, a._c + b._c, a._d + b._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator -(Lanes128 a, Lanes128 b) => new(a._a - b._a, a._b - b._b, a._c - b._c, a._d - b._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator *(Lanes128 a, Lanes128 b) => new(a._a * b._a, a._b * b._b, a._c * b._c, a._d * b._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator /(Lanes128 a, Lanes128 b) => new(a._a / b._a, a._b / b._b, a._c / b._c, a._d / b._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator -(Lanes128 a) => new(-a._a, -a._b, -a._c, -a._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator &(Lanes128 a, Lanes128 b) => new(a._a & b._a, a._b & b._b, a._c & b._c, a._d & b._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator |(Lanes128 a, Lanes128 b) => new(a._a | b._a, a._b | b._b, a._c | b._c, a._d | b._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 operator ~(Lanes128 a) => new(~a._a, ~a._b, ~a._c, ~a._d);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Create(double x)
+    {
+        Vector128<double> v = Vector128.Create(x);
+        return new(v, v, v, v);
+    }
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Load(ref double first) => new(Vector128.LoadUnsafe(ref first), Vector128.LoadUnsafe(ref first, 2), Vector128.LoadUnsafe(ref first, 4), Vector128.LoadUnsafe(ref first, 6));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static void Store(Lanes128 value, ref double first)
+    {
+        value._a.StoreUnsafe(ref first);
+        value._b.StoreUnsafe(ref first, 2);
+        value._c.StoreUnsafe(ref first, 4);
+        value._d.StoreUnsafe(ref first, 6);
+    }
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Select(Lanes128 mask, Lanes128 whenTrue, Lanes128 whenFalse) =>
+        new(Vector128.ConditionalSelect(mask._a, whenTrue._a, whenFalse._a), Vector128.ConditionalSelect(mask._b, whenTrue._b, whenFalse._b), Vector128.ConditionalSelect(mask._c, whenTrue._c, whenFalse._c), Vector128.ConditionalSelect(mask._d, whenTrue._d, whenFalse._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Equal(Lanes128 a, Lanes128 b) => new(Vector128.Equals(a._a, b._a), Vector128.Equals(a._b, b._b), Vector128.Equals(a._c, b._c), Vector128.Equals(a._d, b._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Less(Lanes128 a, Lanes128 b) => new(Vector128.LessThan(a._a, b._a), Vector128.LessThan(a._b, b._b), Vector128.LessThan(a._c, b._c), Vector128.LessThan(a._d, b._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 LessOrEqual(Lanes128 a, Lanes128 b) => new(Vector128.LessThanOrEqual(a._a, b._a), Vector128.LessThanOrEqual(a._b, b._b), Vector128.LessThanOrEqual(a._c, b._c), Vector128.LessThanOrEqual(a._d, b._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Greater(Lanes128 a, Lanes128 b) => new(Vector128.GreaterThan(a._a, b._a), Vector128.GreaterThan(a._b, b._b), Vector128.GreaterThan(a._c, b._c), Vector128.GreaterThan(a._d, b._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Abs(Lanes128 x) => new(Vector128.Abs(x._a), Vector128.Abs(x._b), Vector128.Abs(x._c), Vector128.Abs(x._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Max(Lanes128 a, Lanes128 b) => new(Vector128.Max(a._a, b._a), Vector128.Max(a._b, b._b), Vector128.Max(a._c, b._c), Vector128.Max(a._d, b._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Round(Lanes128 x) => new(Vector128.Round(x._a), Vector128.Round(x._b), Vector128.Round(x._c), Vector128.Round(x._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Floor(Lanes128 x) => new(Vector128.Floor(x._a), Vector128.Floor(x._b), Vector128.Floor(x._c), Vector128.Floor(x._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Truncate(Lanes128 x) => new(Vector128.Truncate(x._a), Vector128.Truncate(x._b), Vector128.Truncate(x._c), Vector128.Truncate(x._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 IsNaN(Lanes128 x) => new(Vector128.IsNaN(x._a), Vector128.IsNaN(x._b), Vector128.IsNaN(x._c), Vector128.IsNaN(x._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static bool All(Lanes128 mask) => Vector128.EqualsAll((mask._a & mask._b & mask._c & mask._d).AsInt64(), Vector128<long>.AllBitsSet);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Exponent(Lanes128 x) => new(Exponent(x._a), Exponent(x._b), Exponent(x._c), Exponent(x._d));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Pow2(Lanes128 k) => new(Pow2(k._a), Pow2(k._b), Pow2(k._c), Pow2(k._d));
+
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Vector128<double> Exponent(Vector128<double> x) =>
+        (Vector128.ShiftRightLogical(x.AsInt64(), 52) & Vector128.Create(0x7ffL) | Vector128.Create(LaneBits.MagicBits)).AsDouble() - Vector128.Create(LaneBits.Magic);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Vector128<double> Pow2(Vector128<double> k) =>
+        Vector128.ShiftLeft((k + Vector128.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble();
 }

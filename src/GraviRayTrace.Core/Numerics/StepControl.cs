@@ -81,8 +81,19 @@ public readonly record struct StepControl
     /// </summary>
     /// <param name="err">The accepted step's error norm.</param>
     /// <returns>From 1 to <see cref="MaxGrowth"/>.</returns>
-    public static double Growth(double err) =>
+    public static double Growth(double err) => Growth(err, RootNeeded(err) ? Safety * DetMath.InverseFifthRoot(err) : double.NaN);
+
+    /// <summary><see cref="Growth(double)"/> with Safety x err^(-1/5) taken already (by a packet, for its lanes).</summary>
+    /// <param name="err">The accepted step's error norm.</param>
+    /// <param name="safetyTimesRoot">Safety x err^(-1/5); read only where <see cref="RootNeeded"/> is true.</param>
+    /// <returns>From 1 to <see cref="MaxGrowth"/>.</returns>
+    public static double Growth(double err, double safetyTimesRoot) =>
         err <= FullGrowthError ? MaxGrowth
         : err >= NoGrowthError ? 1.0
-        : Math.Min(MaxGrowth, Math.Max(1.0, Safety * DetMath.InverseFifthRoot(err)));
+        : Math.Min(MaxGrowth, Math.Max(1.0, safetyTimesRoot));
+
+    /// <summary>Whether <see cref="Growth(double)"/> needs the root for this error norm (the clamp does not decide).</summary>
+    /// <param name="err">The accepted step's error norm.</param>
+    /// <returns>True strictly between <see cref="FullGrowthError"/> and <see cref="NoGrowthError"/>.</returns>
+    public static bool RootNeeded(double err) => err > FullGrowthError && err < NoGrowthError;
 }

@@ -10,7 +10,7 @@ namespace GraviRayTrace.Tracing;
 /// <summary>
 /// Rays in packets of eight, each lane with its own step size, its own accept or reject and its own events, and a
 /// finished lane refilled with the next ray: in one AVX-512 register where the processor has AVX-512, else in two
-/// 256-bit registers (AVX2, or NEON pairs), else one ray at a time.
+/// 256-bit registers (AVX2), else in four 128-bit ones (NEON on Arm64, SSE), else one ray at a time.
 /// </summary>
 /// <remarks>
 /// <para>
@@ -38,6 +38,9 @@ public static partial class RayTracer
         /// <summary>One ray at a time (no packets).</summary>
         None,
 
+        /// <summary>Eight lanes in four 128-bit registers.</summary>
+        Four128,
+
         /// <summary>Eight lanes in two 256-bit registers.</summary>
         Two256,
 
@@ -46,8 +49,8 @@ public static partial class RayTracer
     }
 
     /// <summary>
-    /// Gets a value indicating whether this machine traces in packets: its processor has AVX-512, or 256-bit vectors
-    /// (AVX2 on x64; on Arm64, NEON registers in pairs).
+    /// Gets a value indicating whether this machine traces in packets: its processor has AVX-512, 256-bit vectors
+    /// (AVX2) or 128-bit ones (NEON on Arm64, SSE on older x64).
     /// </summary>
     /// <remarks>
     /// AVX-512 is used wherever the processor has it, also where the runtime prefers 256-bit vectors by default
@@ -61,7 +64,8 @@ public static partial class RayTracer
     {
         PacketWidth.One512 => "8 lanes in one AVX-512 register" + (Lanes512.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
         PacketWidth.Two256 => "8 lanes in two 256-bit registers" + (Lanes256.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
-        _ => "none: this processor has no 256-bit vectors, rays are traced one at a time",
+        PacketWidth.Four128 => "8 lanes in four 128-bit registers" + (Lanes128.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
+        _ => "none: this processor has no vector registers .NET uses, rays are traced one at a time",
     };
 
     /// <summary>
@@ -74,7 +78,10 @@ public static partial class RayTracer
     public static PacketWidth Width => ForcedWidth ?? MachineWidth;
 
     private static PacketWidth MachineWidth =>
-        Lanes512.IsHardwareAccelerated ? PacketWidth.One512 : Lanes256.IsHardwareAccelerated ? PacketWidth.Two256 : PacketWidth.None;
+        Lanes512.IsHardwareAccelerated ? PacketWidth.One512
+        : Lanes256.IsHardwareAccelerated ? PacketWidth.Two256
+        : Lanes128.IsHardwareAccelerated ? PacketWidth.Four128
+        : PacketWidth.None;
 
     /// <summary>Traces many rays of one frame: in packets where the hardware has them, else one by one.</summary>
     /// <param name="starts">The rays.</param>
@@ -108,18 +115,22 @@ public static partial class RayTracer
     /// <param name="bounds">What ends them.</param>
     /// <param name="settings">Tolerance and budget.</param>
     /// <param name="results">One result per ray.</param>
-    /// <param name="width">The registers: <see cref="PacketWidth.One512"/> or <see cref="PacketWidth.Two256"/>.</param>
+    /// <param name="width">The registers: any width but <see cref="PacketWidth.None"/>.</param>
     internal static void TracePackets(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, PacketWidth width)
     {
-        if (width == PacketWidth.One512)
+        switch (width)
         {
-            var packet = new Packet<Lanes512>();
-            packet.Run(starts, bounds, settings, results);
-        }
-        else
-        {
-            var packet = new Packet<Lanes256>();
-            packet.Run(starts, bounds, settings, results);
+            case PacketWidth.One512:
+                new Packet<Lanes512>().Run(starts, bounds, settings, results);
+                break;
+            case PacketWidth.Two256:
+                new Packet<Lanes256>().Run(starts, bounds, settings, results);
+                break;
+            case PacketWidth.Four128:
+                new Packet<Lanes128>().Run(starts, bounds, settings, results);
+                break;
+            default:
+                throw new ArgumentOutOfRangeException(nameof(width), width, "a packet width");
         }
     }
 
@@ -156,16 +167,13 @@ public static partial class RayTracer
         public EventKind Kind;
         public double TEvent;
 
-        // Locate's iteration for the event being located.
+        // Locate's search for the event being located, and the step it tries next.
         public EventKind Locating;
         public int X;
         public int P;
         public double Target;
-        public double Lo;
-        public double Hi;
-        public double GLo;
+        public EventSearch Search;
         public double T;
-        public int Iteration;
         public long Evaluations;
         public int Accepted;
         public int Rejected;
@@ -353,10 +361,10 @@ public static partial class RayTracer
                         // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
                         double hTry = lane.HTry;
                         // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
-                        double growth = err <= StepControl.FullGrowthError ? StepControl.MaxGrowth
-                            : err >= StepControl.NoGrowthError ? 1.0
-                            : Math.Min(StepControl.MaxGrowth, Math.Max(1.0, _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err) : _growth[l]));
-                        lane.H = hTry * growth;
+                        double root = !StepControl.RootNeeded(err) ? double.NaN
+                            : _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err)
+                            : _growth[l];
+                        lane.H = hTry * StepControl.Growth(err, root);
                         lane.HTaken = hTry;
                         lane.Mode = LaneMode.Idle;
                         if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
@@ -427,18 +435,9 @@ public static partial class RayTracer
         private void NextCandidate(int l, in TraceBounds bounds)
         {
             ref LaneRay lane = ref _lanes[l];
-            while (lane.Candidate < 6)
+            while (lane.Candidate < EventCandidates)
             {
-                int candidate = lane.Candidate++;
-                (bool flagged, EventCoordinate coordinate, double target, EventKind kind) = candidate switch
-                {
-                    0 => (lane.Flags.Escape, KerrPhotonSystem.Radial, 0.0, EventKind.Escape),
-                    1 => (lane.Flags.Horizon, KerrPhotonSystem.Radial, bounds.UStop, EventKind.Horizon),
-                    2 => (lane.Flags.Equator, KerrPhotonSystem.Polar, HalfPi, EventKind.Equator),
-                    3 => (lane.Flags.Pole, KerrPhotonSystem.Polar, 0.0, EventKind.Pole),
-                    4 => (lane.Flags.OuterEdge, KerrPhotonSystem.Radial, lane.Flags.UOuter, EventKind.DiscEdge),
-                    _ => (lane.Flags.InnerEdge, KerrPhotonSystem.Radial, lane.Flags.UInner, EventKind.DiscEdge),
-                };
+                (bool flagged, EventCoordinate coordinate, double target, EventKind kind) = Candidate(lane.Candidate++, lane.Flags, bounds);
                 if (!flagged)
                 {
                     continue;
@@ -447,12 +446,9 @@ public static partial class RayTracer
                 // Locate's start. Its gHi is what the last step proposed (the trial, or the last event's located
                 // step: locating overwrites the proposal, in the scalar tracer too).
                 int x = coordinate.Coordinate;
-                double lo = 0, hi = lane.HTaken;
-                double gLo = _y[x][l] - target;
-                double gHi = _yNew[x][l] - target;
-                if (gLo == 0)
+                if (lane.Search.Begin(_y[x][l] - target, _yNew[x][l] - target, lane.HTaken, out double t))
                 {
-                    Consider(ref lane, 0, kind);
+                    Consider(ref lane, t, kind);
                     continue;
                 }
 
@@ -460,11 +456,7 @@ public static partial class RayTracer
                 lane.X = x;
                 lane.P = coordinate.Momentum;
                 lane.Target = target;
-                lane.Lo = lo;
-                lane.Hi = hi;
-                lane.GLo = gLo;
-                lane.T = gLo == gHi ? hi : lo + ((hi - lo) * gLo / (gLo - gHi));
-                lane.Iteration = 0;
+                lane.T = t;
                 lane.Mode = LaneMode.Locating;
                 return;
             }
@@ -480,54 +472,18 @@ public static partial class RayTracer
             lane.Mode = LaneMode.Final;
         }
 
-        /// <summary>One iteration of Locate after its step to t: bracket, Newton, convergence.</summary>
+        /// <summary>Locate's iteration after the lane's step to its t; then, once located, the next candidate.</summary>
         private void LocateStep(int l, in TraceBounds bounds)
         {
             ref LaneRay lane = ref _lanes[l];
-            double t = lane.T;
-            double g = _yNew[lane.X][l] - lane.Target;
-            double slope = _yNew[lane.P][l];
-            if (g == 0)
+            if (lane.Search.Next(_yNew[lane.X][l] - lane.Target, _yNew[lane.P][l], out double t))
             {
-                Located(l, t, bounds);
+                Consider(ref lane, t, lane.Locating);
+                NextCandidate(l, bounds);
                 return;
             }
 
-            if ((g > 0) == (lane.GLo > 0))
-            {
-                lane.Lo = t;
-                lane.GLo = g;
-            }
-            else
-            {
-                lane.Hi = t;
-            }
-
-            double next = t - (g / slope);
-            if (!(next > lane.Lo && next < lane.Hi))
-            {
-                next = 0.5 * (lane.Lo + lane.Hi);
-            }
-
-            if (Math.Abs(next - t) <= 4 * double.Epsilon + (2e-16 * Math.Abs(t)) || lane.Hi - lane.Lo <= 2e-16 * lane.Hi)
-            {
-                Located(l, next, bounds);
-                return;
-            }
-
-            lane.T = next;
-            if (++lane.Iteration >= 40)
-            {
-                Located(l, next, bounds);
-            }
-        }
-
-        /// <summary>Locate's result for the event being located, then FirstEvent's next candidate.</summary>
-        private void Located(int l, double t, in TraceBounds bounds)
-        {
-            ref LaneRay lane = ref _lanes[l];
-            Consider(ref lane, t, lane.Locating);
-            NextCandidate(l, bounds);
+            lane.T = t;
         }
 
         /// <summary>Consider's update: the earliest located time so far, and its event.</summary>
@@ -792,7 +748,7 @@ public static partial class RayTracer
 
             // TryAdvance's growth factor, Safety * err^(-1/5), for the lanes where StepControl.Growth takes the root
             // (read only for those): the others take the root of 1, which ends the Newton loop at once.
-            TLanes band = TLanes.Greater(norm, V(StepControl.FullGrowthError)) & TLanes.Less(norm, V(StepControl.NoGrowthError));
+            TLanes band = TLanes.Greater(norm, V(StepControl.FullGrowthError)) & TLanes.Less(norm, V(StepControl.NoGrowthError)); // RootNeeded
             if (!TLanes.All(~band))
             {
                 Store(V(StepControl.Safety) * DetMath.InverseFifthRoot(TLanes.Select(band, norm, V(1)), out TLanes scalarLanes), ref _growth);

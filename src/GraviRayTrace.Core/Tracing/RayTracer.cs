@@ -249,12 +249,12 @@ public static partial class RayTracer
             return kind;
         }
 
-        Consider(ref integrator, flags.Escape, KerrPhotonSystem.Radial, 0, hTaken, EventKind.Escape, ref kind, ref tEvent);
-        Consider(ref integrator, flags.Horizon, KerrPhotonSystem.Radial, bounds.UStop, hTaken, EventKind.Horizon, ref kind, ref tEvent);
-        Consider(ref integrator, flags.Equator, KerrPhotonSystem.Polar, HalfPi, hTaken, EventKind.Equator, ref kind, ref tEvent);
-        Consider(ref integrator, flags.Pole, KerrPhotonSystem.Polar, 0, hTaken, EventKind.Pole, ref kind, ref tEvent);
-        Consider(ref integrator, flags.OuterEdge, KerrPhotonSystem.Radial, flags.UOuter, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
-        Consider(ref integrator, flags.InnerEdge, KerrPhotonSystem.Radial, flags.UInner, hTaken, EventKind.DiscEdge, ref kind, ref tEvent);
+        for (int candidate = 0; candidate < EventCandidates; candidate++)
+        {
+            (bool flagged, EventCoordinate coordinate, double target, EventKind candidateKind) = Candidate(candidate, flags, bounds);
+            Consider(ref integrator, flagged, coordinate, target, hTaken, candidateKind, ref kind, ref tEvent);
+        }
+
         return kind;
     }
 
@@ -283,6 +283,23 @@ public static partial class RayTracer
         public bool Any => Escape || Horizon || Equator || Pole || OuterEdge || InnerEdge;
     }
 
+    /// <summary>How many events <see cref="FirstEvent"/> considers, in the order of <see cref="Candidate"/>.</summary>
+    private const int EventCandidates = 6;
+
+    /// <summary>
+    /// FirstEvent's candidates in the order it considers them (the first located wins a tie): whether the step flagged
+    /// it, the coordinate and target its search solves for, and the event.
+    /// </summary>
+    private static (bool Flagged, EventCoordinate Coordinate, double Target, EventKind Kind) Candidate(int index, in EventFlags flags, in TraceBounds bounds) => index switch
+    {
+        0 => (flags.Escape, KerrPhotonSystem.Radial, 0.0, EventKind.Escape),
+        1 => (flags.Horizon, KerrPhotonSystem.Radial, bounds.UStop, EventKind.Horizon),
+        2 => (flags.Equator, KerrPhotonSystem.Polar, HalfPi, EventKind.Equator),
+        3 => (flags.Pole, KerrPhotonSystem.Polar, 0.0, EventKind.Pole),
+        4 => (flags.OuterEdge, KerrPhotonSystem.Radial, flags.UOuter, EventKind.DiscEdge),
+        _ => (flags.InnerEdge, KerrPhotonSystem.Radial, flags.UInner, EventKind.DiscEdge),
+    };
+
     private static void Consider(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, bool flagged, EventCoordinate coordinate, double target, double hTaken, EventKind candidate, ref EventKind kind, ref double tEvent)
     {
         if (!flagged)
@@ -306,53 +323,98 @@ public static partial class RayTracer
     private static double Locate(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, EventCoordinate coordinate, double target, double hTaken)
     {
         int x = coordinate.Coordinate, p = coordinate.Momentum;
-        double lo = 0, hi = hTaken;
-        double gLo = integrator.State[x] - target;
-        double gHi = integrator.Proposed[x] - target;
-        if (gLo == 0)
+        var search = default(EventSearch);
+        if (search.Begin(integrator.State[x] - target, integrator.Proposed[x] - target, hTaken, out double t))
         {
-            return 0;
+            return t;
         }
 
-        // Start from the secant, which is already close for a smooth step.
-        double t = gLo == gHi ? hi : lo + ((hi - lo) * gLo / (gLo - gHi));
-        for (int iteration = 0; iteration < 40; iteration++)
+        while (true)
         {
             integrator.StepExact(t);
-            double g = integrator.Proposed[x] - target;
-            double slope = integrator.Proposed[p];
-            if (g == 0)
+            if (search.Next(integrator.Proposed[x] - target, integrator.Proposed[p], out t))
             {
                 return t;
             }
+        }
+    }
 
-            if ((g > 0) == (gLo > 0))
+    /// <summary>
+    /// Locate's safeguarded Newton search for the step length t in [0, hTaken] at which an event coordinate meets its
+    /// target, as a state between steps: the scalar tracer runs it in a loop, a packet lane one step per packet step.
+    /// </summary>
+    /// <remarks>Invariant: g has the sign of gLo at lo and the other sign at hi (the bracket from the trial step).</remarks>
+    private struct EventSearch
+    {
+        private double _lo;
+        private double _hi;
+        private double _gLo;
+        private double _t;
+        private int _iteration;
+
+        /// <summary>Starts the search from the trial step's two ends.</summary>
+        /// <param name="gLo">Coordinate minus target at the committed state.</param>
+        /// <param name="gHi">Coordinate minus target in the last proposal (the trial step's, or the last search's).</param>
+        /// <param name="hTaken">The trial step.</param>
+        /// <param name="t">The located time if it returns true, else the first step to try.</param>
+        /// <returns>Whether the event is located already (at the committed state itself).</returns>
+        public bool Begin(double gLo, double gHi, double hTaken, out double t)
+        {
+            _lo = 0;
+            _hi = hTaken;
+            _gLo = gLo;
+            _iteration = 0;
+            if (gLo == 0)
             {
-                lo = t;
-                gLo = g;
+                t = 0;
+                return true;
+            }
+
+            // Start from the secant, which is already close for a smooth step.
+            _t = t = gLo == gHi ? _hi : _lo + ((_hi - _lo) * gLo / (gLo - gHi));
+            return false;
+        }
+
+        /// <summary>One iteration after the step to the last t: bracket, Newton, convergence (at most 40 steps).</summary>
+        /// <param name="g">Coordinate minus target after the step.</param>
+        /// <param name="slope">The coordinate's momentum there (its derivative in Mino time).</param>
+        /// <param name="t">The located time if it returns true, else the next step to try.</param>
+        /// <returns>Whether the event is located.</returns>
+        public bool Next(double g, double slope, out double t)
+        {
+            t = _t;
+            if (g == 0)
+            {
+                return true;
+            }
+
+            if ((g > 0) == (_gLo > 0))
+            {
+                _lo = t;
+                _gLo = g;
             }
             else
             {
-                hi = t;
+                _hi = t;
             }
 
             double next = t - (g / slope);
-            if (!(next > lo && next < hi))
+            if (!(next > _lo && next < _hi))
             {
-                next = 0.5 * (lo + hi);
+                next = 0.5 * (_lo + _hi);
             }
 
             // Converged: Newton's last correction is below the resolution of t. The event handlers do
             // not need a particular side of the root (they set or reflect the located component).
-            if (Math.Abs(next - t) <= 4 * double.Epsilon + (2e-16 * Math.Abs(t)) || hi - lo <= 2e-16 * hi)
+            t = next;
+            if (Math.Abs(next - _t) <= 4 * double.Epsilon + (2e-16 * Math.Abs(_t)) || _hi - _lo <= 2e-16 * _hi)
             {
-                return next;
+                return true;
             }
 
-            t = next;
+            _t = next;
+            return ++_iteration >= 40;
         }
-
-        return t;
     }
 
     private enum StepOutcome

@@ -60,6 +60,7 @@ public class FrameRendererTests
     [InlineData(QualityMode.Medium, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
     [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.One512)]
     [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four128)]
     [InlineData(QualityMode.UltraHigh, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
     public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality, GraviRayTrace.Tracing.RayTracer.PacketWidth width)
     {

@@ -13,7 +13,7 @@ public class PacketTracerTests
 {
     public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera" };
 
-    public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.One512, RayTracer.PacketWidth.Two256 };
+    public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.One512, RayTracer.PacketWidth.Two256, RayTracer.PacketWidth.Four128 };
 
     public static TheoryData<RayTracer.PacketWidth, string> WidthsAndClasses()
     {
@@ -34,6 +34,7 @@ public class PacketTracerTests
     {
         SinCosBits<Lanes512>();
         SinCosBits<Lanes256>();
+        SinCosBits<Lanes128>();
     }
 
     [Fact]
@@ -41,6 +42,7 @@ public class PacketTracerTests
     {
         InverseFifthRootBits<Lanes512>();
         InverseFifthRootBits<Lanes256>();
+        InverseFifthRootBits<Lanes128>();
     }
 
     private static void SinCosBits<TLanes>()
