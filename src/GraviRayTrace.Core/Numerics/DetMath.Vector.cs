@@ -28,18 +28,7 @@ public static partial class DetMath
         TLanes sin = TLanes.Create(double.NaN), cos = sin;
         if (!TLanes.All(small))
         {
-            // Otherwise x = n pi/2 + (y0 + y1), then the kernels and the quadrant's swap. The quadrant is n mod 4 (the
-            // scalar code's (long)n & 3), here n - 4 floor(n / 4): every step exact for the whole numbers n can be.
-            TLanes fn = TLanes.Round(x * TLanes.Create(InvPio2));
-            (TLanes y0, TLanes y1) = Reduce(x, fn);
-            TLanes s = KernelSin(y0, y1);
-            TLanes c = KernelCos(y0, y1);
-            TLanes quadrant = fn - (TLanes.Create(4) * TLanes.Floor(fn * TLanes.Create(0.25)));
-            TLanes q1 = TLanes.Equal(quadrant, TLanes.Create(1));
-            TLanes q2 = TLanes.Equal(quadrant, TLanes.Create(2));
-            TLanes q3 = TLanes.Equal(quadrant, TLanes.Create(3));
-            TLanes sinReduced = TLanes.Select(q1, c, TLanes.Select(q2, -s, TLanes.Select(q3, -c, s)));
-            TLanes cosReduced = TLanes.Select(q1, -s, TLanes.Select(q2, -c, TLanes.Select(q3, s, c)));
+            (TLanes sinReduced, TLanes cosReduced) = SinCosReduced(x);
             sin = TLanes.Select(reducible, sinReduced, sin);
             cos = TLanes.Select(reducible, cosReduced, cos);
         }
@@ -54,6 +43,26 @@ public static partial class DetMath
         }
 
         return (sin, cos);
+    }
+
+    /// <summary>
+    /// The reduced side: x = n pi/2 + (y0 + y1), then the kernels and the quadrant's swap. The quadrant is n mod 4 (the
+    /// scalar code's (long)n &amp; 3), here n - 4 floor(n / 4): every step exact for the whole numbers n can be.
+    /// </summary>
+    /// <remarks>A method of its own, so that with four 128-bit registers the JIT still inlines every lane operation.</remarks>
+    [MethodImpl(MethodImplOptions.NoInlining)]
+    private static (TLanes Sin, TLanes Cos) SinCosReduced<TLanes>(TLanes x)
+        where TLanes : struct, ILanes<TLanes>
+    {
+        TLanes fn = TLanes.Round(x * TLanes.Create(InvPio2));
+        (TLanes y0, TLanes y1) = Reduce(x, fn);
+        TLanes s = KernelSin(y0, y1);
+        TLanes c = KernelCos(y0, y1);
+        TLanes quadrant = fn - (TLanes.Create(4) * TLanes.Floor(fn * TLanes.Create(0.25)));
+        TLanes q1 = TLanes.Equal(quadrant, TLanes.Create(1));
+        TLanes q2 = TLanes.Equal(quadrant, TLanes.Create(2));
+        TLanes q3 = TLanes.Equal(quadrant, TLanes.Create(3));
+        return (TLanes.Select(q1, c, TLanes.Select(q2, -s, TLanes.Select(q3, -c, s))), TLanes.Select(q1, -s, TLanes.Select(q2, -c, TLanes.Select(q3, s, c))));
     }
 
     /// <summary>

@@ -10,7 +10,7 @@ namespace GraviRayTrace.Tracing;
 /// <summary>
 /// Rays in packets of eight, each lane with its own step size, its own accept or reject and its own events, and a
 /// finished lane refilled with the next ray: in one AVX-512 register where the processor has AVX-512, else in two
-/// 256-bit registers (AVX2), else in four 128-bit ones (NEON on Arm64, SSE), else one ray at a time.
+/// 256-bit registers (AVX2), else one ray at a time; four 128-bit registers (NEON, SSE) on request.
 /// </summary>
 /// <remarks>
 /// <para>
@@ -49,13 +49,12 @@ public static partial class RayTracer
     }
 
     /// <summary>
-    /// Gets a value indicating whether this machine traces in packets: its processor has AVX-512, 256-bit vectors
-    /// (AVX2) or 128-bit ones (NEON on Arm64, SSE on older x64).
+    /// Gets a value indicating whether this machine traces in packets by default: its processor has AVX-512 or AVX2.
     /// </summary>
     /// <remarks>
     /// AVX-512 is used wherever the processor has it, also where the runtime prefers 256-bit vectors by default
     /// (<see cref="Vector512.IsHardwareAccelerated"/> false): the Vector512 operations still run in AVX-512
-    /// registers there, and were measured faster than two 256-bit halves on such a Xeon (see the README).
+    /// registers there, and were as fast as two 256-bit halves or faster in most of the runs on such a Xeon (README).
     /// </remarks>
     public static bool PacketsAvailable => Width != PacketWidth.None;
 
@@ -77,10 +76,14 @@ public static partial class RayTracer
     /// <summary>Gets the width the renderer's packets run in.</summary>
     public static PacketWidth Width => ForcedWidth ?? MachineWidth;
 
+    /// <summary>
+    /// The machine's width: AVX-512, else AVX2, else one ray at a time. Four 128-bit registers are not chosen by
+    /// default: on this x64 machine they were no faster than one ray at a time, and on Arm64 (NEON) they are not
+    /// measured yet (<c>graviray bench film --packets 128</c> against <c>--packets off</c> would tell).
+    /// </summary>
     private static PacketWidth MachineWidth =>
         Lanes512.IsHardwareAccelerated ? PacketWidth.One512
         : Lanes256.IsHardwareAccelerated ? PacketWidth.Two256
-        : Lanes128.IsHardwareAccelerated ? PacketWidth.Four128
         : PacketWidth.None;
 
     /// <summary>Traces many rays of one frame: in packets where the hardware has them, else one by one.</summary>
@@ -146,6 +149,22 @@ public static partial class RayTracer
     {
         private LaneDoubles _component;
     }
+
+    /// <summary>The stage derivatives k2 to k6 of a Cash-Karp step, for every lane (k1 is the state's derivative).</summary>
+    [InlineArray(5)]
+    private struct LaneStages
+    {
+        private LaneState _stage;
+    }
+
+    /// <summary>Gets rows 3 to 6 of the Cash-Karp tableau (row 2 is <see cref="CA.A21"/> alone).</summary>
+    private static ReadOnlySpan<double> StageRow3 => [CA.A31, CA.A32];
+
+    private static ReadOnlySpan<double> StageRow4 => [CA.A41, CA.A42, CA.A43];
+
+    private static ReadOnlySpan<double> StageRow5 => [CA.A51, CA.A52, CA.A53, CA.A54];
+
+    private static ReadOnlySpan<double> StageRow6 => [CA.A61, CA.A62, CA.A63, CA.A64, CA.A65];
 
     /// <summary>What the scalar tracer keeps for a ray, per lane.</summary>
     private struct LaneRay
@@ -262,11 +281,7 @@ public static partial class RayTracer
         private LaneState _y;
         private LaneState _dydt;
         private LaneState _yNew;
-        private LaneState _k2;
-        private LaneState _k3;
-        private LaneState _k4;
-        private LaneState _k5;
-        private LaneState _k6;
+        private LaneStages _k;
         private LaneDoubles _hTry;
         private LaneDoubles _error;
         private LaneDoubles _growth;
@@ -630,13 +645,14 @@ public static partial class RayTracer
         {
             var c = new VectorConstants<TLanes>(ref _constants);
             Stage2(c);
-            Stage3(c);
-            Stage4(c);
-            Stage5(c);
-            Stage6(c);
+            Stage(c, StageRow3, ref _k[1]);
+            Stage(c, StageRow4, ref _k[2]);
+            Stage(c, StageRow5, ref _k[3]);
+            Stage(c, StageRow6, ref _k[4]);
             Proposal(control);
         }
 
+        /// <summary>The second stage: y + (h a21) k1, with h a21 rounded first, as the scalar step has it.</summary>
         [MethodImpl(MethodImplOptions.NoInlining)]
         private void Stage2(in VectorConstants<TLanes> c)
         {
@@ -651,83 +667,33 @@ public static partial class RayTracer
                 out TLanes k1,
                 out TLanes k2,
                 out TLanes k3,
-                out _);
-            Store(k0, ref _k2[0]);
-            Store(k1, ref _k2[1]);
-            Store(k2, ref _k2[2]);
-            Store(k3, ref _k2[3]);
+                out TLanes k4);
+            StoreStage(ref _k[0], k0, k1, k2, k3, k4);
         }
 
+        /// <summary>
+        /// Stages 3 to 6 from their row of the tableau: y + h (((a1 k1 + a2 k2) + a3 k3) + ...), summed left to right
+        /// as the scalar step sums them.
+        /// </summary>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Stage3(in VectorConstants<TLanes> c)
+        private void Stage(in VectorConstants<TLanes> c, ReadOnlySpan<double> row, ref LaneState k)
         {
-            TLanes h = Load<TLanes>(ref _hTry), a31 = V(CA.A31), a32 = V(CA.A32);
-            Evaluate(
-                c,
-                Load<TLanes>(ref _y[0]) + (h * ((a31 * Load<TLanes>(ref _dydt[0])) + (a32 * Load<TLanes>(ref _k2[0])))),
-                Load<TLanes>(ref _y[1]) + (h * ((a31 * Load<TLanes>(ref _dydt[1])) + (a32 * Load<TLanes>(ref _k2[1])))),
-                Load<TLanes>(ref _y[2]) + (h * ((a31 * Load<TLanes>(ref _dydt[2])) + (a32 * Load<TLanes>(ref _k2[2])))),
-                Load<TLanes>(ref _y[3]) + (h * ((a31 * Load<TLanes>(ref _dydt[3])) + (a32 * Load<TLanes>(ref _k2[3])))),
-                out TLanes k0,
-                out TLanes k1,
-                out TLanes k2,
-                out TLanes k3,
-                out TLanes k4);
-            StoreStage(ref _k3, k0, k1, k2, k3, k4);
+            TLanes h = Load<TLanes>(ref _hTry);
+            Evaluate(c, StageInput(0, row, h), StageInput(1, row, h), StageInput(2, row, h), StageInput(3, row, h), out TLanes k0, out TLanes k1, out TLanes k2, out TLanes k3, out TLanes k4);
+            StoreStage(ref k, k0, k1, k2, k3, k4);
         }
 
-        [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Stage4(in VectorConstants<TLanes> c)
+        /// <summary>One component of a stage's input; phi (component 4) is not an input of the equations.</summary>
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        private TLanes StageInput(int i, ReadOnlySpan<double> row, TLanes h)
         {
-            TLanes h = Load<TLanes>(ref _hTry), a41 = V(CA.A41), a42 = V(CA.A42), a43 = V(CA.A43);
-            Evaluate(
-                c,
-                Load<TLanes>(ref _y[0]) + (h * (((a41 * Load<TLanes>(ref _dydt[0])) + (a42 * Load<TLanes>(ref _k2[0]))) + (a43 * Load<TLanes>(ref _k3[0])))),
-                Load<TLanes>(ref _y[1]) + (h * (((a41 * Load<TLanes>(ref _dydt[1])) + (a42 * Load<TLanes>(ref _k2[1]))) + (a43 * Load<TLanes>(ref _k3[1])))),
-                Load<TLanes>(ref _y[2]) + (h * (((a41 * Load<TLanes>(ref _dydt[2])) + (a42 * Load<TLanes>(ref _k2[2]))) + (a43 * Load<TLanes>(ref _k3[2])))),
-                Load<TLanes>(ref _y[3]) + (h * (((a41 * Load<TLanes>(ref _dydt[3])) + (a42 * Load<TLanes>(ref _k2[3]))) + (a43 * Load<TLanes>(ref _k3[3])))),
-                out TLanes k0,
-                out TLanes k1,
-                out TLanes k2,
-                out TLanes k3,
-                out TLanes k4);
-            StoreStage(ref _k4, k0, k1, k2, k3, k4);
-        }
+            TLanes sum = V(row[0]) * Load<TLanes>(ref _dydt[i]);
+            for (int j = 1; j < row.Length; j++)
+            {
+                sum += V(row[j]) * Load<TLanes>(ref _k[j - 1][i]);
+            }
 
-        [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Stage5(in VectorConstants<TLanes> c)
-        {
-            TLanes h = Load<TLanes>(ref _hTry), a51 = V(CA.A51), a52 = V(CA.A52), a53 = V(CA.A53), a54 = V(CA.A54);
-            Evaluate(
-                c,
-                Load<TLanes>(ref _y[0]) + (h * ((((a51 * Load<TLanes>(ref _dydt[0])) + (a52 * Load<TLanes>(ref _k2[0]))) + (a53 * Load<TLanes>(ref _k3[0]))) + (a54 * Load<TLanes>(ref _k4[0])))),
-                Load<TLanes>(ref _y[1]) + (h * ((((a51 * Load<TLanes>(ref _dydt[1])) + (a52 * Load<TLanes>(ref _k2[1]))) + (a53 * Load<TLanes>(ref _k3[1]))) + (a54 * Load<TLanes>(ref _k4[1])))),
-                Load<TLanes>(ref _y[2]) + (h * ((((a51 * Load<TLanes>(ref _dydt[2])) + (a52 * Load<TLanes>(ref _k2[2]))) + (a53 * Load<TLanes>(ref _k3[2]))) + (a54 * Load<TLanes>(ref _k4[2])))),
-                Load<TLanes>(ref _y[3]) + (h * ((((a51 * Load<TLanes>(ref _dydt[3])) + (a52 * Load<TLanes>(ref _k2[3]))) + (a53 * Load<TLanes>(ref _k3[3]))) + (a54 * Load<TLanes>(ref _k4[3])))),
-                out TLanes k0,
-                out TLanes k1,
-                out TLanes k2,
-                out TLanes k3,
-                out TLanes k4);
-            StoreStage(ref _k5, k0, k1, k2, k3, k4);
-        }
-
-        [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Stage6(in VectorConstants<TLanes> c)
-        {
-            TLanes h = Load<TLanes>(ref _hTry), a61 = V(CA.A61), a62 = V(CA.A62), a63 = V(CA.A63), a64 = V(CA.A64), a65 = V(CA.A65);
-            Evaluate(
-                c,
-                Load<TLanes>(ref _y[0]) + (h * (((((a61 * Load<TLanes>(ref _dydt[0])) + (a62 * Load<TLanes>(ref _k2[0]))) + (a63 * Load<TLanes>(ref _k3[0]))) + (a64 * Load<TLanes>(ref _k4[0]))) + (a65 * Load<TLanes>(ref _k5[0])))),
-                Load<TLanes>(ref _y[1]) + (h * (((((a61 * Load<TLanes>(ref _dydt[1])) + (a62 * Load<TLanes>(ref _k2[1]))) + (a63 * Load<TLanes>(ref _k3[1]))) + (a64 * Load<TLanes>(ref _k4[1]))) + (a65 * Load<TLanes>(ref _k5[1])))),
-                Load<TLanes>(ref _y[2]) + (h * (((((a61 * Load<TLanes>(ref _dydt[2])) + (a62 * Load<TLanes>(ref _k2[2]))) + (a63 * Load<TLanes>(ref _k3[2]))) + (a64 * Load<TLanes>(ref _k4[2]))) + (a65 * Load<TLanes>(ref _k5[2])))),
-                Load<TLanes>(ref _y[3]) + (h * (((((a61 * Load<TLanes>(ref _dydt[3])) + (a62 * Load<TLanes>(ref _k2[3]))) + (a63 * Load<TLanes>(ref _k3[3]))) + (a64 * Load<TLanes>(ref _k4[3]))) + (a65 * Load<TLanes>(ref _k5[3])))),
-                out TLanes k0,
-                out TLanes k1,
-                out TLanes k2,
-                out TLanes k3,
-                out TLanes k4);
-            StoreStage(ref _k6, k0, k1, k2, k3, k4);
+            return Load<TLanes>(ref _y[i]) + (h * sum);
         }
 
         /// <summary>The fifth-order proposal, the error norm and the growth root, from the six stages.</summary>
@@ -740,7 +706,7 @@ public static partial class RayTracer
             TLanes absolute = V(control.Absolute), relative = V(control.Relative);
             for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
             {
-                Component(ref _yNew[i], ref norm, h, Load<TLanes>(ref _y[i]), Load<TLanes>(ref _dydt[i]), Load<TLanes>(ref _k3[i]), Load<TLanes>(ref _k4[i]), Load<TLanes>(ref _k5[i]), Load<TLanes>(ref _k6[i]), absolute, relative);
+                Component(ref _yNew[i], ref norm, h, Load<TLanes>(ref _y[i]), Load<TLanes>(ref _dydt[i]), Load<TLanes>(ref _k[1][i]), Load<TLanes>(ref _k[2][i]), Load<TLanes>(ref _k[3][i]), Load<TLanes>(ref _k[4][i]), absolute, relative);
             }
 
             norm = TLanes.Select(TLanes.IsNaN(norm), V(double.PositiveInfinity), norm);
