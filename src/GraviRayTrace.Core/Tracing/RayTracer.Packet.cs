@@ -186,13 +186,12 @@ public static partial class RayTracer
         public EventKind Kind;
         public double TEvent;
 
-        // Locate's search for the event being located, and the step it tries next.
+        // Locate's search for the event being located (it holds the step to try next).
         public EventKind Locating;
         public int X;
         public int P;
         public double Target;
         public EventSearch Search;
-        public double T;
         public long Evaluations;
         public int Accepted;
         public int Rejected;
@@ -333,7 +332,7 @@ public static partial class RayTracer
                     ref LaneRay lane = ref _lanes[l];
                     _hTry[l] = lane.Ray < 0 ? 0 : lane.Mode switch
                     {
-                        LaneMode.Locating => lane.T,
+                        LaneMode.Locating => lane.Search.T,
                         LaneMode.Final => lane.TEvent,
                         _ => lane.HTry,
                     };
@@ -360,7 +359,7 @@ public static partial class RayTracer
 
                     if (lane.Mode == LaneMode.Final)
                     {
-                        // OnEventScalar's StepExact(tEvent), then Commit, then OnEvent (after the packet's commit).
+                        // The scalar loop's StepExact(tEvent), then Commit, then OnEvent (after the packet's commit).
                         lane.HTaken = lane.TEvent;
                         lane.Mode = LaneMode.Idle;
                         lane.Commit = true;
@@ -471,14 +470,13 @@ public static partial class RayTracer
                 lane.X = x;
                 lane.P = coordinate.Momentum;
                 lane.Target = target;
-                lane.T = t;
                 lane.Mode = LaneMode.Locating;
                 return;
             }
 
             if (lane.Kind == EventKind.None)
             {
-                // OnEventScalar when no located time is finite (a NaN step): commit and go on.
+                // As the scalar loop does when no located time is finite (a NaN step): commit and go on.
                 lane.Mode = LaneMode.Idle;
                 lane.Commit = true;
                 return;
@@ -495,10 +493,7 @@ public static partial class RayTracer
             {
                 Consider(ref lane, t, lane.Locating);
                 NextCandidate(l, bounds);
-                return;
             }
-
-            lane.T = t;
         }
 
         /// <summary>Consider's update: the earliest located time so far, and its event.</summary>
@@ -597,7 +592,7 @@ public static partial class RayTracer
             return integrator;
         }
 
-        /// <summary>OnEventScalar's last part, for a lane whose step to its event is committed: the event itself.</summary>
+        /// <summary>The scalar loop's last part of an event step, for a lane whose step to its event is committed: the event itself.</summary>
         private void HandleEvent(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
             var integrator = Resume(l, bounds, settings);

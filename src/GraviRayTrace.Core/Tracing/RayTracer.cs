@@ -352,6 +352,9 @@ public static partial class RayTracer
         private double _t;
         private int _iteration;
 
+        /// <summary>Gets the step the search tries next (after a <see cref="Begin"/> or <see cref="Next"/> that returned false).</summary>
+        public readonly double T => _t;
+
         /// <summary>Starts the search from the trial step's two ends.</summary>
         /// <param name="gLo">Coordinate minus target at the committed state.</param>
         /// <param name="gHi">Coordinate minus target in the last proposal (the trial step's, or the last search's).</param>
