@@ -4,19 +4,20 @@ using System.Runtime.Intrinsics;
 namespace GraviRayTrace.Numerics;
 
 /// <summary>
-/// Eight doubles operated on together (eight for every width, so packet bookkeeping has one shape): the arithmetic of a ray packet, written once against this interface and
-/// compiled by the JIT for each register width (a struct type argument, so every call is inlined and nothing boxes).
+/// Eight doubles operated on together: the arithmetic of a ray packet, written once against this interface and compiled
+/// by the JIT for each register width (a struct type argument, so calls are direct and nothing boxes). Eight lanes for
+/// every width, so the packet's bookkeeping has one shape.
 /// </summary>
 /// <remarks>
 /// <para>
 /// Every operation is the IEEE operation of each lane, exactly as the scalar code does it: no fused multiply-add,
 /// and rounding, comparison and selection that match the scalar operators bit for bit. So a packet's lanes give the
-/// scalar path's bits whichever implementation runs (the packet tests run both).
+/// scalar path's bits whichever implementation runs (the packet tests run all three).
 /// </para>
 /// <para>
 /// Masks are lanes with all bits set (true) or none (false), as the vector comparisons return them. The integer work
 /// of the exponent is done in doubles (<see cref="Exponent"/>, <see cref="Pow2"/>), because 64-bit integer
-/// conversions have no AVX2 instruction: the same code then runs in registers on both widths.
+/// conversions have no AVX2 instruction: the same code then runs in registers on every width.
 /// </para>
 /// </remarks>
 /// <typeparam name="TSelf">The implementing struct.</typeparam>
