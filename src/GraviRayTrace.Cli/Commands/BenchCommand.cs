@@ -98,12 +98,13 @@ public sealed class BenchCommand : Command
         int[] frames = FilmBench.Sample(Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames), count);
         output.WriteLine($"machine: {FilmBench.Machine()}");
         IReadOnlyList<FilmBenchRow> rows;
-        string packetsUsed;
+        string packetsUsed = string.Empty;
         try
         {
-            (rows, packetsUsed) = PacketChoice.Run(parse.GetValue(FilmPacketsOption)!, packets =>
+            rows = PacketChoice.Run(parse.GetValue(FilmPacketsOption)!, (packets, used) =>
             {
-                output.WriteLine($"packets: {(packets ? Tracing.RayTracer.PacketDescription : "off (--packets off)")}");
+                packetsUsed = used;
+                output.WriteLine($"packets: {used}");
                 return LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
                 {
                     string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");

@@ -26,9 +26,9 @@ internal static class PacketChoice
     /// <summary>Runs <paramref name="run"/> with the choice in force, and the machine's own width again after it.</summary>
     /// <typeparam name="T">What it returns.</typeparam>
     /// <param name="choice">The option's value.</param>
-    /// <param name="run">The work, given whether to use packets at all.</param>
-    /// <returns>What the work returns, and the description of what the rays were traced in.</returns>
-    public static (T Result, string Used) Run<T>(string choice, Func<bool, T> run)
+    /// <param name="run">The work, given whether to use packets at all and what the rays are traced in (for reports).</param>
+    /// <returns>What the work returns.</returns>
+    public static T Run<T>(string choice, Func<bool, string, T> run)
     {
         bool packets = choice != "off";
         RayTracer.ForcedWidth = choice switch
@@ -40,8 +40,7 @@ internal static class PacketChoice
         };
         try
         {
-            string used = packets ? RayTracer.PacketDescription : "off: one ray at a time (--packets off)";
-            return (run(packets), used);
+            return run(packets, packets ? RayTracer.PacketDescription : "off: one ray at a time (--packets off)");
         }
         finally
         {

@@ -255,7 +255,7 @@ public sealed class TraceCommand : Command
 
     private static int RunBatch(IEnumerable<string> lines, string source, TraceSettings settings, int threads, string packetChoice, TextWriter output, TextWriter error)
     {
-        (BatchSummary summary, _) = PacketChoice.Run(packetChoice, packets => RayBatch.Run(
+        BatchSummary summary = PacketChoice.Run(packetChoice, (packets, _) => RayBatch.Run(
             lines,
             settings,
             threads,

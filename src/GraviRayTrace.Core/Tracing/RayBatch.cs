@@ -50,6 +50,8 @@ public static class RayBatch
 
         var texts = new List<(int Number, string Text)>(ChunkSize);
         var parsed = new RayLine[ChunkSize];
+        var starts = new RayStart[ChunkSize];
+        var results = new RayResult[ChunkSize];
         string[] outputs = new string[ChunkSize];
         var problems = new BatchProblem?[ChunkSize];
         bool[] unsettled = new bool[ChunkSize];
@@ -68,8 +70,6 @@ public static class RayBatch
                 }
 
                 // Runs of valid lines of one scene (all but alpha and beta equal) share their bounds and settings.
-                var starts = new RayStart[end - first];
-                var results = new RayResult[end - first];
                 for (int i = first; i < end;)
                 {
                     RayLine line = parsed[i];
@@ -87,18 +87,17 @@ public static class RayBatch
                         runEnd++;
                     }
 
-                    int n = runEnd - i;
-                    for (int k = 0; k < n; k++)
+                    for (int k = i; k < runEnd; k++)
                     {
-                        starts[k] = parsed[i + k].Start;
+                        starts[k] = parsed[k].Start;
                     }
 
-                    RayTracer.TraceMany(starts.AsSpan(0, n), line.Bounds, settings.WithTolerance(line.Request.Tolerance), results.AsSpan(0, n), packets);
-                    for (int k = 0; k < n; k++)
+                    RayTracer.TraceMany(starts.AsSpan(i, runEnd - i), line.Bounds, settings.WithTolerance(line.Request.Tolerance), results.AsSpan(i, runEnd - i), packets);
+                    for (int k = i; k < runEnd; k++)
                     {
-                        outputs[i + k] = RayJson.FormatResult(parsed[i + k].IdJson, results[k]);
-                        problems[i + k] = null;
-                        unsettled[i + k] = results[k].Outcome == RayOutcome.Undetermined;
+                        outputs[k] = RayJson.FormatResult(parsed[k].IdJson, results[k]);
+                        problems[k] = null;
+                        unsettled[k] = results[k].Outcome == RayOutcome.Undetermined;
                     }
 
                     i = runEnd;

@@ -48,16 +48,6 @@ public static partial class RayTracer
         One512,
     }
 
-    /// <summary>
-    /// Gets a value indicating whether this machine traces in packets by default: its processor has AVX-512 or AVX2.
-    /// </summary>
-    /// <remarks>
-    /// AVX-512 is used wherever the processor has it, also where the runtime prefers 256-bit vectors by default
-    /// (<see cref="Vector512.IsHardwareAccelerated"/> false): the Vector512 operations still run in AVX-512
-    /// registers there, and were as fast as two 256-bit halves or faster in most of the runs on such a Xeon (README).
-    /// </remarks>
-    public static bool PacketsAvailable => Width != PacketWidth.None;
-
     /// <summary>Gets what the packets run in on this machine, for reports.</summary>
     public static string PacketDescription => Width switch
     {
@@ -77,7 +67,10 @@ public static partial class RayTracer
     public static PacketWidth Width => ForcedWidth ?? MachineWidth;
 
     /// <summary>
-    /// The machine's width: AVX-512, else AVX2, else one ray at a time. Four 128-bit registers are not chosen by
+    /// The machine's width: AVX-512, else AVX2, else one ray at a time. AVX-512 is taken wherever the processor has it,
+    /// also where the runtime prefers 256-bit vectors by default (<see cref="Vector512.IsHardwareAccelerated"/> false):
+    /// the Vector512 operations still run in AVX-512 registers there, and were as fast as two 256-bit halves or faster
+    /// in most of the runs on such a Xeon (README). Four 128-bit registers are not chosen by
     /// default: on this x64 machine they were no faster than one ray at a time, and on Arm64 (NEON) they are not
     /// measured yet (<c>graviray bench film --packets 128</c> against <c>--packets off</c> would tell).
     /// </summary>
