@@ -173,11 +173,14 @@ public static partial class RayTracer
         public bool Commit;
         public bool EventPending;
 
-        // FirstEvent's progress through the flagged events: the next to consider, the first found so far.
+        // FirstEvent's progress through the flagged events: the trial step's end (every search starts from it), the
+        // next to consider, the first found so far and whether the proposal holds its state.
         public EventFlags Flags;
+        public KerrState Trial;
         public int Candidate;
         public EventKind Kind;
         public double TEvent;
+        public bool InProposal;
 
         // Locate's search for the event being located (it holds the step to try next).
         public EventKind Locating;
@@ -345,8 +348,9 @@ public static partial class RayTracer
                     lane.Evaluations += 5;
                     if (lane.Mode == LaneMode.Locating)
                     {
-                        LocateStep(l, bounds);
+                        LocateStep(l, bounds, settings.Tolerance);
                         anyCommit |= lane.Commit;
+                        anyEvent |= lane.EventPending;
                         continue;
                     }
 
@@ -396,11 +400,18 @@ public static partial class RayTracer
 
                         // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
                         lane.Flags = flags;
+                        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                        {
+                            lane.Trial[i] = _yNew[i][l];
+                        }
+
                         lane.Candidate = 0;
                         lane.Kind = EventKind.None;
                         lane.TEvent = double.PositiveInfinity;
-                        NextCandidate(l, bounds);
+                        lane.InProposal = false;
+                        NextCandidate(l, bounds, settings.Tolerance);
                         anyCommit |= lane.Commit;
+                        anyEvent |= lane.EventPending;
                         continue;
                     }
 
@@ -436,10 +447,11 @@ public static partial class RayTracer
 
         /// <summary>
         /// FirstEvent's loop over the flagged events, from the lane's next candidate: starts Locate on the next flagged
-        /// one (leaving the lane to step to its first t), or, when none is left, sets up the step to the first event
-        /// found (or, as the scalar loop does when no located time is finite, marks the proposal for commit).
+        /// one (leaving the lane to step to its first t), or, when none is left, commits the first event found if the
+        /// proposal holds it, else sets up the step to it (or, as the scalar loop does when no located time is finite,
+        /// marks the proposal for commit).
         /// </summary>
-        private void NextCandidate(int l, in TraceBounds bounds)
+        private void NextCandidate(int l, in TraceBounds bounds, double tolerance)
         {
             ref LaneRay lane = ref _lanes[l];
             while (lane.Candidate < EventCandidates)
@@ -450,18 +462,17 @@ public static partial class RayTracer
                     continue;
                 }
 
-                // Locate's start. Its gHi is what the last step proposed (the trial, or the last event's located
-                // step: locating overwrites the proposal, in the scalar tracer too).
-                int x = coordinate.Coordinate;
-                if (lane.Search.Begin(_y[x][l] - target, _yNew[x][l] - target, lane.HTaken, out double t))
+                // Locate's start, from the trial step's two ends.
+                int x = coordinate.Coordinate, p = coordinate.Momentum;
+                if (lane.Search.Begin(_y[x][l] - target, lane.Trial[x] - target, _y[p][l], lane.Trial[p], lane.HTaken, tolerance, out double t))
                 {
-                    Consider(ref lane, t, kind);
+                    Consider(t, false, kind, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
                     continue;
                 }
 
                 lane.Locating = kind;
                 lane.X = x;
-                lane.P = coordinate.Momentum;
+                lane.P = p;
                 lane.Target = target;
                 lane.Mode = LaneMode.Locating;
                 return;
@@ -475,27 +486,27 @@ public static partial class RayTracer
                 return;
             }
 
+            if (lane.InProposal)
+            {
+                // The scalar loop's Commit and OnEvent, with no step to the event: the search's last step was it.
+                lane.HTaken = lane.TEvent;
+                lane.Mode = LaneMode.Idle;
+                lane.Commit = true;
+                lane.EventPending = true;
+                return;
+            }
+
             lane.Mode = LaneMode.Final;
         }
 
         /// <summary>Locate's iteration after the lane's step to its t; then, once located, the next candidate.</summary>
-        private void LocateStep(int l, in TraceBounds bounds)
+        private void LocateStep(int l, in TraceBounds bounds, double tolerance)
         {
             ref LaneRay lane = ref _lanes[l];
             if (lane.Search.Next(_yNew[lane.X][l] - lane.Target, _yNew[lane.P][l], out double t))
             {
-                Consider(ref lane, t, lane.Locating);
-                NextCandidate(l, bounds);
-            }
-        }
-
-        /// <summary>Consider's update: the earliest located time so far, and its event.</summary>
-        private static void Consider(ref LaneRay lane, double t, EventKind kind)
-        {
-            if (t < lane.TEvent)
-            {
-                lane.TEvent = t;
-                lane.Kind = kind;
+                Consider(t, true, lane.Locating, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
+                NextCandidate(l, bounds, tolerance);
             }
         }
 

@@ -115,7 +115,7 @@ public static partial class RayTracer
                 continue;
             }
 
-            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, out double tEvent);
+            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, settings.Tolerance, out double tEvent, out bool inProposal);
             if (kind == EventKind.None)
             {
                 integrator.Commit();
@@ -124,7 +124,11 @@ public static partial class RayTracer
                 continue;
             }
 
-            integrator.StepExact(tEvent);
+            if (!inProposal)
+            {
+                integrator.StepExact(tEvent);
+            }
+
             integrator.Commit();
             ray.Mino += tEvent;
             if (OnEvent(ref integrator, ref ray, ref observer, bounds, kind) is RayResult result)
@@ -233,29 +237,59 @@ public static partial class RayTracer
         observer.OnPoint(mino, u > 0 ? 1 / u : double.PositiveInfinity, south ? Math.PI - chi : chi, y[KerrPhotonSystem.Phi]);
     }
 
-    /// <summary>Which event, if any, the trial step holds first, and when.</summary>
-    private static EventKind FirstEvent(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in RayProgress ray, in TraceBounds bounds, double hTaken, out double tEvent)
+    /// <summary>
+    /// Which event, if any, the trial step holds first, and when; and whether <c>Proposed</c> holds the state there
+    /// already (the last step of its search), so the tracer need not step to it again.
+    /// </summary>
+    private static EventKind FirstEvent(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in RayProgress ray, in TraceBounds bounds, double hTaken, double tolerance, out double tEvent, out bool inProposal)
     {
         double u1 = integrator.Proposed[KerrPhotonSystem.U];
         double chi1 = integrator.Proposed[KerrPhotonSystem.Chi];
         double u0 = integrator.State[KerrPhotonSystem.U];
 
-        // Flags first (cheap), then locate only what was flagged; locating overwrites Proposed.
+        // Flags first (cheap), then locate only what was flagged; locating overwrites Proposed, so every search starts
+        // from the trial step's own end.
         var flags = new EventFlags(u0, u1, chi1, ray, bounds);
         EventKind kind = EventKind.None;
         tEvent = double.PositiveInfinity;
+        inProposal = false;
         if (!flags.Any)
         {
             return kind;
         }
 
+        KerrState trial = integrator.Proposed;
         for (int candidate = 0; candidate < EventCandidates; candidate++)
         {
             (bool flagged, EventCoordinate coordinate, double target, EventKind candidateKind) = Candidate(candidate, flags, bounds);
-            Consider(ref integrator, flagged, coordinate, target, hTaken, candidateKind, ref kind, ref tEvent);
+            if (!flagged)
+            {
+                continue;
+            }
+
+            double t = Locate(ref integrator, trial, coordinate, target, hTaken, tolerance, out bool stepped);
+            Consider(t, stepped, candidateKind, ref kind, ref tEvent, ref inProposal);
         }
 
         return kind;
+    }
+
+    /// <summary>
+    /// FirstEvent's update after one search: the earliest located time so far, its event, and whether the proposal
+    /// holds its state (a search that stepped overwrote the proposal with its own last step).
+    /// </summary>
+    private static void Consider(double t, bool stepped, EventKind candidate, ref EventKind kind, ref double tEvent, ref bool inProposal)
+    {
+        if (t < tEvent)
+        {
+            tEvent = t;
+            kind = candidate;
+            inProposal = stepped;
+        }
+        else if (stepped)
+        {
+            inProposal = false;
+        }
     }
 
     /// <summary>
@@ -300,35 +334,22 @@ public static partial class RayTracer
         _ => (flags.InnerEdge, KerrPhotonSystem.Radial, flags.UInner, EventKind.DiscEdge),
     };
 
-    private static void Consider(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, bool flagged, EventCoordinate coordinate, double target, double hTaken, EventKind candidate, ref EventKind kind, ref double tEvent)
-    {
-        if (!flagged)
-        {
-            return;
-        }
-
-        double t = Locate(ref integrator, coordinate, target, hTaken);
-        if (t < tEvent)
-        {
-            tEvent = t;
-            kind = candidate;
-        }
-    }
-
     /// <summary>
-    /// The step length t in [0, hTaken] at which <paramref name="coordinate"/> equals <paramref name="target"/>:
-    /// safeguarded Newton iteration, whose derivative is the coordinate's momentum (p_u for u, p_χ for χ),
-    /// bracketed by the sign change across the trial step.
+    /// The step length t in [0, hTaken] at which <paramref name="coordinate"/> equals <paramref name="target"/>
+    /// (see <see cref="EventSearch"/>). <paramref name="stepped"/> says whether <c>Proposed</c> holds the state at t
+    /// (the search's last step); else t is 0, the committed state.
     /// </summary>
-    private static double Locate(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, EventCoordinate coordinate, double target, double hTaken)
+    private static double Locate(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in KerrState trial, EventCoordinate coordinate, double target, double hTaken, double tolerance, out bool stepped)
     {
         int x = coordinate.Coordinate, p = coordinate.Momentum;
         var search = default(EventSearch);
-        if (search.Begin(integrator.State[x] - target, integrator.Proposed[x] - target, hTaken, out double t))
+        stepped = false;
+        if (search.Begin(integrator.State[x] - target, trial[x] - target, integrator.State[p], trial[p], hTaken, tolerance, out double t))
         {
             return t;
         }
 
+        stepped = true;
         while (true)
         {
             integrator.StepExact(t);
@@ -340,16 +361,31 @@ public static partial class RayTracer
     }
 
     /// <summary>
-    /// Locate's safeguarded Newton search for the step length t in [0, hTaken] at which an event coordinate meets its
+    /// Locate's safeguarded Newton search for the step length t in [0, hTaken] at which an event coordinate g meets its
     /// target, as a state between steps: the scalar tracer runs it in a loop, a packet lane one step per packet step.
     /// </summary>
-    /// <remarks>Invariant: g has the sign of gLo at lo and the other sign at hi (the bracket from the trial step).</remarks>
+    /// <remarks>
+    /// <para>The start is the root of the cubic Hermite interpolant of g over the trial step: g and its derivative
+    /// (the coordinate's momentum, p_u for u and p_χ for χ) are known at both ends for free, and the cubic is
+    /// fourth-order accurate where the secant is second-order, so Newton (each iterate a full Cash-Karp step) usually
+    /// needs one or two steps instead of four.</para>
+    /// <para>The search ends when Newton's correction is below <see cref="ResolutionPerTolerance"/> times the
+    /// tolerance times the trial step (or below the resolution of t, which rules at tight tolerances), and the event
+    /// is the last step taken: its state is in the proposal, so it is committed as it stands. The error that leaves
+    /// in the state is the correction times the state's rate, a thousandth of what the step itself may err by; the
+    /// event handlers set or reflect the located component exactly, so they need no particular side of the root.</para>
+    /// <para>Invariant: g has the sign of gLo at lo and the other sign at hi (the bracket from the trial step).</para>
+    /// </remarks>
     private struct EventSearch
     {
+        /// <summary>How fine the located time is, per unit tolerance and per unit trial step.</summary>
+        public const double ResolutionPerTolerance = 1e-3;
+
         private double _lo;
         private double _hi;
         private double _gLo;
         private double _t;
+        private double _resolution;
         private int _iteration;
 
         /// <summary>Gets the step the search tries next (after a <see cref="Begin"/> or <see cref="Next"/> that returned false).</summary>
@@ -357,31 +393,34 @@ public static partial class RayTracer
 
         /// <summary>Starts the search from the trial step's two ends.</summary>
         /// <param name="gLo">Coordinate minus target at the committed state.</param>
-        /// <param name="gHi">Coordinate minus target in the last proposal (the trial step's, or the last search's).</param>
+        /// <param name="gHi">Coordinate minus target at the trial step's end.</param>
+        /// <param name="slopeLo">The coordinate's momentum at the committed state.</param>
+        /// <param name="slopeHi">The coordinate's momentum at the trial step's end.</param>
         /// <param name="hTaken">The trial step.</param>
-        /// <param name="t">The located time if it returns true, else the first step to try.</param>
+        /// <param name="tolerance">The integrator's tolerance.</param>
+        /// <param name="t">0 if it returns true (the event is at the committed state), else the first step to try.</param>
         /// <returns>Whether the event is located already (at the committed state itself).</returns>
-        public bool Begin(double gLo, double gHi, double hTaken, out double t)
+        public bool Begin(double gLo, double gHi, double slopeLo, double slopeHi, double hTaken, double tolerance, out double t)
         {
             _lo = 0;
             _hi = hTaken;
             _gLo = gLo;
             _iteration = 0;
+            _resolution = ResolutionPerTolerance * tolerance * hTaken;
             if (gLo == 0)
             {
                 t = 0;
                 return true;
             }
 
-            // Start from the secant, which is already close for a smooth step.
-            _t = t = gLo == gHi ? _hi : _lo + ((_hi - _lo) * gLo / (gLo - gHi));
+            _t = t = gLo == gHi ? _hi : HermiteRoot(gLo, gHi, slopeLo * hTaken, slopeHi * hTaken, gLo / (gLo - gHi)) * hTaken;
             return false;
         }
 
         /// <summary>One iteration after the step to the last t: bracket, Newton, convergence (at most 40 steps).</summary>
         /// <param name="g">Coordinate minus target after the step.</param>
         /// <param name="slope">The coordinate's momentum there (its derivative in Mino time).</param>
-        /// <param name="t">The located time if it returns true, else the next step to try.</param>
+        /// <param name="t">The located time (that of the step just taken) if it returns true, else the next step to try.</param>
         /// <returns>Whether the event is located.</returns>
         public bool Next(double g, double slope, out double t)
         {
@@ -407,16 +446,35 @@ public static partial class RayTracer
                 next = 0.5 * (_lo + _hi);
             }
 
-            // Converged: Newton's last correction is below the resolution of t. The event handlers do
-            // not need a particular side of the root (they set or reflect the located component).
-            t = next;
-            if (Math.Abs(next - _t) <= 4 * double.Epsilon + (2e-16 * Math.Abs(_t)) || _hi - _lo <= 2e-16 * _hi)
+            double correction = Math.Abs(next - _t);
+            if (correction <= _resolution || correction <= 4 * double.Epsilon + (2e-16 * Math.Abs(_t)) || _hi - _lo <= 2e-16 * _hi || ++_iteration >= 40)
             {
                 return true;
             }
 
             _t = next;
-            return ++_iteration >= 40;
+            t = next;
+            return false;
+        }
+
+        /// <summary>
+        /// The root in (0, 1) of the cubic through g(0) = g0, g(1) = g1 with slopes m0 and m1 (per unit s): three Newton
+        /// steps from the secant's root, which it returns if the cubic's root is not inside or the steps fail.
+        /// </summary>
+        private static double HermiteRoot(double g0, double g1, double m0, double m1, double secant)
+        {
+            double delta = g1 - g0;
+            double c2 = (3 * delta) - (2 * m0) - m1;
+            double c3 = m0 + m1 - (2 * delta);
+            double s = secant;
+            for (int i = 0; i < 3; i++)
+            {
+                double value = g0 + (s * (m0 + (s * (c2 + (s * c3)))));
+                double slope = m0 + (s * ((2 * c2) + (3 * s * c3)));
+                s -= value / slope;
+            }
+
+            return s > 0 && s < 1 ? s : secant;
         }
     }
 
