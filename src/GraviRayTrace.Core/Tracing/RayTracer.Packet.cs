@@ -398,6 +398,18 @@ public static partial class RayTracer
                             continue;
                         }
 
+                        if (flags.PassesOffDisc(_y[KerrPhotonSystem.PU][l], _yNew[KerrPhotonSystem.PU][l], bounds))
+                        {
+                            // FirstEvent's crossing off the disc: the step's end, committed, then mirrored.
+                            lane.Kind = EventKind.Equator;
+                            lane.TEvent = hTry;
+                            lane.Commit = true;
+                            lane.EventPending = true;
+                            anyCommit = true;
+                            anyEvent = true;
+                            continue;
+                        }
+
                         // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
                         lane.Flags = flags;
                         for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
