@@ -235,29 +235,109 @@ public static partial class RayTracer
         public LaneDoubles U4;
     }
 
-    /// <summary>The equations' constants as vectors, loaded once per step.</summary>
-    private readonly struct VectorConstants<TLanes>
+    /// <summary>
+    /// The equations' constants as vectors, each loaded where it is used: a view of the packet's
+    /// <see cref="LaneConstants"/>, one reference wide (a struct of the fifteen vectors was zeroed and copied, a
+    /// kilobyte, at every step and commit).
+    /// </summary>
+    private readonly ref struct VectorConstants<TLanes>
         where TLanes : struct, ILanes<TLanes>
     {
-        public readonly TLanes A, Lambda, ALambda, C1, C2, C3, MetricA2, A2, Lambda2, Eta, U2, U3, U4, LambdaZero, Lambda2Zero;
+        private readonly ref LaneConstants _c;
 
         public VectorConstants(ref LaneConstants c)
         {
-            A = Load<TLanes>(ref c.A);
-            Lambda = Load<TLanes>(ref c.Lambda);
-            ALambda = Load<TLanes>(ref c.ALambda);
-            C1 = Load<TLanes>(ref c.C1);
-            C2 = Load<TLanes>(ref c.C2);
-            C3 = Load<TLanes>(ref c.C3);
-            MetricA2 = Load<TLanes>(ref c.MetricA2);
-            A2 = Load<TLanes>(ref c.A2);
-            Lambda2 = Load<TLanes>(ref c.Lambda2);
-            Eta = Load<TLanes>(ref c.Eta);
-            U2 = Load<TLanes>(ref c.U2);
-            U3 = Load<TLanes>(ref c.U3);
-            U4 = Load<TLanes>(ref c.U4);
-            LambdaZero = TLanes.Equal(Lambda, TLanes.Create(0));
-            Lambda2Zero = TLanes.Equal(Lambda2, TLanes.Create(0));
+            _c = ref c;
+        }
+
+        public TLanes A
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.A);
+        }
+
+        public TLanes Lambda
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.Lambda);
+        }
+
+        public TLanes ALambda
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.ALambda);
+        }
+
+        public TLanes C1
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.C1);
+        }
+
+        public TLanes C2
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.C2);
+        }
+
+        public TLanes C3
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.C3);
+        }
+
+        public TLanes MetricA2
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.MetricA2);
+        }
+
+        public TLanes A2
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.A2);
+        }
+
+        public TLanes Lambda2
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.Lambda2);
+        }
+
+        public TLanes Eta
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.Eta);
+        }
+
+        public TLanes U2
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.U2);
+        }
+
+        public TLanes U3
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.U3);
+        }
+
+        public TLanes U4
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.U4);
+        }
+
+        public TLanes LambdaZero
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => TLanes.Equal(Lambda, TLanes.Create(0));
+        }
+
+        public TLanes Lambda2Zero
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => TLanes.Equal(Lambda2, TLanes.Create(0));
         }
     }
 
@@ -667,7 +747,7 @@ public static partial class RayTracer
 
         /// <summary>The second stage: y + (h a21) k1, with h a21 rounded first, as the scalar step has it.</summary>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Stage2(in VectorConstants<TLanes> c)
+        private void Stage2(VectorConstants<TLanes> c)
         {
             TLanes hA21 = Load<TLanes>(ref _hTry) * V(CA.A21);
             Evaluate(
@@ -689,7 +769,7 @@ public static partial class RayTracer
         /// as the scalar step sums them.
         /// </summary>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Stage(in VectorConstants<TLanes> c, ReadOnlySpan<double> row, ref LaneState k)
+        private void Stage(VectorConstants<TLanes> c, ReadOnlySpan<double> row, ref LaneState k)
         {
             TLanes h = Load<TLanes>(ref _hTry);
             Evaluate(c, StageInput(0, row, h), StageInput(1, row, h), StageInput(2, row, h), StageInput(3, row, h), out TLanes k0, out TLanes k1, out TLanes k2, out TLanes k3, out TLanes k4);
@@ -803,7 +883,7 @@ public static partial class RayTracer
 
         /// <summary><see cref="KerrPhotonSystem.Evaluate"/> on every lane (phi is not an input).</summary>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private static void Evaluate(in VectorConstants<TLanes> c, TLanes u, TLanes pu, TLanes chi, TLanes pChi, out TLanes du, out TLanes dpu, out TLanes dchi, out TLanes dpChi, out TLanes dphi)
+        private static void Evaluate(VectorConstants<TLanes> c, TLanes u, TLanes pu, TLanes chi, TLanes pChi, out TLanes du, out TLanes dpu, out TLanes dchi, out TLanes dpChi, out TLanes dphi)
         {
             (TLanes sin, TLanes cos) = DetMath.SinCos(chi);
             TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
@@ -818,7 +898,7 @@ public static partial class RayTracer
 
         /// <summary><see cref="PhotonConstants.PolarForce"/> on every lane.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static TLanes PolarForce(in VectorConstants<TLanes> c, TLanes sin, TLanes cos, TLanes inverseSin2)
+        private static TLanes PolarForce(VectorConstants<TLanes> c, TLanes sin, TLanes cos, TLanes inverseSin2)
         {
             TLanes lambdaForce = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), ((c.Lambda2 * cos) * inverseSin2) / sin);
             return (((-c.A2) * sin) * cos) + lambdaForce;
@@ -826,7 +906,7 @@ public static partial class RayTracer
 
         /// <summary><see cref="KerrPhotonSystem.Project"/> on every lane.</summary>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private static void Project(in VectorConstants<TLanes> c, ref TLanes u, ref TLanes pu, ref TLanes chi, ref TLanes pChi, out TLanes projection)
+        private static void Project(VectorConstants<TLanes> c, ref TLanes u, ref TLanes pu, ref TLanes chi, ref TLanes pChi, out TLanes projection)
         {
             TLanes u2 = u * u;
             TLanes potential = TLanes.Create(1) + (u2 * (c.U2 + (u * (c.U3 + (u * c.U4)))));
