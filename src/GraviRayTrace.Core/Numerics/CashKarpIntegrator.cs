@@ -59,8 +59,6 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     private TState _k6;
     private TState _tmp;
     private readonly StepControl _control;
-    private double _previousError;
-    private bool _afterRejection;
 
     /// <summary>Creates an integrator; all its storage is inside it (on the caller's stack).</summary>
     /// <param name="system">The system (copied; it is a struct).</param>
@@ -75,8 +73,6 @@ public ref struct CashKarpIntegrator<TSystem, TState>
 
         _system = system;
         _control = control;
-        _previousError = StepControl.PreviousErrorFloor;
-        _afterRejection = false;
         Evaluations = 0;
         MaxProjection = 0;
         AcceptedSteps = 0;
@@ -121,9 +117,7 @@ public ref struct CashKarpIntegrator<TSystem, TState>
 
     /// <summary>
     /// Puts the integrator where another left off (the packet tracer hands a ray to the scalar code for an event and
-    /// takes it back): state, derivative, proposed step and counters, with no evaluation. The step controller's memory
-    /// (the previous error) is not restored: the packet keeps it per lane, and hands a ray over only for its events
-    /// and its result, never for a <see cref="TryAdvance"/>.
+    /// takes it back): state, derivative, proposed step and counters, with no evaluation.
     /// </summary>
     /// <param name="y">The state.</param>
     /// <param name="dydt">Its derivative (as the system evaluates it).</param>
@@ -218,14 +212,11 @@ public ref struct CashKarpIntegrator<TSystem, TState>
             if (err <= 1.0)
             {
                 hTaken = hTry;
-                h = hTry * StepControl.Growth(StepControl.Factor(err, _previousError), _afterRejection);
-                _previousError = StepControl.PreviousError(err);
-                _afterRejection = false;
+                h = hTry * StepControl.Growth(err);
                 return true;
             }
 
             RejectedSteps++;
-            _afterRejection = true;
 
             // err^(-1/4) from basic operations only, so step sequences are the same on every machine.
             // NaN or infinite error (a stage left the domain): shrink as hard as allowed. A NaN step (from a NaN cap or

@@ -16,7 +16,7 @@ namespace GraviRayTrace.Numerics;
 /// </para>
 /// <para>
 /// Masks are lanes with all bits set (true) or none (false), as the vector comparisons return them. The integer work
-/// of the exponent is done in doubles (<see cref="Exponent"/>), because 64-bit integer
+/// of the exponent is done in doubles (<see cref="Exponent"/>, <see cref="Pow2"/>), because 64-bit integer
 /// conversions have no AVX2 instruction: the same code then runs in registers on every width.
 /// </para>
 /// </remarks>
@@ -76,9 +76,6 @@ internal interface ILanes<TSelf>
     /// </summary>
     static abstract TSelf Max(TSelf a, TSelf b);
 
-    /// <summary>The square root per lane, correctly rounded (IEEE 754), as <see cref="System.Math.Sqrt(double)"/>.</summary>
-    static abstract TSelf Sqrt(TSelf x);
-
     /// <summary>Rounded to the nearest whole number, ties to even, as <see cref="System.Math.Round(double)"/>.</summary>
     static abstract TSelf Round(TSelf x);
 
@@ -96,6 +93,9 @@ internal interface ILanes<TSelf>
 
     /// <summary>The biased binary exponent of each lane (0 to 2047, the sign ignored), as a double.</summary>
     static abstract TSelf Exponent(TSelf x);
+
+    /// <summary>2^k for lanes holding whole numbers k from -1022 to 1023.</summary>
+    static abstract TSelf Pow2(TSelf k);
 }
 
 /// <summary>Bit helpers shared by the implementations of <see cref="ILanes{TSelf}"/>.</summary>
@@ -173,9 +173,6 @@ internal readonly struct Lanes512 : ILanes<Lanes512>
     public static Lanes512 Max(Lanes512 a, Lanes512 b) => new(Vector512.Max(a._v, b._v));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Sqrt(Lanes512 x) => new(Vector512.Sqrt(x._v));
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes512 Round(Lanes512 x) => new(Vector512.Round(x._v));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -193,6 +190,10 @@ internal readonly struct Lanes512 : ILanes<Lanes512>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes512 Exponent(Lanes512 x) =>
         new((Vector512.ShiftRightLogical(x._v.AsInt64(), 52) & Vector512.Create(0x7ffL) | Vector512.Create(LaneBits.MagicBits)).AsDouble() - Vector512.Create(LaneBits.Magic));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes512 Pow2(Lanes512 k) =>
+        new(Vector512.ShiftLeft((k._v + Vector512.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble());
 
 }
 
@@ -275,9 +276,6 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
     public static Lanes256 Max(Lanes256 a, Lanes256 b) => new(Vector256.Max(a._lo, b._lo), Vector256.Max(a._hi, b._hi));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Sqrt(Lanes256 x) => new(Vector256.Sqrt(x._lo), Vector256.Sqrt(x._hi));
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Round(Lanes256 x) => new(Vector256.Round(x._lo), Vector256.Round(x._hi));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -295,10 +293,17 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Exponent(Lanes256 x) => new(Exponent(x._lo), Exponent(x._hi));
 
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes256 Pow2(Lanes256 k) => new(Pow2(k._lo), Pow2(k._hi));
+
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector256<double> Exponent(Vector256<double> x) =>
         (Vector256.ShiftRightLogical(x.AsInt64(), 52) & Vector256.Create(0x7ffL) | Vector256.Create(LaneBits.MagicBits)).AsDouble() - Vector256.Create(LaneBits.Magic);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Vector256<double> Pow2(Vector256<double> k) =>
+        Vector256.ShiftLeft((k + Vector256.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble();
 }
 
 /// <summary>Eight lanes in four 128-bit registers (NEON on Arm64, SSE on x64 without AVX2): four independent chains.</summary>
@@ -386,9 +391,6 @@ internal readonly struct Lanes128 : ILanes<Lanes128>
     public static Lanes128 Max(Lanes128 a, Lanes128 b) => new(Vector128.Max(a._a, b._a), Vector128.Max(a._b, b._b), Vector128.Max(a._c, b._c), Vector128.Max(a._d, b._d));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Sqrt(Lanes128 x) => new(Vector128.Sqrt(x._a), Vector128.Sqrt(x._b), Vector128.Sqrt(x._c), Vector128.Sqrt(x._d));
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 Round(Lanes128 x) => new(Vector128.Round(x._a), Vector128.Round(x._b), Vector128.Round(x._c), Vector128.Round(x._d));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -406,8 +408,15 @@ internal readonly struct Lanes128 : ILanes<Lanes128>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 Exponent(Lanes128 x) => new(Exponent(x._a), Exponent(x._b), Exponent(x._c), Exponent(x._d));
 
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Pow2(Lanes128 k) => new(Pow2(k._a), Pow2(k._b), Pow2(k._c), Pow2(k._d));
+
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector128<double> Exponent(Vector128<double> x) =>
         (Vector128.ShiftRightLogical(x.AsInt64(), 52) & Vector128.Create(0x7ffL) | Vector128.Create(LaneBits.MagicBits)).AsDouble() - Vector128.Create(LaneBits.Magic);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Vector128<double> Pow2(Vector128<double> k) =>
+        Vector128.ShiftLeft((k + Vector128.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble();
 }

@@ -169,7 +169,6 @@ public static partial class RayTracer
         public double HTry;
         public double StepCap;
         public double HTaken;
-        public bool AfterRejection;
         public LaneMode Mode;
         public bool Commit;
         public bool EventPending;
@@ -360,8 +359,8 @@ public static partial class RayTracer
         private LaneStages _k;
         private LaneDoubles _hTry;
         private LaneDoubles _error;
-        private LaneDoubles _factor;
-        private LaneDoubles _previousError;
+        private LaneDoubles _growth;
+        private LaneDoubles _growthScalar;
         private LaneDoubles _projection;
         private LaneConstants _constants;
         private LaneRays _lanes;
@@ -452,10 +451,11 @@ public static partial class RayTracer
                     {
                         // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
                         double hTry = lane.HTry;
-                        // StepControl's PI growth, its factor from the packet's.
-                        lane.H = hTry * StepControl.Growth(_factor[l], lane.AfterRejection);
-                        _previousError[l] = StepControl.PreviousError(err);
-                        lane.AfterRejection = false;
+                        // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
+                        double root = !StepControl.RootNeeded(err) ? double.NaN
+                            : _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err)
+                            : _growth[l];
+                        lane.H = hTry * StepControl.Growth(err, root);
                         lane.HTaken = hTry;
                         lane.Mode = LaneMode.Idle;
                         if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
@@ -478,18 +478,6 @@ public static partial class RayTracer
                             continue;
                         }
 
-                        if (flags.PassesOffDisc(_y[KerrPhotonSystem.PU][l], _yNew[KerrPhotonSystem.PU][l], bounds))
-                        {
-                            // FirstEvent's crossing off the disc: the step's end, committed, then mirrored.
-                            lane.Kind = EventKind.Equator;
-                            lane.TEvent = hTry;
-                            lane.Commit = true;
-                            lane.EventPending = true;
-                            anyCommit = true;
-                            anyEvent = true;
-                            continue;
-                        }
-
                         // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
                         lane.Flags = flags;
                         for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
@@ -508,7 +496,6 @@ public static partial class RayTracer
                     }
 
                     lane.Rejected++;
-                    lane.AfterRejection = true;
                     double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
                     lane.HTry *= Math.Max(StepControl.MaxShrink, shrink);
                     if (!(lane.HTry >= control.MinStep))
@@ -636,7 +623,6 @@ public static partial class RayTracer
                 };
                 Put(l, integrator.State, integrator.Derivative);
                 SetConstants(l, start.Constants, bounds.Metric);
-                _previousError[l] = StepControl.PreviousErrorFloor;
                 return true;
             }
 
@@ -805,8 +791,14 @@ public static partial class RayTracer
             norm = TLanes.Select(TLanes.IsNaN(norm), V(double.PositiveInfinity), norm);
             Store(norm, ref _error);
 
-            // StepControl.Factor for every lane (read only where the step is accepted).
-            Store(StepControl.Factor(norm, Load<TLanes>(ref _previousError)), ref _factor);
+            // TryAdvance's growth factor, Safety * err^(-1/5), for the lanes where StepControl.Growth takes the root
+            // (read only for those): the others take the root of 1, which ends the Newton loop at once.
+            TLanes band = TLanes.Greater(norm, V(StepControl.FullGrowthError)) & TLanes.Less(norm, V(StepControl.NoGrowthError)); // RootNeeded
+            if (!TLanes.All(~band))
+            {
+                Store(V(StepControl.Safety) * DetMath.InverseFifthRoot(TLanes.Select(band, norm, V(1)), out TLanes scalarLanes), ref _growth);
+                Store(scalarLanes, ref _growthScalar);
+            }
         }
 
         [MethodImpl(MethodImplOptions.AggressiveInlining)]

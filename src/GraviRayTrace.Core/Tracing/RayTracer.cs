@@ -258,14 +258,6 @@ public static partial class RayTracer
             return kind;
         }
 
-        if (flags.PassesOffDisc(integrator.State[KerrPhotonSystem.PU], integrator.Proposed[KerrPhotonSystem.PU], bounds))
-        {
-            // The step's end is the event: OnEvent mirrors it into the other hemisphere there.
-            tEvent = hTaken;
-            inProposal = true;
-            return EventKind.Equator;
-        }
-
         KerrState trial = integrator.Proposed;
         for (int candidate = 0; candidate < EventCandidates; candidate++)
         {
@@ -308,12 +300,9 @@ public static partial class RayTracer
     {
         public readonly bool Escape, Horizon, Equator, Pole, OuterEdge, InnerEdge;
         public readonly double UOuter, UInner;
-        private readonly double _u0, _u1;
 
         public EventFlags(double u0, double u1, double chi1, in RayProgress ray, in TraceBounds bounds)
         {
-            _u0 = u0;
-            _u1 = u1;
             Escape = u1 <= 0;
             Horizon = u1 >= bounds.UStop;
             Equator = !ray.Equatorial && chi1 >= HalfPi;
@@ -326,21 +315,6 @@ public static partial class RayTracer
         }
 
         public bool Any => Escape || Horizon || Equator || Pole || OuterEdge || InnerEdge;
-
-        /// <summary>
-        /// Whether the step's only event is an equator crossing surely off the disc, which needs no location: the
-        /// equations are symmetric under χ → π - χ, p_χ → -p_χ, so the step's end may be mirrored into the other
-        /// hemisphere as well as the crossing itself (OnEvent's mirror, at r of the step's end, also off the disc).
-        /// Surely off: no disc, or r on the same side of the disc at both ends with u monotone over the step (p_u of
-        /// one sign at both ends: a photon has at most one radial turning point), so the crossing's r lies between them.
-        /// </summary>
-        /// <param name="pu0">p_u at the committed state.</param>
-        /// <param name="pu1">p_u at the step's end.</param>
-        /// <param name="bounds">The disc.</param>
-        /// <returns>True when the step's end may be committed and mirrored.</returns>
-        public bool PassesOffDisc(double pu0, double pu1, in TraceBounds bounds) =>
-            Equator && !(Escape || Horizon || Pole || OuterEdge || InnerEdge)
-            && (!bounds.HasDisc || ((pu0 * pu1 > 0) && ((Math.Max(_u0, _u1) < UOuter) || (Math.Min(_u0, _u1) > UInner))));
     }
 
     /// <summary>How many events <see cref="FirstEvent"/> considers, in the order of <see cref="Candidate"/>.</summary>

@@ -38,11 +38,11 @@ public class PacketTracerTests
     }
 
     [Fact]
-    public void VectorStepFactorIsTheScalarOneBitForBitInEveryWidth()
+    public void VectorInverseFifthRootIsTheScalarOneBitForBitInEveryWidth()
     {
-        StepFactorBits<Lanes512>();
-        StepFactorBits<Lanes256>();
-        StepFactorBits<Lanes128>();
+        InverseFifthRootBits<Lanes512>();
+        InverseFifthRootBits<Lanes256>();
+        InverseFifthRootBits<Lanes128>();
     }
 
     private static void SinCosBits<TLanes>()
@@ -86,27 +86,43 @@ public class PacketTracerTests
         }
     }
 
-    private static void StepFactorBits<TLanes>()
+    private static void InverseFifthRootBits<TLanes>()
         where TLanes : struct, ILanes<TLanes>
     {
-        // Every error an accepted step can have, and the floors; previous errors from their floor to 1.
-        var random = new Random(16);
-        double[] errs = new double[8], previous = new double[8], factors = new double[8];
-        for (int round = 0; round < 2000; round++)
+        var random = new Random(5);
+        var xs = new List<double> { 0, 1, 0.5, 1e-300, 2.2250738585072014E-308, double.Epsilon, 1e-30, 32, 3.2e7, double.PositiveInfinity, double.NaN, 0.9999999999999999 };
+        for (int i = 0; i < 4000; i++)
+        {
+            xs.Add(random.NextDouble() * Math.Pow(10, random.Next(-40, 3)));
+        }
+
+        double[] lanes = new double[8], roots = new double[8], flags = new double[8];
+        int flagged = 0;
+        for (int start = 0; start < xs.Count; start += 8)
         {
             for (int l = 0; l < 8; l++)
             {
-                errs[l] = round == 0 ? new[] { 0, 1e-12, StepControl.ErrorFloor, 1e-4, 0.5, 1, 1e-300, 0.9999999999999999 }[l] : Math.Pow(10, -12 * random.NextDouble());
-                previous[l] = StepControl.PreviousError(Math.Pow(10, -6 * random.NextDouble()));
+                lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
 
-            TLanes.Store(StepControl.Factor(TLanes.Load(ref errs[0]), TLanes.Load(ref previous[0])), ref factors[0]);
+            TLanes.Store(DetMath.InverseFifthRoot(TLanes.Load(ref lanes[0]), out TLanes scalar), ref roots[0]);
+            TLanes.Store(scalar, ref flags[0]);
             for (int l = 0; l < 8; l++)
             {
-                double expected = StepControl.Factor(errs[l], previous[l]);
-                Assert.True(BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(factors[l]), $"{typeof(TLanes).Name}: err {errs[l]:R}, previous {previous[l]:R}: {expected:R} scalar, {factors[l]:R} vector");
+                if (BitConverter.DoubleToInt64Bits(flags[l]) != 0)
+                {
+                    // Subnormal: the caller takes the scalar function.
+                    Assert.True(lanes[l] < 2.2250738585072014E-308, $"{lanes[l]:R} was flagged");
+                    flagged++;
+                    continue;
+                }
+
+                double expected = DetMath.InverseFifthRoot(lanes[l]);
+                Assert.True(BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(roots[l]), $"{typeof(TLanes).Name}: {lanes[l]:R}: {expected:R} scalar, {roots[l]:R} vector");
             }
         }
+
+        Assert.True(flagged >= 1, "the subnormal input was not flagged");
     }
 
     [Theory]
