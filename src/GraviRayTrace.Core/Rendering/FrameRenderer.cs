@@ -162,7 +162,9 @@ public sealed class FrameRenderer
                 ForRows(ny, new BlockFillRows(pass, nodes, nx, ny, _settings.Quality != QualityMode.Low), new Stage(progress, corners, fill), cancel);
                 if (_settings.Quality == QualityMode.High)
                 {
-                    ForRows(h, new SupersampleRows(pass, MarkEdges(pass.Pixels), 2), new Stage(progress, corners + fill, 1 - corners - fill), cancel);
+                    bool[] marked = new bool[w * h];
+                    ForRows(h, new EdgeRows(pass.Pixels, marked, w, h, _settings.Threshold), new Stage(null, 0, 0), cancel);
+                    ForRows(h, new SupersampleRows(pass, marked, 2), new Stage(progress, corners + fill, 1 - corners - fill), cancel);
                 }
 
                 break;
@@ -195,30 +197,26 @@ public sealed class FrameRenderer
     /// <summary>A stage's share of the progress: it runs from <paramref name="Start"/> to Start + Weight.</summary>
     private readonly record struct Stage(Action<double>? Progress, double Start, double Weight);
 
-    /// <summary>High: every pixel that differs from its right or lower neighbour gets 2 x 2 supersampling.</summary>
-    private bool[] MarkEdges(Rgb[] pixels)
+    /// <summary>
+    /// High's marks: every pixel that differs from a neighbour to its left, right, top or bottom by more than the
+    /// threshold gets 2 x 2 supersampling (both pixels of such a pair are marked). Each row writes only its own marks,
+    /// from reads of the finished Medium image, so rows run in parallel and the marks do not depend on the threads.
+    /// </summary>
+    private readonly struct EdgeRows(Rgb[] pixels, bool[] marked, int w, int h, double threshold) : IRowOperation
     {
-        int w = _settings.Width, h = _settings.Height;
-        double threshold = _settings.Threshold;
-        bool[] marked = new bool[w * h];
-        for (int y = 0; y < h; y++)
+        public void Invoke(int y)
         {
+            int row = y * w;
             for (int x = 0; x < w; x++)
             {
-                Rgb c = pixels[(y * w) + x];
-                if (x + 1 < w && c.PerceptualDifference(pixels[(y * w) + x + 1]) > threshold)
-                {
-                    marked[(y * w) + x] = marked[(y * w) + x + 1] = true;
-                }
-
-                if (y + 1 < h && c.PerceptualDifference(pixels[((y + 1) * w) + x]) > threshold)
-                {
-                    marked[(y * w) + x] = marked[((y + 1) * w) + x] = true;
-                }
+                Rgb c = pixels[row + x];
+                marked[row + x] =
+                    (x + 1 < w && c.PerceptualDifference(pixels[row + x + 1]) > threshold)
+                    || (x > 0 && pixels[row + x - 1].PerceptualDifference(c) > threshold)
+                    || (y + 1 < h && c.PerceptualDifference(pixels[row + w + x]) > threshold)
+                    || (y > 0 && pixels[row - w + x].PerceptualDifference(c) > threshold);
             }
         }
-
-        return marked;
     }
 
     /// <summary>One row of a stage.</summary>
