@@ -21,28 +21,13 @@ public static partial class DetMath
     {
         TLanes ax = TLanes.Abs(x);
         TLanes tiny = TLanes.Less(ax, TLanes.Create(7.450580596923828e-9));
-        TLanes small = TLanes.LessOrEqual(ax, TLanes.Create(PiOver4));
         TLanes reducible = TLanes.Less(ax, TLanes.Create(MaxReducible));
 
-        // Each side is computed only when a lane takes it: the selections below give every lane its own side's bits.
-        TLanes sin = TLanes.Create(double.NaN), cos = sin;
-        if (!TLanes.All(small))
-        {
-            (TLanes sinReduced, TLanes cosReduced) = SinCosReduced(x);
-            sin = TLanes.Select(reducible, sinReduced, sin);
-            cos = TLanes.Select(reducible, cosReduced, cos);
-        }
-
-        if (!TLanes.All(~small))
-        {
-            // |x| <= pi/4: the kernels without a tail.
-            TLanes sSmall = KernelSin(x);
-            TLanes cSmall = KernelCos(x, TLanes.Create(0));
-            sin = TLanes.Select(small, TLanes.Select(tiny, x, sSmall), sin);
-            cos = TLanes.Select(small, TLanes.Select(tiny, TLanes.Create(1), cSmall), cos);
-        }
-
-        return (sin, cos);
+        // One side for every lane: the scalar code's |x| <= pi/4 branch is the reduced side with n = 0 (y0 = x,
+        // y1 = 0 exactly), so the reduction gives those lanes its bits too.
+        (TLanes sinReduced, TLanes cosReduced) = SinCosReduced(x);
+        TLanes nan = TLanes.Create(double.NaN);
+        return (TLanes.Select(reducible, TLanes.Select(tiny, x, sinReduced), nan), TLanes.Select(reducible, TLanes.Select(tiny, TLanes.Create(1), cosReduced), nan));
     }
 
     /// <summary>
@@ -104,16 +89,6 @@ public static partial class DetMath
         }
 
         return TLanes.Create(1) / TLanes.Select(special, x, y);
-    }
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static TLanes KernelSin<TLanes>(TLanes x)
-        where TLanes : struct, ILanes<TLanes>
-    {
-        TLanes z = x * x;
-        TLanes v = z * x;
-        TLanes r = TLanes.Create(S2) + (z * (TLanes.Create(S3) + (z * (TLanes.Create(S4) + (z * (TLanes.Create(S5) + (z * TLanes.Create(S6))))))));
-        return x + (v * (TLanes.Create(S1) + (z * r)));
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]

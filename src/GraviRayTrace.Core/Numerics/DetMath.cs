@@ -56,7 +56,9 @@ public static partial class DetMath
                 return (x, 1.0);
             }
 
-            return (KernelSin(x, 0, false), KernelCos(x, 0));
+            // The reduced side's kernels with n = 0 and no tail (y0 = x, y1 = 0 exactly): so the packet form needs only
+            // that side, whatever side of pi/4 its lanes lie on.
+            return (KernelSin(x, 0), KernelCos(x, 0));
         }
 
         if (!(ax < MaxReducible))
@@ -65,7 +67,7 @@ public static partial class DetMath
         }
 
         int n = Reduce(x, out double y0, out double y1);
-        double s = KernelSin(y0, y1, true);
+        double s = KernelSin(y0, y1);
         double c = KernelCos(y0, y1);
         return (n & 3) switch
         {
@@ -289,16 +291,11 @@ public static partial class DetMath
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static double KernelSin(double x, double y, bool hasTail)
+    private static double KernelSin(double x, double y)
     {
         double z = x * x;
         double v = z * x;
         double r = S2 + (z * (S3 + (z * (S4 + (z * (S5 + (z * S6)))))));
-        if (!hasTail)
-        {
-            return x + (v * (S1 + (z * r)));
-        }
-
         return x - (((z * ((0.5 * y) - (v * r))) - y) - (v * S1));
     }
 
