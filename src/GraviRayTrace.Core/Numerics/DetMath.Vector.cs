@@ -5,9 +5,10 @@ namespace GraviRayTrace.Numerics;
 /// <summary>The packet form of <see cref="DetMath.SinCos(double)"/>: every lane gets the scalar function's bits.</summary>
 /// <remarks>
 /// The same operations in the same order on each lane (IEEE addition, multiplication and division round the same
-/// in a vector register as in a scalar one, and no multiply-add is fused on either path); the scalar branches
-/// become selections between both sides, each computed for every lane. A test compares the bits on every
-/// range the scalar code distinguishes.
+/// in a vector register as in a scalar one, and no multiply-add is fused on either path). The scalar code's two
+/// sides of pi/4 share one formula (the small side is the reduced one with n = 0), so every lane takes the reduced
+/// side, and only the tiny and the unreducible cases are selections. A test compares the bits on every range the
+/// scalar code distinguishes.
 /// </remarks>
 public static partial class DetMath
 {

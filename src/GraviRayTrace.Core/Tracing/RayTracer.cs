@@ -14,9 +14,8 @@ namespace GraviRayTrace.Tracing;
 /// <para>Stages, one function each: <see cref="Begin"/> sets up the integrator; <see cref="Advance"/> takes one
 /// adaptive Cash-Karp step of <see cref="KerrPhotonSystem"/>; <see cref="FirstEvent"/> checks the trial step for
 /// events, each located by Newton iteration on the step length from the state before it, to a thousandth of the
-/// tolerance (see <see cref="EventSearch"/>; each
-/// iterate is a full Cash-Karp step, the event function's derivative is its coordinate's own momentum, named by an
-/// <see cref="EventCoordinate"/>), never by stepping past it; <see cref="OnEvent"/> ends the ray or carries it on.</para>
+/// tolerance (see <see cref="EventSearch"/>; each iterate is a full Cash-Karp step, the event function's derivative
+/// is its coordinate's own momentum, named by an <see cref="EventCoordinate"/>), never by stepping past it; <see cref="OnEvent"/> ends the ray or carries it on.</para>
 /// <para>Events: escape (u = 0), horizon (r = r+ (1 + margin)), equator crossing (χ = π/2: disc hit or
 /// mirror χ → π - χ and count), pole passage for lambda = 0 rays (χ = 0: reflect χ → -χ, φ += π).
 /// A step is capped at an eighth of the exact Mino-time polar period
