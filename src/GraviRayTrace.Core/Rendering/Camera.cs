@@ -119,9 +119,13 @@ public sealed class Camera
     /// <summary>The horizon and disc that end this scene's rays, made once per frame.</summary>
     /// <param name="settings">The integrator settings.</param>
     /// <returns>The bounds.</returns>
-    public TraceBounds Bounds(in TraceSettings settings) => new(Metric, settings, HasDisc, DiscInner, _scene.DiscOuter, (_scene.Effects & Effects.Translucent) != 0);
+    public TraceBounds Bounds(in TraceSettings settings) => new(Metric, settings, HasDisc, DiscInner, _scene.DiscOuter, (_scene.Effects & Effects.Translucent) != 0, endWhenCaptured: true);
 
-    /// <summary>The <c>trace</c> contract's request for a pixel's ray, which traces it bit for bit as the renderer did.</summary>
+    /// <summary>
+    /// The <c>trace</c> contract's request for a pixel's ray, which traces it bit for bit as the renderer did, up to
+    /// where the renderer ends a ray proven to fall in (<see cref="TraceBounds.CaptureRadius"/>; the contract traces
+    /// it on to the horizon): so every ray the renderer found bad is reproduced exactly.
+    /// </summary>
     /// <param name="ray">The pixel's ray.</param>
     /// <returns>The request.</returns>
     public RayRequest RequestFor(in PixelRay ray) =>

@@ -83,6 +83,63 @@ public readonly struct PhotonConstants
         return 1 + (u2 * (U2 + (u * (U3 + (u * U4)))));
     }
 
+    /// <summary>
+    /// Whether U(u) &gt; 0 on the whole of [<paramref name="uLo"/>, <paramref name="uHi"/>], proven: the quartic's
+    /// Bernstein coefficients on the interval bound it from below (their minimum is at most U's), so when all are
+    /// positive by more than their rounding error, so is U; else the interval is halved, at most
+    /// <see cref="PositivityDepth"/> times. False means not proven, not that U has a root there.
+    /// </summary>
+    /// <remarks>
+    /// A photon moves in u only where U &gt;= 0 and turns only at a root of U (Mino time: (du/dλ)² = U(u)), so a
+    /// ray moving inward through uLo with U &gt; 0 on the interval reaches uHi without turning.
+    /// </remarks>
+    /// <param name="uLo">The interval's start.</param>
+    /// <param name="uHi">Its end, above <paramref name="uLo"/>.</param>
+    /// <returns>True when U is proven positive on the interval.</returns>
+    public bool RadialPotentialPositive(double uLo, double uHi)
+    {
+        // Rounding: every Taylor and Bernstein coefficient is a short sum of terms no larger than this scale.
+        double scale = 1 + (uHi * uHi * (Math.Abs(U2) + (uHi * (Math.Abs(U3) + (uHi * Math.Abs(U4))))));
+        return RadialPotentialPositive(uLo, uHi, 1e-12 * scale, 0);
+    }
+
+    /// <summary>How many times <see cref="RadialPotentialPositive(double, double)"/> may halve its interval.</summary>
+    public const int PositivityDepth = 6;
+
+    private bool RadialPotentialPositive(double uLo, double uHi, double margin, int depth)
+    {
+        // U(uLo + w s) = sum c_j s^j with c_j = U^(j)(uLo) w^j / j!.
+        double u = uLo, w = uHi - uLo;
+        double c0 = RadialPotential(u);
+        double c1 = u * ((2 * U2) + (u * ((3 * U3) + (4 * U4 * u)))) * w;
+        double c2 = (U2 + (u * ((3 * U3) + (6 * U4 * u)))) * w * w;
+        double c3 = (U3 + (4 * U4 * u)) * w * w * w;
+        double c4 = U4 * w * w * w * w;
+        double b4 = c0 + c1 + c2 + c3 + c4;
+        if (!(c0 > margin && b4 > margin))
+        {
+            // An end is no higher than the margin: U there is (nearly) a root, or negative.
+            return false;
+        }
+
+        // The degree-4 Bernstein coefficients b_k = sum_j C(k, j) / C(4, j) c_j.
+        double b1 = c0 + (0.25 * c1);
+        double b2 = c0 + (0.5 * c1) + (c2 / 6);
+        double b3 = c0 + (0.75 * c1) + (0.5 * c2) + (0.25 * c3);
+        if (b1 > margin && b2 > margin && b3 > margin)
+        {
+            return true;
+        }
+
+        if (depth >= PositivityDepth)
+        {
+            return false;
+        }
+
+        double mid = uLo + (0.5 * w);
+        return RadialPotentialPositive(uLo, mid, margin, depth + 1) && RadialPotentialPositive(mid, uHi, margin, depth + 1);
+    }
+
     /// <summary>dU/du.</summary>
     /// <param name="u">1/r.</param>
     /// <returns>U'(u).</returns>

@@ -29,7 +29,11 @@ public readonly struct TraceBounds
     /// <param name="discInner">Its inner radius.</param>
     /// <param name="discOuter">Its outer radius (may be infinite).</param>
     /// <param name="translucent">Rays pass through the disc (each crossing reported to the observer) instead of ending there.</param>
-    public TraceBounds(in KerrMetric metric, in TraceSettings settings, bool hasDisc, double discInner, double discOuter, bool translucent = false)
+    /// <param name="endWhenCaptured">
+    /// End a ray as <see cref="RayOutcome.Horizon"/> as soon as it is proven to fall in without meeting the disc (the
+    /// renderer's rule; see <see cref="CaptureRadius"/>), rather than at <see cref="StopRadius"/>.
+    /// </param>
+    public TraceBounds(in KerrMetric metric, in TraceSettings settings, bool hasDisc, double discInner, double discOuter, bool translucent = false, bool endWhenCaptured = false)
     {
         Translucent = hasDisc && translucent;
         Metric = metric;
@@ -38,6 +42,11 @@ public readonly struct TraceBounds
         HasDisc = hasDisc;
         DiscInner = discInner;
         DiscOuter = discOuter;
+
+        // Inside the disc's inner edge a ray that only falls cannot meet the disc; without a disc, 4 M is outside every
+        // circular photon orbit of Kerr, so a ray that passes it inward and is proven not to turn is past them all.
+        double capture = hasDisc ? discInner : 4;
+        CaptureRadius = endWhenCaptured && capture > StopRadius ? capture : 0;
     }
 
     /// <summary>Gets the metric.</summary>
@@ -48,6 +57,29 @@ public readonly struct TraceBounds
 
     /// <summary>Gets 1 / <see cref="StopRadius"/>.</summary>
     public double UStop { get; }
+
+    /// <summary>
+    /// Gets the radius, 0 when off, below which a ray whose radial potential has no root down to
+    /// <see cref="StopRadius"/> is ended as fallen in: it passes this radius moving inward (it starts outside it), so it
+    /// can only go on inward to the horizon, and it cannot meet the disc (it starts no further out than the disc's
+    /// inner edge). Its outcome is the same as at <see cref="StopRadius"/>; its counts (steps, crossings) stop here.
+    /// </summary>
+    /// <remarks>
+    /// The last stretch is the dearest part of a falling ray in Boyer-Lindquist coordinates: φ winds without bound as
+    /// Δ → 0, so the step control on φ shrinks the steps toward the horizon.
+    /// </remarks>
+    public double CaptureRadius { get; }
+
+    /// <summary>
+    /// 1 / r at which a ray of these constants, from an observer at <paramref name="distance"/>, ends as fallen in:
+    /// 1 / <see cref="CaptureRadius"/> when that is on, inside the observer, and the ray is proven not to turn between
+    /// it and <see cref="StopRadius"/>; else <see cref="UStop"/>.
+    /// </summary>
+    /// <param name="constants">The ray's constants.</param>
+    /// <param name="distance">The observer's r.</param>
+    /// <returns>The u of the ray's horizon event.</returns>
+    public double HorizonU(in PhotonConstants constants, double distance) =>
+        CaptureRadius > 0 && CaptureRadius < distance && constants.RadialPotentialPositive(1 / CaptureRadius, UStop) ? 1 / CaptureRadius : UStop;
 
     /// <summary>Gets a value indicating whether there is a disc.</summary>
     public bool HasDisc { get; }

@@ -599,7 +599,7 @@ public static partial class RayTracer
                 int index = _next++;
                 ref readonly RayStart start = ref starts[index];
                 var integrator = Begin(start, bounds, settings);
-                var ray = new RayProgress(start);
+                var ray = new RayProgress(start, bounds);
                 if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
                 {
                     results[index] = ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, start.Distance);

@@ -86,7 +86,7 @@ public static partial class RayTracer
         where TObserver : struct, IRayObserver
     {
         var integrator = Begin(start, bounds, settings);
-        var ray = new RayProgress(start);
+        var ray = new RayProgress(start, bounds);
         Report(ref observer, integrator.State, ray.South, ray.Mino);
 
         if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
@@ -299,12 +299,13 @@ public static partial class RayTracer
     private readonly struct EventFlags
     {
         public readonly bool Escape, Horizon, Equator, Pole, OuterEdge, InnerEdge;
-        public readonly double UOuter, UInner;
+        public readonly double UOuter, UInner, UHorizon;
 
         public EventFlags(double u0, double u1, double chi1, in RayProgress ray, in TraceBounds bounds)
         {
             Escape = u1 <= 0;
-            Horizon = u1 >= bounds.UStop;
+            UHorizon = ray.UHorizon;
+            Horizon = u1 >= UHorizon;
             Equator = !ray.Equatorial && chi1 >= HalfPi;
             Pole = ray.ThroughPoles && chi1 < 0;
             UOuter = 1 / bounds.DiscOuter;
@@ -327,7 +328,7 @@ public static partial class RayTracer
     private static (bool Flagged, EventCoordinate Coordinate, double Target, EventKind Kind) Candidate(int index, in EventFlags flags, in TraceBounds bounds) => index switch
     {
         0 => (flags.Escape, KerrPhotonSystem.Radial, 0.0, EventKind.Escape),
-        1 => (flags.Horizon, KerrPhotonSystem.Radial, bounds.UStop, EventKind.Horizon),
+        1 => (flags.Horizon, KerrPhotonSystem.Radial, flags.UHorizon, EventKind.Horizon),
         2 => (flags.Equator, KerrPhotonSystem.Polar, HalfPi, EventKind.Equator),
         3 => (flags.Pole, KerrPhotonSystem.Polar, 0.0, EventKind.Pole),
         4 => (flags.OuterEdge, KerrPhotonSystem.Radial, flags.UOuter, EventKind.DiscEdge),
@@ -505,8 +506,12 @@ public static partial class RayTracer
         public readonly bool ThroughPoles;
         public readonly bool Equatorial;
 
-        public RayProgress(in RayStart start)
+        /// <summary>The u of the horizon event (<see cref="TraceBounds.HorizonU"/>).</summary>
+        public readonly double UHorizon;
+
+        public RayProgress(in RayStart start, in TraceBounds bounds)
         {
+            UHorizon = bounds.HorizonU(start.Constants, start.Distance);
             South = start.South;
             ThroughPoles = start.Constants.Lambda == 0;
             Equatorial = start.Equatorial;

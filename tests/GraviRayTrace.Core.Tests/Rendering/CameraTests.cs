@@ -69,10 +69,12 @@ public class CameraTests
     public void APixelsRequestTracesItsRayBitForBit()
     {
         // The renderer traces the camera's start directly; the trace contract's request for the same pixel (the
-        // command printed for a bad pixel) must give the very same bits.
+        // command printed for a bad pixel) must give the very same bits, up to where the renderer ends a ray it has
+        // proven to fall in (the contract traces on to the horizon): such a ray is a horizon in both, never bad.
         var scene = new SceneDescription();
         var camera = new Camera(scene, 32, 24);
         TraceBounds bounds = camera.Bounds(TraceSettings.Default);
+        int captured = 0;
         for (int y = 0; y < 24; y += 5)
         {
             for (int x = 0; x < 32; x += 5)
@@ -80,9 +82,19 @@ public class CameraTests
                 PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
                 RayResult direct = RayTracer.Trace(ray.Start, bounds, TraceSettings.Default with { Tolerance = camera.Tolerance });
                 RayResult viaRequest = RayTracer.Trace(camera.RequestFor(ray), TraceSettings.Default);
+                if (bounds.HorizonU(ray.Start.Constants, ray.Start.Distance) != bounds.UStop && direct.Outcome == RayOutcome.Horizon)
+                {
+                    captured++;
+                    Assert.Equal(RayOutcome.Horizon, viaRequest.Outcome);
+                    Assert.True(viaRequest.Steps > direct.Steps);
+                    continue;
+                }
+
                 Assert.Equal(direct, viaRequest);
             }
         }
+
+        Assert.InRange(captured, 1, 34);
     }
 
     [Fact]

@@ -34,6 +34,61 @@ public class PhotonConstantsTests
     }
 
     [Theory]
+    [InlineData(0.6)]
+    [InlineData(0.9)]
+    [InlineData(-0.95)]
+    [InlineData(0.999)]
+    public void RadialPositivityIsNeverClaimedWhereThePotentialHasARoot(double a)
+    {
+        // Bardeen's critical constants make a double root at the orbit's radius (a test above); a larger eta lowers U
+        // everywhere outside the horizon (dU/deta = -u^4 Delta), so it has two roots there. Neither may pass.
+        double rMin = Kerr.EquatorialPhotonOrbit(a, true), rMax = Kerr.EquatorialPhotonOrbit(a, false);
+        double uStop = 1 / (Kerr.OuterHorizon(a) * (1 + 1e-6));
+        for (int i = 0; i <= 10; i++)
+        {
+            double r = rMin + ((rMax - rMin) * i / 10);
+            (double lambda, double eta) = Kerr.CriticalConstants(a, r);
+            foreach (double factor in new[] { 1.0, 1 + 1e-9, 1 + 1e-3 })
+            {
+                var photon = new PhotonConstants(a, lambda, eta * factor);
+                Assert.False(photon.RadialPotentialPositive(1 / (rMax + 1), uStop), $"a = {a}, r = {r}, eta x {factor}");
+            }
+        }
+
+        // And plainly: Schwarzschild rays with b above 3 sqrt 3 turn at a root outside r = 3 (U = 1 - b^2 u^2 + 2 b^2 u^3).
+        foreach (double b in new[] { 3 * Math.Sqrt(3) * (1 + 1e-12), 5.3, 8.0 })
+        {
+            Assert.False(new PhotonConstants(0, b, 0).RadialPotentialPositive(1.0 / 6, 0.5), $"b = {b}");
+        }
+    }
+
+    [Theory]
+    [InlineData(0.6)]
+    [InlineData(0.9)]
+    [InlineData(-0.95)]
+    [InlineData(0.999)]
+    public void RadialPositivityIsProvenForRaysInsideTheCriticalCurve(double a)
+    {
+        // A smaller eta than the critical one raises U everywhere outside the horizon, so its double root lifts off:
+        // U > 0 from the orbits down to the horizon, and the proof must find it (down to 1e-3 below the curve).
+        double rMin = Kerr.EquatorialPhotonOrbit(a, true), rMax = Kerr.EquatorialPhotonOrbit(a, false);
+        double uStop = 1 / (Kerr.OuterHorizon(a) * (1 + 1e-6));
+        for (int i = 1; i < 10; i++)
+        {
+            double r = rMin + ((rMax - rMin) * i / 10);
+            (double lambda, double eta) = Kerr.CriticalConstants(a, r);
+            var photon = new PhotonConstants(a, lambda, eta * (1 - 1e-3));
+            Assert.True(photon.RadialPotentialPositive(1 / (rMax + 1), uStop), $"a = {a}, r = {r}");
+        }
+
+        // Schwarzschild: b below 3 sqrt 3, from r = 6 to the horizon.
+        foreach (double b in new[] { 0.0, 2.0, 5.0, 3 * Math.Sqrt(3) * (1 - 1e-3) })
+        {
+            Assert.True(new PhotonConstants(0, b, 0).RadialPotentialPositive(1.0 / 6, 0.5), $"b = {b}");
+        }
+    }
+
+    [Theory]
     [InlineData(0.0, 3.0, 20.0)]
     [InlineData(0.9, -2.0, 30.0)]
     [InlineData(0.9, 4.0, 0.001)]
