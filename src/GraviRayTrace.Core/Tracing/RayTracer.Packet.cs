@@ -597,9 +597,9 @@ public static partial class RayTracer
             while (_next < starts.Length)
             {
                 int index = _next++;
-                ref readonly RayStart start = ref starts[index];
+                RayStart start = ThroughThePole(starts[index], out double poleTurn);
                 var integrator = Begin(start, bounds, settings);
-                var ray = new RayProgress(start, bounds);
+                var ray = new RayProgress(start, bounds, poleTurn);
                 if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
                 {
                     results[index] = ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, start.Distance);

@@ -85,17 +85,18 @@ public static partial class RayTracer
     public static RayResult Trace<TObserver>(in RayStart start, in TraceBounds bounds, in TraceSettings settings, ref TObserver observer)
         where TObserver : struct, IRayObserver
     {
-        var integrator = Begin(start, bounds, settings);
-        var ray = new RayProgress(start, bounds);
+        RayStart traced = ThroughThePole(start, out double poleTurn);
+        var integrator = Begin(traced, bounds, settings);
+        var ray = new RayProgress(traced, bounds, poleTurn);
         Report(ref observer, integrator.State, ray.South, ray.Mino);
 
-        if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
+        if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / traced.State[KerrPhotonSystem.U]))
         {
             // An in-plane observer inside the disc sees the disc at its own position.
-            return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, start.Distance);
+            return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, traced.Distance);
         }
 
-        double stepCap = start.Constants.MinoPolarPeriod() / 8;
+        double stepCap = traced.Constants.MinoPolarPeriod() / 8;
         double h = integrator.InitialStep();
         while (true)
         {
@@ -136,6 +137,38 @@ public static partial class RayTracer
                 return result;
             }
         }
+    }
+
+    /// <summary>
+    /// How close to the pole, in radians, a polar turning point may lie before the ray is traced as the ray through
+    /// the pole (lambda = 0) instead (<see cref="ThroughThePole"/>).
+    /// </summary>
+    public const double PoleSnap = 1e-12;
+
+    /// <summary>
+    /// The ray as traced: a ray whose polar turning point lies within <see cref="PoleSnap"/> of the pole, that is
+    /// 0 &lt; |lambda| &lt;= PoleSnap sqrt(eta + a²) (near the pole Θ ≈ eta + a² - lambda² / χ²), is traced with
+    /// lambda = 0, through the pole. Such a lambda is mostly a rounding error of 0 (a camera rolled by 45 degrees makes
+    /// them along a diagonal of a square frame); its turn is too sharp for any step above <see cref="TraceSettings.MinStep"/>
+    /// (the ray ended in a step underflow), while where it lands moves only linearly in lambda (measured: 8e-4 lambda in
+    /// theta and 0.03 lambda in phi, at a = 0.9, r0 = 30, inclination 80), so by under 1e-12 here.
+    /// </summary>
+    /// <param name="start">The ray's start.</param>
+    /// <param name="poleTurn">The azimuth's jump at each pole passage: π, or -π for a snapped ray with lambda &lt; 0 (the
+    /// side it turns on, so the unwrapped φ of the <c>trace</c> contract stays on its branch).</param>
+    /// <returns>The start, with lambda = 0 if snapped.</returns>
+    private static RayStart ThroughThePole(in RayStart start, out double poleTurn)
+    {
+        PhotonConstants c = start.Constants;
+        double lambda = c.Lambda, atPole = c.Eta + c.A2;
+        poleTurn = Math.PI;
+        if (lambda == 0 || !(atPole > 0) || !(Math.Abs(lambda) <= PoleSnap * Math.Sqrt(atPole)))
+        {
+            return start;
+        }
+
+        poleTurn = lambda < 0 ? -Math.PI : Math.PI;
+        return start with { Constants = new PhotonConstants(c.Spin, 0, c.Eta) };
     }
 
     /// <summary>The start stage: the integrator at the ray's first state.</summary>
@@ -221,7 +254,7 @@ public static partial class RayTracer
                 double chi = y[KerrPhotonSystem.Chi], pChi = y[KerrPhotonSystem.PChi], phi = y[KerrPhotonSystem.Phi];
                 integrator.SetComponent(KerrPhotonSystem.Chi, Math.Abs(chi));
                 integrator.SetComponent(KerrPhotonSystem.PChi, -pChi);
-                integrator.SetComponent(KerrPhotonSystem.Phi, phi + Math.PI);
+                integrator.SetComponent(KerrPhotonSystem.Phi, phi + ray.PoleTurn);
                 integrator.Refresh();
                 Report(ref observer, integrator.State, ray.South, ray.Mino);
                 return null;
@@ -506,11 +539,15 @@ public static partial class RayTracer
         public readonly bool ThroughPoles;
         public readonly bool Equatorial;
 
+        /// <summary>φ's jump at a pole passage (see <see cref="ThroughThePole"/>).</summary>
+        public readonly double PoleTurn;
+
         /// <summary>The u of the horizon event (<see cref="TraceBounds.HorizonU"/>).</summary>
         public readonly double UHorizon;
 
-        public RayProgress(in RayStart start, in TraceBounds bounds)
+        public RayProgress(in RayStart start, in TraceBounds bounds, double poleTurn)
         {
+            PoleTurn = poleTurn;
             UHorizon = bounds.HorizonU(start.Constants, start.Distance);
             South = start.South;
             ThroughPoles = start.Constants.Lambda == 0;

@@ -1,5 +1,7 @@
 using System;
 using System.Collections.Generic;
+using GraviRayTrace.Rendering;
+using GraviRayTrace.Scenes;
 using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;
 using Xunit;
@@ -130,7 +132,7 @@ public class HardCaseTests
         // alpha = 0 gives lambda = 0: the ray crosses the pole and phi jumps by pi. Rays next to it turn just
         // short of the pole and sweep phi by about pi; their asymptotic directions must agree.
         RayResult through = Rays.Trace(a, 1000, inclination, 0, beta);
-        foreach (double alpha in new[] { 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6 })
+        foreach (double alpha in new[] { 3e-16, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6 })
         {
             RayResult next = Rays.Trace(a, 1000, inclination, alpha, beta);
             Assert.Equal(through.Outcome, next.Outcome);
@@ -140,6 +142,43 @@ public class HardCaseTests
                 Assert.True(Rays.AngleBetween(through, next) < 1e-5 + (10 * Math.Abs(alpha)), $"alpha {alpha}: {Rays.AngleBetween(through, next)}");
             }
         }
+    }
+
+    [Fact]
+    public void ARolledCamerasRaysThatTurnARoundingErrorFromThePoleLandWhereTheirNeighboursDo()
+    {
+        // Rolled by 45 degrees, a square frame's diagonal pixels get a lambda that is a rounding error of 0: such a ray
+        // turns 1e-16 rad from the pole, a turn no step can resolve (they ended in step underflow, drawn magenta).
+        // Each must land where the ray 1e-7 to the same side of the pole does (8e-4 lambda apart in theta, 0.03 lambda
+        // in phi, measured), on the same branch of the unwrapped phi.
+        var camera = new Camera(new SceneDescription { CameraTilt = 45 }, 400, 400);
+        TraceSettings settings = TraceSettings.Default;
+        int found = 0;
+        for (int y = 0; y < 400; y++)
+        {
+            for (int x = 0; x < 400; x++)
+            {
+                PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
+                PhotonConstants c = ray.Start.Constants;
+                if (c.Lambda == 0 || Math.Abs(c.Lambda) > 1e-13 * Math.Sqrt(c.Eta + c.A2))
+                {
+                    continue;
+                }
+
+                found++;
+                RayRequest request = camera.RequestFor(ray) with { Tolerance = 1e-10 };
+                RayResult result = RayTracer.Trace(request, settings);
+                RayResult twin = RayTracer.Trace(request with { Alpha = Math.Sign(ray.Alpha) * 1e-7 }, settings);
+                Assert.Equal(twin.Outcome, result.Outcome);
+                Assert.Equal(twin.Crossings, result.Crossings);
+                if (twin.Outcome == RayOutcome.Escaped)
+                {
+                    Assert.True(Math.Abs(twin.Theta - result.Theta) < 1e-8 && Math.Abs(twin.Phi - result.Phi) < 1e-8, $"pixel ({x}, {y}), lambda {c.Lambda:R}: {result} against {twin}");
+                }
+            }
+        }
+
+        Assert.InRange(found, 1, 2000);
     }
 
     [Theory]

@@ -239,6 +239,12 @@ public class PacketTracerTests
                     for (int i = 0; i < 16; i++)
                     {
                         Add(new RayRequest(0.9, 1000, inclination, 0, -12 + (24 * i / 15.0), 0, 20, null));
+
+                        if (inclination == 0)
+                        {
+                            // And a lambda that is a rounding error of 0, traced through the pole too (either side).
+                            Add(new RayRequest(0.9, 1000, 80, i % 2 == 0 ? 1e-15 : -1e-15, -12 + (24 * i / 15.0), 0, 20, null));
+                        }
                     }
                 }
 
