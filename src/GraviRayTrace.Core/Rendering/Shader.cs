@@ -20,7 +20,10 @@ public sealed class Shader
     private readonly Texture? _sky;
     private readonly Texture? _disc;
     private readonly DiscPhysics? _physics;
-    private readonly Blackbody _blackbody = Blackbody.Shared;
+
+    // Only a scene whose colours need thermal light builds the shared table (400 ms, on first use in a process):
+    // the others pay nothing for it.
+    private readonly Blackbody? _blackbody;
     private readonly Effects _effects;
     private readonly double _azimuth;
     private readonly double _inner;
@@ -55,7 +58,12 @@ public sealed class Shader
         _inner = camera.DiscInner;
         _outer = scene.DiscOuter;
         _temperature = scene.DiscTemperature;
-        _white = _blackbody.Colour(WhitePoint);
+        if ((_effects & (Effects.Blackbody | Effects.Redshift)) != 0)
+        {
+            _blackbody = Blackbody.Shared;
+            _white = _blackbody.Colour(WhitePoint);
+        }
+
         bool needsPhysics = discOn && (_effects & (Effects.Redshift | Effects.Beaming | Effects.Blackbody)) != 0;
         _physics = needsPhysics ? new DiscPhysics(camera.Metric, scene.CounterRotatingDisc) : null;
     }
@@ -121,13 +129,13 @@ public sealed class Shader
 
             double t = _temperature * relative * (redshift ? g : 1);
             double intensity = relative * relative * relative * relative * beaming;
-            return _blackbody.Colour(t) * intensity;
+            return _blackbody!.Colour(t) * intensity;
         }
 
         Rgb colour = _disc!.Disc(r, _azimuth - phi, _inner, _outer);
         if (redshift)
         {
-            Rgb tint = _blackbody.Colour(g * WhitePoint);
+            Rgb tint = _blackbody!.Colour(g * WhitePoint);
             colour *= new Rgb(tint.R / _white.R, tint.G / _white.G, tint.B / _white.B);
         }
 
