@@ -16,8 +16,10 @@ namespace GraviRayTrace.Tracing;
 /// events, each located by Newton iteration on the step length from the state before it, to a thousandth of the
 /// tolerance (see <see cref="EventSearch"/>; each iterate is a full Cash-Karp step, the event function's derivative
 /// is its coordinate's own momentum, named by an <see cref="EventCoordinate"/>), never by stepping past it; <see cref="OnEvent"/> ends the ray or carries it on.</para>
-/// <para>Events: escape (u = 0), horizon (r = r+ (1 + margin)), equator crossing (χ = π/2: disc hit or
-/// mirror χ → π - χ and count), pole passage for lambda = 0 rays (χ = 0: reflect χ → -χ, φ += π).
+/// <para>Events: escape (u = 0), horizon (r = r+ (1 + margin), or, in renders, the capture radius once the ray is proven
+/// to fall in: <see cref="TraceBounds.CaptureRadius"/>), equator crossing (χ = π/2: disc hit or
+/// mirror χ → π - χ and count), pole passage for lambda = 0 rays (χ = 0: reflect χ → -χ, φ += π; see
+/// <see cref="ThroughThePole"/> for rays that turn within a rounding error of it).
 /// A step is capped at an eighth of the exact Mino-time polar period
 /// (<see cref="PhotonConstants.MinoPolarPeriod"/>): crossings are half a period apart, so no step can
 /// hold two of them, however close to the equator the polar turning point lies.</para>
