@@ -26,7 +26,7 @@ public class PacketBenchmarks
     {
         SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 4648, 25);
         var camera = new Camera(scene, 1600, 1200);
-        _settings = TraceSettings.Default with { Tolerance = Tolerance == "picture" ? camera.Tolerance : 1e-9 };
+        _settings = Tolerance == "picture" ? camera.Settings : TraceSettings.Default with { Tolerance = 1e-9 };
         _bounds = camera.Bounds(_settings);
         _starts = new RayStart[64 * 48];
         for (int j = 0; j < 48; j++)

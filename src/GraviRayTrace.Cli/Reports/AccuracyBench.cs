@@ -22,8 +22,9 @@ namespace GraviRayTrace.Cli.Reports;
 /// <param name="RadiusMedian">Median relative disc-radius error.</param>
 /// <param name="RadiusMax">Largest relative disc-radius error.</param>
 /// <param name="OutcomesChanged">Rays whose outcome or crossing count differs from the reference.</param>
+/// <param name="DirectionMaxPerImpact">Largest escape-direction error over the ray's impact parameter b = sqrt(lambda² + eta), rad per M.</param>
 public sealed record RayRow(string RayClass, int Rays, double Tolerance, double SecondsPerRay, double StepsPerRay, double RhsPerRay,
-    double DirectionMedian, double DirectionMax, double RadiusMedian, double RadiusMax, int OutcomesChanged);
+    double DirectionMedian, double DirectionMax, double RadiusMedian, double RadiusMax, int OutcomesChanged, double DirectionMaxPerImpact = double.NaN);
 
 /// <summary>One quality mode at one tolerance, on the default scene's frame.</summary>
 /// <param name="Quality">The mode.</param>
@@ -117,7 +118,7 @@ public static class AccuracyBench
         double[] rayTolerances = options.Quick ? [1e-3, 1e-5, 1e-7, 1e-9, 1e-11] : [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12];
         var classes = options.Quick
             ? new (string Name, RayRequest[] Rays)[] { ("generic", Generic()), ("near-critical", NearCritical()), ("polar", Polar()) }
-            : [("generic", Generic()), ("near-critical 1e-3", NearCritical(1e-3)), ("near-critical", NearCritical()), ("near-critical 1e-7", NearCritical(1e-7)), ("polar", Polar()), ("far", Far())];
+            : [("generic", Generic()), ("near-critical 1e-3", NearCritical(1e-3)), ("near-critical", NearCritical()), ("near-critical 1e-7", NearCritical(1e-7)), ("polar", Polar()), ("far", Far()), ("wide", Wide())];
         (int w, int h) = options.Quick ? (96, 72) : (240, 180);
         double[] imageTolerances = options.Quick ? [1e-5, 1e-9] : [1e-4, 1e-6, 1e-8, 1e-10];
         Effects[] effects = [Scenes.Effects.None, Scenes.Effects.Sky, Scenes.Effects.Disc, Scenes.Effects.Disc | Scenes.Effects.Redshift, Scenes.Effects.Disc | Scenes.Effects.Beaming, Scenes.Effects.Disc | Scenes.Effects.Blackbody];
@@ -140,7 +141,7 @@ public static class AccuracyBench
             foreach (double tolerance in rayTolerances)
             {
                 (RayResult[] results, double seconds) = Timed(options.Runs, () => TraceAll(rays, tolerance));
-                rayRows.Add(Judge(name, rays.Length, tolerance, seconds, results, reference));
+                rayRows.Add(Judge(name, rays, tolerance, seconds, results, reference));
                 Step(FormattableString.Invariant($"rays {name} at {tolerance:0e0}: {seconds / rays.Length * 1e6:F1} us per ray"));
             }
         }
@@ -242,8 +243,10 @@ public static class AccuracyBench
         return new ImageRow(quality, tolerance, seconds, frame.Report.RaysPerPixel, (double)changed / frame.Pixels.Length, sum / frame.Pixels.Length, max);
     }
 
-    private static RayRow Judge(string name, int count, double tolerance, double seconds, RayResult[] results, RayResult[] reference)
+    private static RayRow Judge(string name, RayRequest[] rays, double tolerance, double seconds, RayResult[] results, RayResult[] reference)
     {
+        int count = rays.Length;
+        double perImpact = 0;
         var direction = new List<double>();
         var radius = new List<double>();
         int changed = 0;
@@ -258,7 +261,10 @@ public static class AccuracyBench
             }
             else if (reference[i].Outcome == RayOutcome.Escaped)
             {
-                direction.Add(Angle(results[i], reference[i]));
+                double angle = Angle(results[i], reference[i]);
+                direction.Add(angle);
+                PhotonConstants c = rays[i].Start().Constants;
+                perImpact = Math.Max(perImpact, angle / Math.Sqrt(c.Lambda2 + c.Eta));
             }
             else if (reference[i].Outcome == RayOutcome.Disc)
             {
@@ -267,7 +273,8 @@ public static class AccuracyBench
         }
 
         return new RayRow(name, count, tolerance, seconds / count, steps / count, rhs / count,
-            Median(direction), direction.Count > 0 ? direction.Max() : double.NaN, Median(radius), radius.Count > 0 ? radius.Max() : double.NaN, changed);
+            Median(direction), direction.Count > 0 ? direction.Max() : double.NaN, Median(radius), radius.Count > 0 ? radius.Max() : double.NaN, changed,
+            direction.Count > 0 ? perImpact : double.NaN);
     }
 
     private static double Median(List<double> values)
@@ -365,6 +372,32 @@ public static class AccuracyBench
 
         double centre = points.Average(p => p.Alpha);
         return points.Take(count).Select(p => new RayRequest(a, 1000, 80, centre + ((1 + epsilon) * (p.Alpha - centre)), (1 + epsilon) * p.Beta)).ToArray();
+    }
+
+    /// <summary>
+    /// The wide class: pixel centres of the 2015 path's first frame at the film's 1600 x 1200 (r0 = 600, a 40 x 30
+    /// grid), those with impact parameter b = sqrt(lambda² + eta) of at least 50 (up to about 270), the rays whose
+    /// error grows with b (<c>PictureTolerance.ImpactAmplification</c>).
+    /// </summary>
+    /// <returns>The rays.</returns>
+    public static RayRequest[] Wide()
+    {
+        var camera = new Camera(new DefaultPathSceneGenerator().Frame(new SceneDescription(), 0, 25), 1600, 1200);
+        var rays = new List<RayRequest>();
+        for (int j = 0; j < 30; j++)
+        {
+            for (int i = 0; i < 40; i++)
+            {
+                PixelRay ray = camera.RayThrough((40 * i) + 20, (40 * j) + 20);
+                PhotonConstants c = ray.Start.Constants;
+                if (c.Lambda2 + c.Eta >= 50 * 50)
+                {
+                    rays.Add(camera.RequestFor(ray) with { Tolerance = null });
+                }
+            }
+        }
+
+        return rays.ToArray();
     }
 
     /// <summary>The far class: the generic grid (10 x 10) seen from r0 = 1e4 and 1e6.</summary>

@@ -1,5 +1,6 @@
 using System;
 using System.Globalization;
+using System.Linq;
 using System.Text;
 using GraviRayTrace.Scenes;
 using GraviRayTrace.Tracing;
@@ -22,6 +23,14 @@ public static class AccuracyReportWriter
         foreach (RayRow r in report.Rays)
         {
             text.Append(CultureInfo.InvariantCulture, $"| {r.RayClass} ({r.Rays}) | {r.Tolerance:0e0} | {r.SecondsPerRay * 1e6:F1} | {r.StepsPerRay:F0} | {r.RhsPerRay:F0} | {E(r.DirectionMedian)} / {E(r.DirectionMax)} | {E(r.RadiusMedian)} / {E(r.RadiusMax)} | {r.OutcomesChanged} |\n");
+        }
+
+        RayRow[] wide = report.Rays.Where(r => r.RayClass == "wide").ToArray();
+        if (wide.Length > 0)
+        {
+            text.Append("\nWide rays: the largest direction error over the tolerance times the ray's impact parameter b, per tolerance: ");
+            text.AppendJoin(", ", wide.Select(r => string.Create(CultureInfo.InvariantCulture, $"{r.DirectionMaxPerImpact / r.Tolerance:F3} at {r.Tolerance:0e0}")));
+            text.Append(" (`PictureTolerance.ImpactAmplification` bounds it).\n");
         }
 
         (int w, int h) = report.ImageSize;
@@ -56,10 +65,10 @@ public static class AccuracyReportWriter
     public static string ToCsv(AccuracyReport report)
     {
         ArgumentNullException.ThrowIfNull(report);
-        var text = new StringBuilder("kind,name,tolerance,reference_tolerance,seconds,steps_per_ray,rhs_per_ray,rays_per_pixel,error_median,error_max,radius_error_median,radius_error_max,changed\n");
+        var text = new StringBuilder("kind,name,tolerance,reference_tolerance,seconds,steps_per_ray,rhs_per_ray,rays_per_pixel,error_median,error_max,radius_error_median,radius_error_max,changed,error_max_per_b\n");
         foreach (RayRow r in report.Rays)
         {
-            text.Append(CultureInfo.InvariantCulture, $"ray,{r.RayClass},{r.Tolerance:R},{report.RayReferenceTolerance:R},{r.SecondsPerRay:R},{r.StepsPerRay:R},{r.RhsPerRay:R},,{r.DirectionMedian:R},{r.DirectionMax:R},{r.RadiusMedian:R},{r.RadiusMax:R},{r.OutcomesChanged}\n");
+            text.Append(CultureInfo.InvariantCulture, $"ray,{r.RayClass},{r.Tolerance:R},{report.RayReferenceTolerance:R},{r.SecondsPerRay:R},{r.StepsPerRay:R},{r.RhsPerRay:R},,{r.DirectionMedian:R},{r.DirectionMax:R},{r.RadiusMedian:R},{r.RadiusMax:R},{r.OutcomesChanged},{r.DirectionMaxPerImpact:R}\n");
         }
 
         foreach (ImageRow r in report.Images)

@@ -72,11 +72,14 @@ public sealed class Camera
         _observer = new ObserverPosition(scene.Spin, scene.ViewDistance, _inclination);
         _tanHalf = scene.TanHalfFieldOfView;
         (_tiltSin, _tiltCos) = DetMath.SinCosPi(scene.CameraTilt / 180);
-        Tolerance = PictureTolerance.Of(scene, width, height);
+        Settings = PictureTolerance.Settings(scene, width, height);
     }
 
-    /// <summary>Gets the tolerance this frame is traced with: the scene's, else the picture's own.</summary>
-    public double Tolerance { get; }
+    /// <summary>Gets the tolerance this frame is traced with: the scene's, else the picture's own (wide rays: see <see cref="Settings"/>).</summary>
+    public double Tolerance => Settings.Tolerance;
+
+    /// <summary>Gets the settings this frame's rays are traced with (<see cref="PictureTolerance.Settings"/>).</summary>
+    public TraceSettings Settings { get; }
 
     /// <summary>Gets the metric of the scene's hole (made once per frame).</summary>
     public KerrMetric Metric { get; }
@@ -129,5 +132,5 @@ public sealed class Camera
     /// <param name="ray">The pixel's ray.</param>
     /// <returns>The request.</returns>
     public RayRequest RequestFor(in PixelRay ray) =>
-        new(_scene.Spin, _scene.ViewDistance, _inclination, ray.Alpha, ray.Beta, HasDisc ? DiscInner : null, HasDisc ? _scene.DiscOuter : null, Tolerance);
+        new(_scene.Spin, _scene.ViewDistance, _inclination, ray.Alpha, ray.Beta, HasDisc ? DiscInner : null, HasDisc ? _scene.DiscOuter : null, Settings.ToleranceFor(ray.Start));
 }

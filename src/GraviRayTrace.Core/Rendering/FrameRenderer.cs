@@ -119,7 +119,7 @@ public sealed class FrameRenderer
         _settings = settings;
         _camera = new Camera(scene, settings.Width, settings.Height);
         _shader = new Shader(scene, _camera, sky, disc);
-        _trace = TraceSettings.Default with { Tolerance = _camera.Tolerance, MaxSteps = settings.MaxSteps };
+        _trace = _camera.Settings with { MaxSteps = settings.MaxSteps };
         _bounds = _camera.Bounds(_trace);
     }
 

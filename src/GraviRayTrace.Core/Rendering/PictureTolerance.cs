@@ -19,6 +19,15 @@ namespace GraviRayTrace.Rendering;
 /// measured as an angle at the camera.
 /// </para>
 /// <para>
+/// Wide rays, whose impact parameter b = sqrt(lambda² + eta) is large (the edges of a wide field seen from afar:
+/// up to 270 M in the 2015 path's first frames), err more, in proportion to b: their periapsis lies near u = 1/b,
+/// and u is held to an absolute tolerance. The bench's wide class (pixels of the path's first frame with b of at least
+/// 50) measured at most 0.28 b times the tolerance from 1e-10 to 1e-5, so <see cref="ImpactAmplification"/> is 0.3:
+/// past b = <see cref="ImpactScale"/> (133) a ray is traced at the tolerance times ImpactScale / b
+/// (<see cref="Settings"/>, <see cref="TraceSettings.ToleranceFor"/>). With one tolerance for all, such a ray of the
+/// film's first frame landed 0.14 pixel off.
+/// </para>
+/// <para>
 /// Near the shadow's edge, where errors grow: a ray's landing error there is still within the measured bound (the
 /// near-critical classes are exactly those rays, down to 1e-7 of the critical impact parameter, far inside one
 /// pixel of the edge). What grows there is the landing point's sensitivity to where the ray starts, not to the
@@ -40,6 +49,17 @@ public static class PictureTolerance
 
     /// <summary>The largest measured direction error per unit tolerance, over every ray class of the accuracy bench.</summary>
     public const double Amplification = 40;
+
+    /// <summary>
+    /// The largest measured direction error per unit tolerance and per M of impact parameter b = sqrt(lambda² + eta),
+    /// over wide rays (b from 50 to 270, the pixels of the 2015 path's first frame, r0 = 600, tolerance 1e-10 to 1e-5:
+    /// at most 0.28): a wide ray's error grows with b (its periapsis u ≈ 1/b is held to an absolute tolerance), past
+    /// <see cref="Amplification"/> beyond b = <see cref="ImpactScale"/>. Those rays get the tolerance over b / ImpactScale.
+    /// </summary>
+    public const double ImpactAmplification = 0.3;
+
+    /// <summary>The impact parameter, M, above which a ray's tolerance shrinks with it: <see cref="Amplification"/> / <see cref="ImpactAmplification"/>.</summary>
+    public const double ImpactScale = Amplification / ImpactAmplification;
 
     /// <summary>The loosest tolerance the rule gives.</summary>
     public const double Loosest = 1e-5;
@@ -73,6 +93,23 @@ public static class PictureTolerance
     {
         double tolerance = PixelFraction * SmallestPixel(scene, width, height) / Amplification;
         return double.IsFinite(tolerance) ? Math.Clamp(tolerance, Tightest, Loosest) : TraceSettings.DefaultTolerance;
+    }
+
+    /// <summary>
+    /// The settings a frame's rays are traced with: the scene's tolerance for every ray; else the picture's, for wide
+    /// rays divided by b / <see cref="ImpactScale"/> (at least <see cref="Tightest"/>).
+    /// </summary>
+    /// <param name="scene">The scene.</param>
+    /// <param name="width">The frame's width in pixels.</param>
+    /// <param name="height">The frame's height in pixels.</param>
+    /// <returns>The settings (default budget and horizon margin).</returns>
+    public static TraceSettings Settings(SceneDescription scene, int width, int height)
+    {
+        ArgumentNullException.ThrowIfNull(scene);
+        double tolerance = Of(scene, width, height);
+        return scene.Tolerance is null
+            ? TraceSettings.Default with { Tolerance = tolerance, ImpactScale = ImpactScale, ImpactFloor = Math.Min(Tightest, tolerance) }
+            : TraceSettings.Default with { Tolerance = tolerance };
     }
 
     /// <summary>The tolerance a frame is traced with: the scene's own, else the picture's.</summary>

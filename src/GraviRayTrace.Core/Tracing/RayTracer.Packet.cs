@@ -359,6 +359,7 @@ public static partial class RayTracer
         private LaneStages _k;
         private LaneDoubles _hTry;
         private LaneDoubles _error;
+        private LaneDoubles _tolerance;
         private LaneDoubles _growth;
         private LaneDoubles _growthScalar;
         private LaneDoubles _projection;
@@ -368,6 +369,7 @@ public static partial class RayTracer
 
         public void Run(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results)
         {
+            // The step limits; each lane's tolerance is its own (_tolerance, as its ray's scalar StepControl has it).
             var control = new StepControl(settings.Tolerance, settings.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
             int active = 0;
             for (int l = 0; l < Lanes; l++)
@@ -414,7 +416,7 @@ public static partial class RayTracer
                     };
                 }
 
-                StepExact(control);
+                StepExact();
 
                 bool anyCommit = false, anyEvent = false;
                 for (int l = 0; l < Lanes; l++)
@@ -428,7 +430,7 @@ public static partial class RayTracer
                     lane.Evaluations += 5;
                     if (lane.Mode == LaneMode.Locating)
                     {
-                        LocateStep(l, bounds, settings.Tolerance);
+                        LocateStep(l, bounds, lane.Progress.Tolerance);
                         anyCommit |= lane.Commit;
                         anyEvent |= lane.EventPending;
                         continue;
@@ -489,7 +491,7 @@ public static partial class RayTracer
                         lane.Kind = EventKind.None;
                         lane.TEvent = double.PositiveInfinity;
                         lane.InProposal = false;
-                        NextCandidate(l, bounds, settings.Tolerance);
+                        NextCandidate(l, bounds, lane.Progress.Tolerance);
                         anyCommit |= lane.Commit;
                         anyEvent |= lane.EventPending;
                         continue;
@@ -598,8 +600,8 @@ public static partial class RayTracer
             {
                 int index = _next++;
                 RayStart start = ThroughThePole(starts[index], out double poleTurn);
-                var integrator = Begin(start, bounds, settings);
-                var ray = new RayProgress(start, bounds, poleTurn);
+                var ray = new RayProgress(start, bounds, poleTurn, settings.ToleranceFor(starts[index]));
+                var integrator = Begin(start, bounds, ray.Tolerance);
                 if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
                 {
                     results[index] = ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, start.Distance);
@@ -623,6 +625,7 @@ public static partial class RayTracer
                 };
                 Put(l, integrator.State, integrator.Derivative);
                 SetConstants(l, start.Constants, bounds.Metric);
+                _tolerance[l] = ray.Tolerance;
                 return true;
             }
 
@@ -662,7 +665,7 @@ public static partial class RayTracer
         {
             ref readonly LaneRay lane = ref _lanes[l];
             var system = new KerrPhotonSystem(lane.Constants, bounds.Metric);
-            var control = new StepControl(settings.Tolerance, settings.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
+            var control = new StepControl(lane.Progress.Tolerance, lane.Progress.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
             var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(system, control);
             KerrState y = default, dydt = default, proposed = default;
             for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
@@ -720,7 +723,7 @@ public static partial class RayTracer
         /// One method per stage, each reading its inputs from the packet: so every one stays small enough for the JIT
         /// to inline all of its lane operations (one method for all six stages made it give up and call them).
         /// </remarks>
-        private void StepExact(in StepControl control)
+        private void StepExact()
         {
             var c = new VectorConstants<TLanes>(ref _constants);
             Stage2(c);
@@ -728,7 +731,7 @@ public static partial class RayTracer
             Stage(c, StageRow4, ref _k[2]);
             Stage(c, StageRow5, ref _k[3]);
             Stage(c, StageRow6, ref _k[4]);
-            Proposal(control);
+            Proposal();
         }
 
         /// <summary>The second stage: y + (h a21) k1, with h a21 rounded first, as the scalar step has it.</summary>
@@ -778,11 +781,12 @@ public static partial class RayTracer
         /// <summary>The fifth-order proposal, the error norm and the growth root, from the six stages.</summary>
         /// <remarks>Phi is not an input of the equations: its stage values are used only here, as in the scalar step.</remarks>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private void Proposal(in StepControl control)
+        private void Proposal()
         {
             TLanes h = Load<TLanes>(ref _hTry);
             TLanes norm = TLanes.Create(0);
-            TLanes absolute = V(control.Absolute), relative = V(control.Relative);
+            // Each lane's own tolerance, absolute and relative alike, as its ray's scalar StepControl has it.
+            TLanes absolute = Load<TLanes>(ref _tolerance), relative = absolute;
             for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
             {
                 Component(ref _yNew[i], ref norm, h, Load<TLanes>(ref _y[i]), Load<TLanes>(ref _dydt[i]), Load<TLanes>(ref _k[1][i]), Load<TLanes>(ref _k[2][i]), Load<TLanes>(ref _k[3][i]), Load<TLanes>(ref _k[4][i]), absolute, relative);

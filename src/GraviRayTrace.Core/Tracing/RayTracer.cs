@@ -88,8 +88,8 @@ public static partial class RayTracer
         where TObserver : struct, IRayObserver
     {
         RayStart traced = ThroughThePole(start, out double poleTurn);
-        var integrator = Begin(traced, bounds, settings);
-        var ray = new RayProgress(traced, bounds, poleTurn);
+        var ray = new RayProgress(traced, bounds, poleTurn, settings.ToleranceFor(start));
+        var integrator = Begin(traced, bounds, ray.Tolerance);
         Report(ref observer, integrator.State, ray.South, ray.Mino);
 
         if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / traced.State[KerrPhotonSystem.U]))
@@ -118,7 +118,7 @@ public static partial class RayTracer
                 continue;
             }
 
-            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, settings.Tolerance, out double tEvent, out bool inProposal);
+            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, ray.Tolerance, out double tEvent, out bool inProposal);
             if (kind == EventKind.None)
             {
                 integrator.Commit();
@@ -174,10 +174,10 @@ public static partial class RayTracer
     }
 
     /// <summary>The start stage: the integrator at the ray's first state.</summary>
-    private static CashKarpIntegrator<KerrPhotonSystem, KerrState> Begin(in RayStart start, in TraceBounds bounds, in TraceSettings settings)
+    private static CashKarpIntegrator<KerrPhotonSystem, KerrState> Begin(in RayStart start, in TraceBounds bounds, double tolerance)
     {
         var system = new KerrPhotonSystem(start.Constants, bounds.Metric);
-        var control = new StepControl(settings.Tolerance, settings.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
+        var control = new StepControl(tolerance, tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
         var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(system, control);
         integrator.Reset(start.State);
         return integrator;
@@ -544,12 +544,16 @@ public static partial class RayTracer
         /// <summary>φ's jump at a pole passage (see <see cref="ThroughThePole"/>).</summary>
         public readonly double PoleTurn;
 
+        /// <summary>The ray's own tolerance (<see cref="TraceSettings.ToleranceFor"/>).</summary>
+        public readonly double Tolerance;
+
         /// <summary>The u of the horizon event (<see cref="TraceBounds.HorizonU"/>).</summary>
         public readonly double UHorizon;
 
-        public RayProgress(in RayStart start, in TraceBounds bounds, double poleTurn)
+        public RayProgress(in RayStart start, in TraceBounds bounds, double poleTurn, double tolerance)
         {
             PoleTurn = poleTurn;
+            Tolerance = tolerance;
             UHorizon = bounds.HorizonU(start.Constants, start.Distance);
             South = start.South;
             ThroughPoles = start.Constants.Lambda == 0;

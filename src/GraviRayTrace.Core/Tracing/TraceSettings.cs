@@ -32,13 +32,43 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
     /// <summary>Largest step in Mino time (a whole ray from infinity takes about pi / b).</summary>
     public const double MaxStep = 1.0;
 
+    /// <summary>
+    /// Gets the impact parameter, M, above which a ray's tolerance shrinks in proportion to it (see
+    /// <see cref="ToleranceFor"/>); 0, the default, means every ray is traced at <see cref="Tolerance"/>. A wide ray's
+    /// error grows with its impact parameter b = sqrt(lambda² + eta): its periapsis is near 1/b in u = 1/r, where the
+    /// tolerance is absolute, so the step control holds u only to tolerance x b of itself (measured: a landing error of
+    /// up to 0.28 b times the tolerance). The renderer sets it so that wide rays land as close as the rest.
+    /// </summary>
+    public double ImpactScale { get; init; }
+
+    /// <summary>Gets the tightest tolerance <see cref="ImpactScale"/> may give a ray.</summary>
+    public double ImpactFloor { get; init; }
+
+    /// <summary>
+    /// The tolerance a ray is traced with: <see cref="Tolerance"/>, or where <see cref="ImpactScale"/> is set and the
+    /// ray's b is above it, Tolerance x ImpactScale / b, at least <see cref="ImpactFloor"/> (and never above Tolerance).
+    /// </summary>
+    /// <param name="start">The ray's start.</param>
+    /// <returns>The tolerance.</returns>
+    public double ToleranceFor(in RayStart start)
+    {
+        if (!(ImpactScale > 0))
+        {
+            return Tolerance;
+        }
+
+        double b2 = (start.Constants.Lambda2 + start.Constants.Eta), scale2 = ImpactScale * ImpactScale;
+        return b2 > scale2 ? Math.Min(Tolerance, Math.Max(ImpactFloor, Tolerance * ImpactScale / Math.Sqrt(b2))) : Tolerance;
+    }
+
     /// <summary>Gets the default settings.</summary>
     public static TraceSettings Default => new(DefaultTolerance, DefaultMaxSteps, DefaultHorizonMargin);
 
     /// <summary>The same settings with another tolerance.</summary>
     /// <param name="tolerance">The tolerance, or null to keep this one.</param>
     /// <returns>The settings.</returns>
-    public TraceSettings WithTolerance(double? tolerance) => tolerance is double t ? this with { Tolerance = t } : this;
+    /// <remarks>A given tolerance is every ray's: it clears <see cref="ImpactScale"/>.</remarks>
+    public TraceSettings WithTolerance(double? tolerance) => tolerance is double t ? this with { Tolerance = t, ImpactScale = 0 } : this;
 
     /// <summary>The one range check of a tolerance, wherever it comes from.</summary>
     /// <param name="tolerance">The tolerance.</param>
@@ -62,6 +92,11 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
         if (CheckMaxSteps(MaxSteps) is string stepsError)
         {
             throw new ArgumentOutOfRangeException(nameof(MaxSteps), MaxSteps, stepsError);
+        }
+
+        if (!(ImpactScale >= 0 && double.IsFinite(ImpactScale)) || !(ImpactFloor >= 0 && ImpactFloor <= Tolerance))
+        {
+            throw new ArgumentOutOfRangeException(nameof(ImpactScale), ImpactScale, "the impact scale must be finite and >= 0, its floor in [0, Tolerance]");
         }
 
         if (!(HorizonMargin > 0 && HorizonMargin < 1))

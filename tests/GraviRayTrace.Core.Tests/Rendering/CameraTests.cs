@@ -80,7 +80,7 @@ public class CameraTests
             for (int x = 0; x < 32; x += 5)
             {
                 PixelRay ray = camera.RayThrough(x + 0.5, y + 0.5);
-                RayResult direct = RayTracer.Trace(ray.Start, bounds, TraceSettings.Default with { Tolerance = camera.Tolerance });
+                RayResult direct = RayTracer.Trace(ray.Start, bounds, camera.Settings);
                 RayResult viaRequest = RayTracer.Trace(camera.RequestFor(ray), TraceSettings.Default);
                 if (bounds.HorizonU(ray.Start.Constants, ray.Start.Distance) != bounds.UStop && direct.Outcome == RayOutcome.Horizon)
                 {

@@ -17,7 +17,7 @@ public class EventLocationTests
         // steps per event; from the Hermite root and ended at a thousandth of the tolerance, 2.3.
         SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 4648, 25);
         var camera = new Camera(scene, 1600, 1200);
-        var settings = TraceSettings.Default with { Tolerance = camera.Tolerance };
+        TraceSettings settings = camera.Settings;
         TraceBounds bounds = camera.Bounds(settings);
         long locating = 0;
         int events = 0;

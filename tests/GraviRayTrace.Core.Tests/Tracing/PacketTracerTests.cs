@@ -11,7 +11,7 @@ namespace GraviRayTrace.Tests.Tracing;
 
 public class PacketTracerTests
 {
-    public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera" };
+    public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera", "wide" };
 
     public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.One512, RayTracer.PacketWidth.Two256, RayTracer.PacketWidth.Four128 };
 
@@ -273,12 +273,35 @@ public class PacketTracerTests
                 }
 
                 break;
+            case "wide":
+            {
+                // The 2015 path's first frame (r0 = 600): most of its rays have b above PictureTolerance.ImpactScale, so
+                // each lane has its own tolerance.
+                SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 0, 25);
+                var camera = new Camera(scene, 64, 48);
+                settings = camera.Settings;
+                bounds = camera.Bounds(settings);
+                var tolerances = new HashSet<double>();
+                for (int y = 0; y < 48; y += 3)
+                {
+                    for (int x = 0; x < 64; x += 3)
+                    {
+                        RayStart start = camera.RayThrough(x + 0.5, y + 0.5).Start;
+                        starts.Add(start);
+                        tolerances.Add(settings.ToleranceFor(start));
+                    }
+                }
+
+                Assert.True(tolerances.Count > 100, $"only {tolerances.Count} tolerances");
+                break;
+            }
+
             default:
             {
                 // Pixels of a frame of the 2015 path, at the picture's tolerance.
                 SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 5000, 25);
                 var camera = new Camera(scene, 64, 48);
-                settings = TraceSettings.Default with { Tolerance = camera.Tolerance };
+                settings = camera.Settings;
                 bounds = camera.Bounds(settings);
                 for (int y = 0; y < 48; y += 3)
                 {
