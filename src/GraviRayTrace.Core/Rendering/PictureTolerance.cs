@@ -47,7 +47,10 @@ public static class PictureTolerance
     /// <summary>The largest landing error allowed, in pixels.</summary>
     public const double PixelFraction = 0.1;
 
-    /// <summary>The largest measured direction error per unit tolerance, over every ray class of the accuracy bench.</summary>
+    /// <summary>
+    /// The largest measured direction error per unit tolerance, over every ray class of the accuracy bench but the wide
+    /// one, whose errors grow with the impact parameter (<see cref="ImpactAmplification"/>).
+    /// </summary>
     public const double Amplification = 40;
 
     /// <summary>

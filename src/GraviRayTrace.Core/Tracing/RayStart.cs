@@ -43,8 +43,8 @@ public readonly struct TraceBounds
         DiscInner = discInner;
         DiscOuter = discOuter;
 
-        // Inside the disc's inner edge a ray that only falls cannot meet the disc; without a disc, 4 M is outside every
-        // circular photon orbit of Kerr, so a ray that passes it inward and is proven not to turn is past them all.
+        // Inside the disc's inner edge a ray that only falls cannot meet the disc. Without a disc any radius inside the
+        // observer would do (the proof is the potential's alone); 4 M is at or outside every circular photon orbit of Kerr.
         double capture = hasDisc ? discInner : 4;
         CaptureRadius = endWhenCaptured && capture > StopRadius ? capture : 0;
     }
@@ -61,7 +61,7 @@ public readonly struct TraceBounds
     /// <summary>
     /// Gets the radius, 0 when off, below which a ray whose radial potential has no root down to
     /// <see cref="StopRadius"/> is ended as fallen in: it passes this radius moving inward (it starts outside it), so it
-    /// can only go on inward to the horizon, and it cannot meet the disc (it starts no further out than the disc's
+    /// can only go on inward to the horizon, and it cannot meet the disc (this radius is no further out than the disc's
     /// inner edge). Its outcome is the same as at <see cref="StopRadius"/>; its counts (steps, crossings) stop here.
     /// </summary>
     /// <remarks>

@@ -57,7 +57,7 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
             return Tolerance;
         }
 
-        double b2 = (start.Constants.Lambda2 + start.Constants.Eta), scale2 = ImpactScale * ImpactScale;
+        double b2 = start.Constants.Lambda2 + start.Constants.Eta, scale2 = ImpactScale * ImpactScale;
         return b2 > scale2 ? Math.Min(Tolerance, Math.Max(ImpactFloor, Tolerance * ImpactScale / Math.Sqrt(b2))) : Tolerance;
     }
 
