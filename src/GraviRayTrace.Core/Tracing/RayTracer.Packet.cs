@@ -661,7 +661,7 @@ public static partial class RayTracer
         }
 
         /// <summary>A scalar integrator where lane <paramref name="l"/> stands.</summary>
-        private readonly CashKarpIntegrator<KerrPhotonSystem, KerrState> Resume(int l, in TraceBounds bounds, in TraceSettings settings)
+        private readonly CashKarpIntegrator<KerrPhotonSystem, KerrState> Resume(int l, in TraceBounds bounds)
         {
             ref readonly LaneRay lane = ref _lanes[l];
             var system = new KerrPhotonSystem(lane.Constants, bounds.Metric);
@@ -682,7 +682,7 @@ public static partial class RayTracer
         /// <summary>The scalar loop's last part of an event step, for a lane whose step to its event is committed: the event itself.</summary>
         private void HandleEvent(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
-            var integrator = Resume(l, bounds, settings);
+            var integrator = Resume(l, bounds);
             ref LaneRay lane = ref _lanes[l];
             NoRayObserver none = default;
             RayResult? result = OnEvent(ref integrator, ref lane.Progress, ref none, bounds, lane.Kind);
@@ -706,7 +706,7 @@ public static partial class RayTracer
 
         private void Finish(int l, UndeterminedReason reason, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
-            var integrator = Resume(l, bounds, settings);
+            var integrator = Resume(l, bounds);
             ref LaneRay lane = ref _lanes[l];
             results[lane.Ray] = lane.Progress.Undetermined(ref integrator, reason);
             if (!Fill(l, starts, bounds, settings, results))
