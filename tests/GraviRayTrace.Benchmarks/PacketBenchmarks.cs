@@ -43,11 +43,11 @@ public class PacketBenchmarks
     [Benchmark(Baseline = true)]
     public void Scalar() => RayTracer.TraceMany(_starts, _bounds, _settings, _results, packets: false);
 
-    /// <summary>Eight lanes in one AVX-512 register (in software where the processor has no AVX-512).</summary>
+    /// <summary>Sixteen lanes in two AVX-512 registers (in software where the processor has no AVX-512).</summary>
     [Benchmark]
-    public void Packets512() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.One512);
+    public void Packets512() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.Two512);
 
-    /// <summary>Eight lanes in two 256-bit registers (AVX2).</summary>
+    /// <summary>Sixteen lanes in four 256-bit registers (AVX2).</summary>
     [Benchmark]
-    public void Packets256() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.Two256);
+    public void Packets256() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.Four256);
 }

@@ -33,9 +33,9 @@ internal static class PacketChoice
         bool packets = choice != "off";
         RayTracer.ForcedWidth = choice switch
         {
-            "512" => RayTracer.PacketWidth.One512,
-            "256" => RayTracer.PacketWidth.Two256,
-            "128" => RayTracer.PacketWidth.Four128,
+            "512" => RayTracer.PacketWidth.Two512,
+            "256" => RayTracer.PacketWidth.Four256,
+            "128" => RayTracer.PacketWidth.Eight128,
             _ => null,
         };
         try

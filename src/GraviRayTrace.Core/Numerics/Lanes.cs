@@ -4,9 +4,9 @@ using System.Runtime.Intrinsics;
 namespace GraviRayTrace.Numerics;
 
 /// <summary>
-/// Eight doubles operated on together: the arithmetic of a ray packet, written once against this interface and compiled
-/// by the JIT for each register width (a struct type argument, so calls are direct and nothing boxes). Eight lanes for
-/// every width, so the packet's bookkeeping has one shape.
+/// Sixteen doubles operated on together: the arithmetic of a ray packet, written once against this interface and
+/// compiled by the JIT for each register width (a struct type argument, so calls are direct and nothing boxes).
+/// Sixteen lanes for every width, so the packet's bookkeeping has one shape.
 /// </summary>
 /// <remarks>
 /// <para>
@@ -46,10 +46,10 @@ internal interface ILanes<TSelf>
     /// <summary>Every lane <paramref name="x"/>.</summary>
     static abstract TSelf Create(double x);
 
-    /// <summary>Eight consecutive doubles from <paramref name="first"/>.</summary>
+    /// <summary>Sixteen consecutive doubles from <paramref name="first"/>.</summary>
     static abstract TSelf Load(ref double first);
 
-    /// <summary>Writes the lanes to eight consecutive doubles from <paramref name="first"/>.</summary>
+    /// <summary>Writes the lanes to sixteen consecutive doubles from <paramref name="first"/>.</summary>
     static abstract void Store(TSelf value, ref double first);
 
     /// <summary>Lanes of <paramref name="whenTrue"/> where <paramref name="mask"/> is set, else of <paramref name="whenFalse"/>.</summary>
@@ -106,196 +106,227 @@ internal static class LaneBits
 
     /// <summary>The bits of <see cref="Magic"/>.</summary>
     public const long MagicBits = 0x4330000000000000;
+
+    /// <summary>The lanes of every width.</summary>
+    public const int Count = 16;
 }
 
-/// <summary>Eight lanes in one AVX-512 register.</summary>
+/// <summary>Sixteen lanes in two AVX-512 registers.</summary>
+/// <remarks>
+/// The packet's arithmetic is a chain of dependent operations per stage (the sine's polynomial, its divisions), so one
+/// register's worth of rays leaves the processor waiting on latencies: the registers here are independent chains that
+/// fill each other's waits. Sixteen lanes in two AVX-512 registers traced 1.13 to 1.3 times the rays a second of eight
+/// in one (README).
+/// </remarks>
 internal readonly struct Lanes512 : ILanes<Lanes512>
 {
-    private readonly Vector512<double> _v;
+    private readonly Vector512<double> _v0;
+    private readonly Vector512<double> _v1;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private Lanes512(Vector512<double> v) => _v = v;
+    private Lanes512(Vector512<double> v0, Vector512<double> v1)
+    {
+        _v0 = v0;
+        _v1 = v1;
+    }
 
     public static bool IsHardwareAccelerated => Vector512.IsHardwareAccelerated || System.Runtime.Intrinsics.X86.Avx512F.IsSupported;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator +(Lanes512 a, Lanes512 b) => new(a._v + b._v);
+    public static Lanes512 operator +(Lanes512 a, Lanes512 b) => new(a._v0 + b._v0, a._v1 + b._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator -(Lanes512 a, Lanes512 b) => new(a._v - b._v);
+    public static Lanes512 operator -(Lanes512 a, Lanes512 b) => new(a._v0 - b._v0, a._v1 - b._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator *(Lanes512 a, Lanes512 b) => new(a._v * b._v);
+    public static Lanes512 operator *(Lanes512 a, Lanes512 b) => new(a._v0 * b._v0, a._v1 * b._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator /(Lanes512 a, Lanes512 b) => new(a._v / b._v);
+    public static Lanes512 operator /(Lanes512 a, Lanes512 b) => new(a._v0 / b._v0, a._v1 / b._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator -(Lanes512 a) => new(-a._v);
+    public static Lanes512 operator &(Lanes512 a, Lanes512 b) => new(a._v0 & b._v0, a._v1 & b._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator &(Lanes512 a, Lanes512 b) => new(a._v & b._v);
+    public static Lanes512 operator |(Lanes512 a, Lanes512 b) => new(a._v0 | b._v0, a._v1 | b._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator |(Lanes512 a, Lanes512 b) => new(a._v | b._v);
+    public static Lanes512 operator -(Lanes512 a) => new(-a._v0, -a._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 operator ~(Lanes512 a) => new(~a._v);
+    public static Lanes512 operator ~(Lanes512 a) => new(~a._v0, ~a._v1);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Create(double x) => new(Vector512.Create(x));
+    public static Lanes512 Create(double x)
+    {
+        Vector512<double> v = Vector512.Create(x);
+        return new(v, v);
+    }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Load(ref double first) => new(Vector512.LoadUnsafe(ref first));
+    public static Lanes512 Load(ref double first) => new(Vector512.LoadUnsafe(ref first), Vector512.LoadUnsafe(ref first, 8));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static void Store(Lanes512 value, ref double first) => value._v.StoreUnsafe(ref first);
+    public static void Store(Lanes512 value, ref double first)
+    {
+        value._v0.StoreUnsafe(ref first);
+        value._v1.StoreUnsafe(ref first, 8);
+    }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Select(Lanes512 mask, Lanes512 whenTrue, Lanes512 whenFalse) => new(Vector512.ConditionalSelect(mask._v, whenTrue._v, whenFalse._v));
+    public static Lanes512 Select(Lanes512 mask, Lanes512 whenTrue, Lanes512 whenFalse) => new(Vector512.ConditionalSelect(mask._v0, whenTrue._v0, whenFalse._v0), Vector512.ConditionalSelect(mask._v1, whenTrue._v1, whenFalse._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Equal(Lanes512 a, Lanes512 b) => new(Vector512.Equals(a._v, b._v));
+    public static Lanes512 Equal(Lanes512 a, Lanes512 b) => new(Vector512.Equals(a._v0, b._v0), Vector512.Equals(a._v1, b._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Less(Lanes512 a, Lanes512 b) => new(Vector512.LessThan(a._v, b._v));
+    public static Lanes512 Less(Lanes512 a, Lanes512 b) => new(Vector512.LessThan(a._v0, b._v0), Vector512.LessThan(a._v1, b._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 LessOrEqual(Lanes512 a, Lanes512 b) => new(Vector512.LessThanOrEqual(a._v, b._v));
+    public static Lanes512 LessOrEqual(Lanes512 a, Lanes512 b) => new(Vector512.LessThanOrEqual(a._v0, b._v0), Vector512.LessThanOrEqual(a._v1, b._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Greater(Lanes512 a, Lanes512 b) => new(Vector512.GreaterThan(a._v, b._v));
+    public static Lanes512 Greater(Lanes512 a, Lanes512 b) => new(Vector512.GreaterThan(a._v0, b._v0), Vector512.GreaterThan(a._v1, b._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Abs(Lanes512 x) => new(Vector512.Abs(x._v));
+    public static Lanes512 Max(Lanes512 a, Lanes512 b) => new(Vector512.Max(a._v0, b._v0), Vector512.Max(a._v1, b._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Max(Lanes512 a, Lanes512 b) => new(Vector512.Max(a._v, b._v));
+    public static Lanes512 Abs(Lanes512 x) => new(Vector512.Abs(x._v0), Vector512.Abs(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Round(Lanes512 x) => new(Vector512.Round(x._v));
+    public static Lanes512 Round(Lanes512 x) => new(Vector512.Round(x._v0), Vector512.Round(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Floor(Lanes512 x) => new(Vector512.Floor(x._v));
+    public static Lanes512 Floor(Lanes512 x) => new(Vector512.Floor(x._v0), Vector512.Floor(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Truncate(Lanes512 x) => new(Vector512.Truncate(x._v));
+    public static Lanes512 Truncate(Lanes512 x) => new(Vector512.Truncate(x._v0), Vector512.Truncate(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 IsNaN(Lanes512 x) => new(Vector512.IsNaN(x._v));
+    public static Lanes512 IsNaN(Lanes512 x) => new(Vector512.IsNaN(x._v0), Vector512.IsNaN(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static bool All(Lanes512 mask) => Vector512.EqualsAll(mask._v.AsInt64(), Vector512<long>.AllBitsSet);
+    public static bool All(Lanes512 mask) => Vector512.EqualsAll((mask._v0 & mask._v1).AsInt64(), Vector512<long>.AllBitsSet);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Exponent(Lanes512 x) =>
-        new((Vector512.ShiftRightLogical(x._v.AsInt64(), 52) & Vector512.Create(0x7ffL) | Vector512.Create(LaneBits.MagicBits)).AsDouble() - Vector512.Create(LaneBits.Magic));
+    public static Lanes512 Exponent(Lanes512 x) => new(Exponent(x._v0), Exponent(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Pow2(Lanes512 k) =>
-        new(Vector512.ShiftLeft((k._v + Vector512.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble());
+    public static Lanes512 Pow2(Lanes512 k) => new(Pow2(k._v0), Pow2(k._v1));
 
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Vector512<double> Exponent(Vector512<double> x) =>
+        (Vector512.ShiftRightLogical(x.AsInt64(), 52) & Vector512.Create(0x7ffL) | Vector512.Create(LaneBits.MagicBits)).AsDouble() - Vector512.Create(LaneBits.Magic);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Vector512<double> Pow2(Vector512<double> k) =>
+        Vector512.ShiftLeft((k + Vector512.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble();
 }
 
-/// <summary>Eight lanes in two 256-bit registers (AVX2): the halves run as two independent chains.</summary>
+/// <summary>Sixteen lanes in four 256-bit registers (AVX2), four independent chains.</summary>
 internal readonly struct Lanes256 : ILanes<Lanes256>
 {
-    private readonly Vector256<double> _lo;
-    private readonly Vector256<double> _hi;
+    private readonly Vector256<double> _v0;
+    private readonly Vector256<double> _v1;
+    private readonly Vector256<double> _v2;
+    private readonly Vector256<double> _v3;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private Lanes256(Vector256<double> lo, Vector256<double> hi)
+    private Lanes256(Vector256<double> v0, Vector256<double> v1, Vector256<double> v2, Vector256<double> v3)
     {
-        _lo = lo;
-        _hi = hi;
+        _v0 = v0;
+        _v1 = v1;
+        _v2 = v2;
+        _v3 = v3;
     }
 
     public static bool IsHardwareAccelerated => Vector256.IsHardwareAccelerated;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator +(Lanes256 a, Lanes256 b) => new(a._lo + b._lo, a._hi + b._hi);
+    public static Lanes256 operator +(Lanes256 a, Lanes256 b) => new(a._v0 + b._v0, a._v1 + b._v1, a._v2 + b._v2, a._v3 + b._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator -(Lanes256 a, Lanes256 b) => new(a._lo - b._lo, a._hi - b._hi);
+    public static Lanes256 operator -(Lanes256 a, Lanes256 b) => new(a._v0 - b._v0, a._v1 - b._v1, a._v2 - b._v2, a._v3 - b._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator *(Lanes256 a, Lanes256 b) => new(a._lo * b._lo, a._hi * b._hi);
+    public static Lanes256 operator *(Lanes256 a, Lanes256 b) => new(a._v0 * b._v0, a._v1 * b._v1, a._v2 * b._v2, a._v3 * b._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator /(Lanes256 a, Lanes256 b) => new(a._lo / b._lo, a._hi / b._hi);
+    public static Lanes256 operator /(Lanes256 a, Lanes256 b) => new(a._v0 / b._v0, a._v1 / b._v1, a._v2 / b._v2, a._v3 / b._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator -(Lanes256 a) => new(-a._lo, -a._hi);
+    public static Lanes256 operator &(Lanes256 a, Lanes256 b) => new(a._v0 & b._v0, a._v1 & b._v1, a._v2 & b._v2, a._v3 & b._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator &(Lanes256 a, Lanes256 b) => new(a._lo & b._lo, a._hi & b._hi);
+    public static Lanes256 operator |(Lanes256 a, Lanes256 b) => new(a._v0 | b._v0, a._v1 | b._v1, a._v2 | b._v2, a._v3 | b._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator |(Lanes256 a, Lanes256 b) => new(a._lo | b._lo, a._hi | b._hi);
+    public static Lanes256 operator -(Lanes256 a) => new(-a._v0, -a._v1, -a._v2, -a._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 operator ~(Lanes256 a) => new(~a._lo, ~a._hi);
+    public static Lanes256 operator ~(Lanes256 a) => new(~a._v0, ~a._v1, ~a._v2, ~a._v3);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Create(double x)
     {
         Vector256<double> v = Vector256.Create(x);
-        return new(v, v);
+        return new(v, v, v, v);
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Load(ref double first) => new(Vector256.LoadUnsafe(ref first), Vector256.LoadUnsafe(ref first, 4));
+    public static Lanes256 Load(ref double first) => new(Vector256.LoadUnsafe(ref first), Vector256.LoadUnsafe(ref first, 4), Vector256.LoadUnsafe(ref first, 8), Vector256.LoadUnsafe(ref first, 12));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static void Store(Lanes256 value, ref double first)
     {
-        value._lo.StoreUnsafe(ref first);
-        value._hi.StoreUnsafe(ref first, 4);
+        value._v0.StoreUnsafe(ref first);
+        value._v1.StoreUnsafe(ref first, 4);
+        value._v2.StoreUnsafe(ref first, 8);
+        value._v3.StoreUnsafe(ref first, 12);
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Select(Lanes256 mask, Lanes256 whenTrue, Lanes256 whenFalse) =>
-        new(Vector256.ConditionalSelect(mask._lo, whenTrue._lo, whenFalse._lo), Vector256.ConditionalSelect(mask._hi, whenTrue._hi, whenFalse._hi));
+    public static Lanes256 Select(Lanes256 mask, Lanes256 whenTrue, Lanes256 whenFalse) => new(Vector256.ConditionalSelect(mask._v0, whenTrue._v0, whenFalse._v0), Vector256.ConditionalSelect(mask._v1, whenTrue._v1, whenFalse._v1), Vector256.ConditionalSelect(mask._v2, whenTrue._v2, whenFalse._v2), Vector256.ConditionalSelect(mask._v3, whenTrue._v3, whenFalse._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Equal(Lanes256 a, Lanes256 b) => new(Vector256.Equals(a._lo, b._lo), Vector256.Equals(a._hi, b._hi));
+    public static Lanes256 Equal(Lanes256 a, Lanes256 b) => new(Vector256.Equals(a._v0, b._v0), Vector256.Equals(a._v1, b._v1), Vector256.Equals(a._v2, b._v2), Vector256.Equals(a._v3, b._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Less(Lanes256 a, Lanes256 b) => new(Vector256.LessThan(a._lo, b._lo), Vector256.LessThan(a._hi, b._hi));
+    public static Lanes256 Less(Lanes256 a, Lanes256 b) => new(Vector256.LessThan(a._v0, b._v0), Vector256.LessThan(a._v1, b._v1), Vector256.LessThan(a._v2, b._v2), Vector256.LessThan(a._v3, b._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 LessOrEqual(Lanes256 a, Lanes256 b) => new(Vector256.LessThanOrEqual(a._lo, b._lo), Vector256.LessThanOrEqual(a._hi, b._hi));
+    public static Lanes256 LessOrEqual(Lanes256 a, Lanes256 b) => new(Vector256.LessThanOrEqual(a._v0, b._v0), Vector256.LessThanOrEqual(a._v1, b._v1), Vector256.LessThanOrEqual(a._v2, b._v2), Vector256.LessThanOrEqual(a._v3, b._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Greater(Lanes256 a, Lanes256 b) => new(Vector256.GreaterThan(a._lo, b._lo), Vector256.GreaterThan(a._hi, b._hi));
+    public static Lanes256 Greater(Lanes256 a, Lanes256 b) => new(Vector256.GreaterThan(a._v0, b._v0), Vector256.GreaterThan(a._v1, b._v1), Vector256.GreaterThan(a._v2, b._v2), Vector256.GreaterThan(a._v3, b._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Abs(Lanes256 x) => new(Vector256.Abs(x._lo), Vector256.Abs(x._hi));
+    public static Lanes256 Max(Lanes256 a, Lanes256 b) => new(Vector256.Max(a._v0, b._v0), Vector256.Max(a._v1, b._v1), Vector256.Max(a._v2, b._v2), Vector256.Max(a._v3, b._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Max(Lanes256 a, Lanes256 b) => new(Vector256.Max(a._lo, b._lo), Vector256.Max(a._hi, b._hi));
+    public static Lanes256 Abs(Lanes256 x) => new(Vector256.Abs(x._v0), Vector256.Abs(x._v1), Vector256.Abs(x._v2), Vector256.Abs(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Round(Lanes256 x) => new(Vector256.Round(x._lo), Vector256.Round(x._hi));
+    public static Lanes256 Round(Lanes256 x) => new(Vector256.Round(x._v0), Vector256.Round(x._v1), Vector256.Round(x._v2), Vector256.Round(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Floor(Lanes256 x) => new(Vector256.Floor(x._lo), Vector256.Floor(x._hi));
+    public static Lanes256 Floor(Lanes256 x) => new(Vector256.Floor(x._v0), Vector256.Floor(x._v1), Vector256.Floor(x._v2), Vector256.Floor(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Truncate(Lanes256 x) => new(Vector256.Truncate(x._lo), Vector256.Truncate(x._hi));
+    public static Lanes256 Truncate(Lanes256 x) => new(Vector256.Truncate(x._v0), Vector256.Truncate(x._v1), Vector256.Truncate(x._v2), Vector256.Truncate(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 IsNaN(Lanes256 x) => new(Vector256.IsNaN(x._lo), Vector256.IsNaN(x._hi));
+    public static Lanes256 IsNaN(Lanes256 x) => new(Vector256.IsNaN(x._v0), Vector256.IsNaN(x._v1), Vector256.IsNaN(x._v2), Vector256.IsNaN(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static bool All(Lanes256 mask) => Vector256.EqualsAll((mask._lo & mask._hi).AsInt64(), Vector256<long>.AllBitsSet);
+    public static bool All(Lanes256 mask) => Vector256.EqualsAll((mask._v0 & mask._v1 & mask._v2 & mask._v3).AsInt64(), Vector256<long>.AllBitsSet);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Exponent(Lanes256 x) => new(Exponent(x._lo), Exponent(x._hi));
+    public static Lanes256 Exponent(Lanes256 x) => new(Exponent(x._v0), Exponent(x._v1), Exponent(x._v2), Exponent(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Pow2(Lanes256 k) => new(Pow2(k._lo), Pow2(k._hi));
-
+    public static Lanes256 Pow2(Lanes256 k) => new(Pow2(k._v0), Pow2(k._v1), Pow2(k._v2), Pow2(k._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector256<double> Exponent(Vector256<double> x) =>
@@ -306,111 +337,121 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
         Vector256.ShiftLeft((k + Vector256.Create(1023.0 + LaneBits.Magic)).AsInt64(), 52).AsDouble();
 }
 
-/// <summary>Eight lanes in four 128-bit registers (NEON on Arm64, SSE on x64 without AVX2): four independent chains.</summary>
+/// <summary>Sixteen lanes in eight 128-bit registers (NEON on Arm64, SSE on x64 without AVX2), eight independent chains.</summary>
 internal readonly struct Lanes128 : ILanes<Lanes128>
 {
-    private readonly Vector128<double> _a;
-    private readonly Vector128<double> _b;
-    private readonly Vector128<double> _c;
-    private readonly Vector128<double> _d;
+    private readonly Vector128<double> _v0;
+    private readonly Vector128<double> _v1;
+    private readonly Vector128<double> _v2;
+    private readonly Vector128<double> _v3;
+    private readonly Vector128<double> _v4;
+    private readonly Vector128<double> _v5;
+    private readonly Vector128<double> _v6;
+    private readonly Vector128<double> _v7;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private Lanes128(Vector128<double> a, Vector128<double> b, Vector128<double> c, Vector128<double> d)
+    private Lanes128(Vector128<double> v0, Vector128<double> v1, Vector128<double> v2, Vector128<double> v3, Vector128<double> v4, Vector128<double> v5, Vector128<double> v6, Vector128<double> v7)
     {
-        _a = a;
-        _b = b;
-        _c = c;
-        _d = d;
+        _v0 = v0;
+        _v1 = v1;
+        _v2 = v2;
+        _v3 = v3;
+        _v4 = v4;
+        _v5 = v5;
+        _v6 = v6;
+        _v7 = v7;
     }
 
     public static bool IsHardwareAccelerated => Vector128.IsHardwareAccelerated;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator +(Lanes128 a, Lanes128 b) => new(a._a + b._a, a._b + b._b, a._c + b._c, a._d + b._d);
+    public static Lanes128 operator +(Lanes128 a, Lanes128 b) => new(a._v0 + b._v0, a._v1 + b._v1, a._v2 + b._v2, a._v3 + b._v3, a._v4 + b._v4, a._v5 + b._v5, a._v6 + b._v6, a._v7 + b._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator -(Lanes128 a, Lanes128 b) => new(a._a - b._a, a._b - b._b, a._c - b._c, a._d - b._d);
+    public static Lanes128 operator -(Lanes128 a, Lanes128 b) => new(a._v0 - b._v0, a._v1 - b._v1, a._v2 - b._v2, a._v3 - b._v3, a._v4 - b._v4, a._v5 - b._v5, a._v6 - b._v6, a._v7 - b._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator *(Lanes128 a, Lanes128 b) => new(a._a * b._a, a._b * b._b, a._c * b._c, a._d * b._d);
+    public static Lanes128 operator *(Lanes128 a, Lanes128 b) => new(a._v0 * b._v0, a._v1 * b._v1, a._v2 * b._v2, a._v3 * b._v3, a._v4 * b._v4, a._v5 * b._v5, a._v6 * b._v6, a._v7 * b._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator /(Lanes128 a, Lanes128 b) => new(a._a / b._a, a._b / b._b, a._c / b._c, a._d / b._d);
+    public static Lanes128 operator /(Lanes128 a, Lanes128 b) => new(a._v0 / b._v0, a._v1 / b._v1, a._v2 / b._v2, a._v3 / b._v3, a._v4 / b._v4, a._v5 / b._v5, a._v6 / b._v6, a._v7 / b._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator -(Lanes128 a) => new(-a._a, -a._b, -a._c, -a._d);
+    public static Lanes128 operator &(Lanes128 a, Lanes128 b) => new(a._v0 & b._v0, a._v1 & b._v1, a._v2 & b._v2, a._v3 & b._v3, a._v4 & b._v4, a._v5 & b._v5, a._v6 & b._v6, a._v7 & b._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator &(Lanes128 a, Lanes128 b) => new(a._a & b._a, a._b & b._b, a._c & b._c, a._d & b._d);
+    public static Lanes128 operator |(Lanes128 a, Lanes128 b) => new(a._v0 | b._v0, a._v1 | b._v1, a._v2 | b._v2, a._v3 | b._v3, a._v4 | b._v4, a._v5 | b._v5, a._v6 | b._v6, a._v7 | b._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator |(Lanes128 a, Lanes128 b) => new(a._a | b._a, a._b | b._b, a._c | b._c, a._d | b._d);
+    public static Lanes128 operator -(Lanes128 a) => new(-a._v0, -a._v1, -a._v2, -a._v3, -a._v4, -a._v5, -a._v6, -a._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 operator ~(Lanes128 a) => new(~a._a, ~a._b, ~a._c, ~a._d);
+    public static Lanes128 operator ~(Lanes128 a) => new(~a._v0, ~a._v1, ~a._v2, ~a._v3, ~a._v4, ~a._v5, ~a._v6, ~a._v7);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 Create(double x)
     {
         Vector128<double> v = Vector128.Create(x);
-        return new(v, v, v, v);
+        return new(v, v, v, v, v, v, v, v);
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Load(ref double first) => new(Vector128.LoadUnsafe(ref first), Vector128.LoadUnsafe(ref first, 2), Vector128.LoadUnsafe(ref first, 4), Vector128.LoadUnsafe(ref first, 6));
+    public static Lanes128 Load(ref double first) => new(Vector128.LoadUnsafe(ref first), Vector128.LoadUnsafe(ref first, 2), Vector128.LoadUnsafe(ref first, 4), Vector128.LoadUnsafe(ref first, 6), Vector128.LoadUnsafe(ref first, 8), Vector128.LoadUnsafe(ref first, 10), Vector128.LoadUnsafe(ref first, 12), Vector128.LoadUnsafe(ref first, 14));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static void Store(Lanes128 value, ref double first)
     {
-        value._a.StoreUnsafe(ref first);
-        value._b.StoreUnsafe(ref first, 2);
-        value._c.StoreUnsafe(ref first, 4);
-        value._d.StoreUnsafe(ref first, 6);
+        value._v0.StoreUnsafe(ref first);
+        value._v1.StoreUnsafe(ref first, 2);
+        value._v2.StoreUnsafe(ref first, 4);
+        value._v3.StoreUnsafe(ref first, 6);
+        value._v4.StoreUnsafe(ref first, 8);
+        value._v5.StoreUnsafe(ref first, 10);
+        value._v6.StoreUnsafe(ref first, 12);
+        value._v7.StoreUnsafe(ref first, 14);
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Select(Lanes128 mask, Lanes128 whenTrue, Lanes128 whenFalse) =>
-        new(Vector128.ConditionalSelect(mask._a, whenTrue._a, whenFalse._a), Vector128.ConditionalSelect(mask._b, whenTrue._b, whenFalse._b), Vector128.ConditionalSelect(mask._c, whenTrue._c, whenFalse._c), Vector128.ConditionalSelect(mask._d, whenTrue._d, whenFalse._d));
+    public static Lanes128 Select(Lanes128 mask, Lanes128 whenTrue, Lanes128 whenFalse) => new(Vector128.ConditionalSelect(mask._v0, whenTrue._v0, whenFalse._v0), Vector128.ConditionalSelect(mask._v1, whenTrue._v1, whenFalse._v1), Vector128.ConditionalSelect(mask._v2, whenTrue._v2, whenFalse._v2), Vector128.ConditionalSelect(mask._v3, whenTrue._v3, whenFalse._v3), Vector128.ConditionalSelect(mask._v4, whenTrue._v4, whenFalse._v4), Vector128.ConditionalSelect(mask._v5, whenTrue._v5, whenFalse._v5), Vector128.ConditionalSelect(mask._v6, whenTrue._v6, whenFalse._v6), Vector128.ConditionalSelect(mask._v7, whenTrue._v7, whenFalse._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Equal(Lanes128 a, Lanes128 b) => new(Vector128.Equals(a._a, b._a), Vector128.Equals(a._b, b._b), Vector128.Equals(a._c, b._c), Vector128.Equals(a._d, b._d));
+    public static Lanes128 Equal(Lanes128 a, Lanes128 b) => new(Vector128.Equals(a._v0, b._v0), Vector128.Equals(a._v1, b._v1), Vector128.Equals(a._v2, b._v2), Vector128.Equals(a._v3, b._v3), Vector128.Equals(a._v4, b._v4), Vector128.Equals(a._v5, b._v5), Vector128.Equals(a._v6, b._v6), Vector128.Equals(a._v7, b._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Less(Lanes128 a, Lanes128 b) => new(Vector128.LessThan(a._a, b._a), Vector128.LessThan(a._b, b._b), Vector128.LessThan(a._c, b._c), Vector128.LessThan(a._d, b._d));
+    public static Lanes128 Less(Lanes128 a, Lanes128 b) => new(Vector128.LessThan(a._v0, b._v0), Vector128.LessThan(a._v1, b._v1), Vector128.LessThan(a._v2, b._v2), Vector128.LessThan(a._v3, b._v3), Vector128.LessThan(a._v4, b._v4), Vector128.LessThan(a._v5, b._v5), Vector128.LessThan(a._v6, b._v6), Vector128.LessThan(a._v7, b._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 LessOrEqual(Lanes128 a, Lanes128 b) => new(Vector128.LessThanOrEqual(a._a, b._a), Vector128.LessThanOrEqual(a._b, b._b), Vector128.LessThanOrEqual(a._c, b._c), Vector128.LessThanOrEqual(a._d, b._d));
+    public static Lanes128 LessOrEqual(Lanes128 a, Lanes128 b) => new(Vector128.LessThanOrEqual(a._v0, b._v0), Vector128.LessThanOrEqual(a._v1, b._v1), Vector128.LessThanOrEqual(a._v2, b._v2), Vector128.LessThanOrEqual(a._v3, b._v3), Vector128.LessThanOrEqual(a._v4, b._v4), Vector128.LessThanOrEqual(a._v5, b._v5), Vector128.LessThanOrEqual(a._v6, b._v6), Vector128.LessThanOrEqual(a._v7, b._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Greater(Lanes128 a, Lanes128 b) => new(Vector128.GreaterThan(a._a, b._a), Vector128.GreaterThan(a._b, b._b), Vector128.GreaterThan(a._c, b._c), Vector128.GreaterThan(a._d, b._d));
+    public static Lanes128 Greater(Lanes128 a, Lanes128 b) => new(Vector128.GreaterThan(a._v0, b._v0), Vector128.GreaterThan(a._v1, b._v1), Vector128.GreaterThan(a._v2, b._v2), Vector128.GreaterThan(a._v3, b._v3), Vector128.GreaterThan(a._v4, b._v4), Vector128.GreaterThan(a._v5, b._v5), Vector128.GreaterThan(a._v6, b._v6), Vector128.GreaterThan(a._v7, b._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Abs(Lanes128 x) => new(Vector128.Abs(x._a), Vector128.Abs(x._b), Vector128.Abs(x._c), Vector128.Abs(x._d));
+    public static Lanes128 Max(Lanes128 a, Lanes128 b) => new(Vector128.Max(a._v0, b._v0), Vector128.Max(a._v1, b._v1), Vector128.Max(a._v2, b._v2), Vector128.Max(a._v3, b._v3), Vector128.Max(a._v4, b._v4), Vector128.Max(a._v5, b._v5), Vector128.Max(a._v6, b._v6), Vector128.Max(a._v7, b._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Max(Lanes128 a, Lanes128 b) => new(Vector128.Max(a._a, b._a), Vector128.Max(a._b, b._b), Vector128.Max(a._c, b._c), Vector128.Max(a._d, b._d));
+    public static Lanes128 Abs(Lanes128 x) => new(Vector128.Abs(x._v0), Vector128.Abs(x._v1), Vector128.Abs(x._v2), Vector128.Abs(x._v3), Vector128.Abs(x._v4), Vector128.Abs(x._v5), Vector128.Abs(x._v6), Vector128.Abs(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Round(Lanes128 x) => new(Vector128.Round(x._a), Vector128.Round(x._b), Vector128.Round(x._c), Vector128.Round(x._d));
+    public static Lanes128 Round(Lanes128 x) => new(Vector128.Round(x._v0), Vector128.Round(x._v1), Vector128.Round(x._v2), Vector128.Round(x._v3), Vector128.Round(x._v4), Vector128.Round(x._v5), Vector128.Round(x._v6), Vector128.Round(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Floor(Lanes128 x) => new(Vector128.Floor(x._a), Vector128.Floor(x._b), Vector128.Floor(x._c), Vector128.Floor(x._d));
+    public static Lanes128 Floor(Lanes128 x) => new(Vector128.Floor(x._v0), Vector128.Floor(x._v1), Vector128.Floor(x._v2), Vector128.Floor(x._v3), Vector128.Floor(x._v4), Vector128.Floor(x._v5), Vector128.Floor(x._v6), Vector128.Floor(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Truncate(Lanes128 x) => new(Vector128.Truncate(x._a), Vector128.Truncate(x._b), Vector128.Truncate(x._c), Vector128.Truncate(x._d));
+    public static Lanes128 Truncate(Lanes128 x) => new(Vector128.Truncate(x._v0), Vector128.Truncate(x._v1), Vector128.Truncate(x._v2), Vector128.Truncate(x._v3), Vector128.Truncate(x._v4), Vector128.Truncate(x._v5), Vector128.Truncate(x._v6), Vector128.Truncate(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 IsNaN(Lanes128 x) => new(Vector128.IsNaN(x._a), Vector128.IsNaN(x._b), Vector128.IsNaN(x._c), Vector128.IsNaN(x._d));
+    public static Lanes128 IsNaN(Lanes128 x) => new(Vector128.IsNaN(x._v0), Vector128.IsNaN(x._v1), Vector128.IsNaN(x._v2), Vector128.IsNaN(x._v3), Vector128.IsNaN(x._v4), Vector128.IsNaN(x._v5), Vector128.IsNaN(x._v6), Vector128.IsNaN(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static bool All(Lanes128 mask) => Vector128.EqualsAll((mask._a & mask._b & mask._c & mask._d).AsInt64(), Vector128<long>.AllBitsSet);
+    public static bool All(Lanes128 mask) => Vector128.EqualsAll((mask._v0 & mask._v1 & mask._v2 & mask._v3 & mask._v4 & mask._v5 & mask._v6 & mask._v7).AsInt64(), Vector128<long>.AllBitsSet);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Exponent(Lanes128 x) => new(Exponent(x._a), Exponent(x._b), Exponent(x._c), Exponent(x._d));
+    public static Lanes128 Exponent(Lanes128 x) => new(Exponent(x._v0), Exponent(x._v1), Exponent(x._v2), Exponent(x._v3), Exponent(x._v4), Exponent(x._v5), Exponent(x._v6), Exponent(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Pow2(Lanes128 k) => new(Pow2(k._a), Pow2(k._b), Pow2(k._c), Pow2(k._d));
-
+    public static Lanes128 Pow2(Lanes128 k) => new(Pow2(k._v0), Pow2(k._v1), Pow2(k._v2), Pow2(k._v3), Pow2(k._v4), Pow2(k._v5), Pow2(k._v6), Pow2(k._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static Vector128<double> Exponent(Vector128<double> x) =>

@@ -8,9 +8,9 @@ using CA = GraviRayTrace.Numerics.CashKarpIntegrator<GraviRayTrace.Spacetime.Ker
 namespace GraviRayTrace.Tracing;
 
 /// <summary>
-/// Rays in packets of eight, each lane with its own step size, its own accept or reject and its own events, and a
-/// finished lane refilled with the next ray: in one AVX-512 register where the processor has AVX-512, else in two
-/// 256-bit registers (AVX2), else one ray at a time; four 128-bit registers (NEON, SSE) on request.
+/// Rays in packets of sixteen, each lane with its own step size, its own accept or reject and its own events, and a
+/// finished lane refilled with the next ray: in two AVX-512 registers where the processor has AVX-512, else in four
+/// 256-bit registers (AVX2), else one ray at a time; eight 128-bit registers (NEON, SSE) on request.
 /// </summary>
 /// <remarks>
 /// <para>
@@ -24,13 +24,14 @@ namespace GraviRayTrace.Tracing;
 /// </para>
 /// <para>
 /// The packet code is written once against <see cref="ILanes{TSelf}"/> and compiled for each width (a struct type
-/// argument), as TensorPrimitives does with its operators.
+/// argument), as TensorPrimitives does with its operators. Sixteen lanes in every width are two registers of AVX-512
+/// (or four of AVX2): independent chains that fill each other's latencies.
 /// </para>
 /// <para>Invariant: a lane's scalar fields and its vector lanes always hold one ray's state at the same point.</para>
 /// </remarks>
 public static partial class RayTracer
 {
-    private const int Lanes = 8;
+    private const int Lanes = LaneBits.Count;
 
     /// <summary>The register widths a packet can run in.</summary>
     public enum PacketWidth
@@ -38,22 +39,22 @@ public static partial class RayTracer
         /// <summary>One ray at a time (no packets).</summary>
         None,
 
-        /// <summary>Eight lanes in four 128-bit registers.</summary>
-        Four128,
+        /// <summary>Sixteen lanes in eight 128-bit registers.</summary>
+        Eight128,
 
-        /// <summary>Eight lanes in two 256-bit registers.</summary>
-        Two256,
+        /// <summary>Sixteen lanes in four 256-bit registers.</summary>
+        Four256,
 
-        /// <summary>Eight lanes in one 512-bit register.</summary>
-        One512,
+        /// <summary>Sixteen lanes in two 512-bit registers.</summary>
+        Two512,
     }
 
     /// <summary>Gets what the packets run in on this machine, for reports.</summary>
     public static string PacketDescription => Width switch
     {
-        PacketWidth.One512 => "8 lanes in one AVX-512 register" + (Lanes512.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
-        PacketWidth.Two256 => "8 lanes in two 256-bit registers" + (Lanes256.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
-        PacketWidth.Four128 => "8 lanes in four 128-bit registers" + (Lanes128.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
+        PacketWidth.Two512 => "16 lanes in two AVX-512 registers" + (Lanes512.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
+        PacketWidth.Four256 => "16 lanes in four 256-bit registers" + (Lanes256.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
+        PacketWidth.Eight128 => "16 lanes in eight 128-bit registers" + (Lanes128.IsHardwareAccelerated ? string.Empty : " (emulated in software here: slow)"),
         _ => "none: this processor has no vector registers .NET uses, rays are traced one at a time",
     };
 
@@ -69,14 +70,14 @@ public static partial class RayTracer
     /// <summary>
     /// The machine's width: AVX-512, else AVX2, else one ray at a time. AVX-512 is taken wherever the processor has it,
     /// also where the runtime prefers 256-bit vectors by default (<see cref="Vector512.IsHardwareAccelerated"/> false):
-    /// the Vector512 operations still run in AVX-512 registers there, and were as fast as two 256-bit halves or faster
-    /// in most of the runs on such a Xeon (README). Four 128-bit registers are not chosen by
-    /// default: on this x64 machine they were no faster than one ray at a time, and on Arm64 (NEON) they are not
-    /// measured yet (<c>graviray bench film --packets 128</c> against <c>--packets off</c> would tell).
+    /// the Vector512 operations still run in AVX-512 registers there, and were as fast as 256-bit registers or faster
+    /// in most of the runs on such a Xeon (README). 128-bit registers are not chosen by default: on this x64 machine
+    /// they were no faster than one ray at a time, and on Arm64 (NEON) they are not measured yet
+    /// (<c>graviray bench film --packets 128</c> against <c>--packets off</c> would tell).
     /// </summary>
     private static PacketWidth MachineWidth =>
-        Lanes512.IsHardwareAccelerated ? PacketWidth.One512
-        : Lanes256.IsHardwareAccelerated ? PacketWidth.Two256
+        Lanes512.IsHardwareAccelerated ? PacketWidth.Two512
+        : Lanes256.IsHardwareAccelerated ? PacketWidth.Four256
         : PacketWidth.None;
 
     /// <summary>Traces many rays of one frame: in packets where the hardware has them, else one by one.</summary>
@@ -116,13 +117,13 @@ public static partial class RayTracer
     {
         switch (width)
         {
-            case PacketWidth.One512:
+            case PacketWidth.Two512:
                 new Packet<Lanes512>().Run(starts, bounds, settings, results);
                 break;
-            case PacketWidth.Two256:
+            case PacketWidth.Four256:
                 new Packet<Lanes256>().Run(starts, bounds, settings, results);
                 break;
-            case PacketWidth.Four128:
+            case PacketWidth.Eight128:
                 new Packet<Lanes128>().Run(starts, bounds, settings, results);
                 break;
             default:

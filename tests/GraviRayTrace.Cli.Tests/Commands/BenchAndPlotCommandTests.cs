@@ -85,7 +85,7 @@ public sealed class BenchAndPlotCommandTests : IDisposable
         {
             CliRun run = CliRunner.Run("bench", "film", "--control", control, "--frames", "2", "--threads", "1", "--packets", packets);
             Assert.True(run.ExitCode == 0, run.Error);
-            Assert.Contains(packets == "off" ? "Packets: off" : "Packets: 8 lanes in", run.Output, StringComparison.Ordinal);
+            Assert.Contains(packets == "off" ? "Packets: off" : "Packets: 16 lanes in", run.Output, StringComparison.Ordinal);
             return string.Join(' ', System.Text.RegularExpressions.Regex.Matches(run.Output, @"\d+ rays").Select(m => m.Value));
         }
 

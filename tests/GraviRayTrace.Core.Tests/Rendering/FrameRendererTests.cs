@@ -56,12 +56,12 @@ public class FrameRendererTests
     }
 
     [Theory]
-    [InlineData(QualityMode.Low, GraviRayTrace.Tracing.RayTracer.PacketWidth.One512)]
-    [InlineData(QualityMode.Medium, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
-    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.One512)]
-    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
-    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four128)]
-    [InlineData(QualityMode.UltraHigh, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two256)]
+    [InlineData(QualityMode.Low, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two512)]
+    [InlineData(QualityMode.Medium, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four256)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two512)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four256)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Eight128)]
+    [InlineData(QualityMode.UltraHigh, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four256)]
     public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality, GraviRayTrace.Tracing.RayTracer.PacketWidth width)
     {
         // A frame of the 2015 path with the shadow's edge, the disc and the sky, one ray at a time and in packets

@@ -13,7 +13,7 @@ public class PacketTracerTests
 {
     public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera", "wide" };
 
-    public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.One512, RayTracer.PacketWidth.Two256, RayTracer.PacketWidth.Four128 };
+    public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.Two512, RayTracer.PacketWidth.Four256, RayTracer.PacketWidth.Eight128 };
 
     public static TheoryData<RayTracer.PacketWidth, string> WidthsAndClasses()
     {
@@ -66,10 +66,10 @@ public class PacketTracerTests
             xs.Add((random.NextDouble() - 0.5) * 2 * scale);
         }
 
-        double[] lanes = new double[8], sins = new double[8], coses = new double[8];
-        for (int start = 0; start < xs.Count; start += 8)
+        double[] lanes = new double[LaneBits.Count], sins = new double[LaneBits.Count], coses = new double[LaneBits.Count];
+        for (int start = 0; start < xs.Count; start += LaneBits.Count)
         {
-            for (int l = 0; l < 8; l++)
+            for (int l = 0; l < LaneBits.Count; l++)
             {
                 lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
@@ -77,7 +77,7 @@ public class PacketTracerTests
             (TLanes sin, TLanes cos) = DetMath.SinCos(TLanes.Load(ref lanes[0]));
             TLanes.Store(sin, ref sins[0]);
             TLanes.Store(cos, ref coses[0]);
-            for (int l = 0; l < 8; l++)
+            for (int l = 0; l < LaneBits.Count; l++)
             {
                 (double s, double c) = DetMath.SinCos(lanes[l]);
                 Assert.True(BitConverter.DoubleToInt64Bits(s) == BitConverter.DoubleToInt64Bits(sins[l]), $"{typeof(TLanes).Name}: sin({lanes[l]:R}): {s:R} scalar, {sins[l]:R} vector");
@@ -96,18 +96,18 @@ public class PacketTracerTests
             xs.Add(random.NextDouble() * Math.Pow(10, random.Next(-40, 3)));
         }
 
-        double[] lanes = new double[8], roots = new double[8], flags = new double[8];
+        double[] lanes = new double[LaneBits.Count], roots = new double[LaneBits.Count], flags = new double[LaneBits.Count];
         int flagged = 0;
-        for (int start = 0; start < xs.Count; start += 8)
+        for (int start = 0; start < xs.Count; start += LaneBits.Count)
         {
-            for (int l = 0; l < 8; l++)
+            for (int l = 0; l < LaneBits.Count; l++)
             {
                 lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
 
             TLanes.Store(DetMath.InverseFifthRoot(TLanes.Load(ref lanes[0]), out TLanes scalar), ref roots[0]);
             TLanes.Store(scalar, ref flags[0]);
-            for (int l = 0; l < 8; l++)
+            for (int l = 0; l < LaneBits.Count; l++)
             {
                 if (BitConverter.DoubleToInt64Bits(flags[l]) != 0)
                 {

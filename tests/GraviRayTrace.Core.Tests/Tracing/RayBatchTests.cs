@@ -62,7 +62,7 @@ public class RayBatchTests
         var scalar = new List<string>();
         var packed = new List<string>();
         BatchSummary one = RayBatch.Run(lines, TraceSettings.Default, 2, scalar.Add, _ => { }, packets: false);
-        RayTracer.ForcedWidth = RayTracer.PacketWidth.Two256;
+        RayTracer.ForcedWidth = RayTracer.PacketWidth.Four256;
         BatchSummary many;
         try
         {
