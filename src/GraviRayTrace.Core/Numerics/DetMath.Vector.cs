@@ -51,45 +51,30 @@ public static partial class DetMath
         return (TLanes.Select(q1, c, TLanes.Select(q2, -s, TLanes.Select(q3, -c, s))), TLanes.Select(q1, -s, TLanes.Select(q2, -c, TLanes.Select(q3, s, c))));
     }
 
-    /// <summary>
-    /// x^(-1/5) per lane, bit for bit <see cref="InverseFifthRoot(double)"/> for lanes that are zero, infinite, NaN or
-    /// normal; a subnormal lane is flagged in <paramref name="scalar"/> (all bits set) and must be taken from the
-    /// scalar function (its binary exponent is not in its exponent bits).
-    /// </summary>
+    /// <summary><see cref="InverseFifthRootFixed(double)"/> per lane, bit for bit.</summary>
     /// <typeparam name="TLanes">The register width.</typeparam>
-    /// <param name="x">The values.</param>
-    /// <param name="scalar">Set where a lane needs the scalar function.</param>
-    /// <returns>1 / x^(1/5) per lane.</returns>
-    internal static TLanes InverseFifthRoot<TLanes>(TLanes x, out TLanes scalar)
+    /// <param name="x">Numbers from 2^-1000 to 2^1000.</param>
+    /// <returns>x^(-1/5) per lane.</returns>
+    internal static TLanes InverseFifthRootFixed<TLanes>(TLanes x)
         where TLanes : struct, ILanes<TLanes>
     {
-        // Root(x, 5): x itself for 0, infinities and NaN; else Newton from 2^(ilogb(x) / 5) until a step changes
-        // nothing (each lane stops where the scalar loop breaks: once next == y, y stays), at most 60 steps.
-        TLanes zero = TLanes.Create(0);
-        TLanes special = TLanes.Equal(x, zero) | ~TLanes.Less(TLanes.Abs(x), TLanes.Create(double.PositiveInfinity));
-        TLanes bits = TLanes.Exponent(x);
-        scalar = TLanes.Equal(bits, zero) & ~special;
-
-        // C# integer division truncates toward zero, as Truncate does; e / 5 is exact or far from a whole number.
-        TLanes k = TLanes.Truncate((bits - TLanes.Create(1023)) / TLanes.Create(5.0));
-        TLanes y = TLanes.Pow2(TLanes.Select(special | scalar, zero, k));
-        // A lane that alternates between two neighbours ends with the value of the 60th step, as the scalar loop.
-        TLanes done = special | scalar;
-        TLanes five = TLanes.Create(5.0);
-        TLanes previous = TLanes.Create(double.NaN);
-        for (int i = 0; i < 60 && !TLanes.All(done); i++)
+        // -ilogb(x) from the exponent bits (exact whole numbers in doubles); 2^-e x and 2^q are exact, as ScaleB's.
+        TLanes negE = TLanes.Create(1023) - TLanes.Exponent(x);
+        TLanes q = TLanes.Floor(negE * TLanes.Create(0.2));
+        TLanes r = negE - (TLanes.Create(5) * q);
+        TLanes m = x * TLanes.Pow2(negE);
+        TLanes factor = TLanes.Select(
+            TLanes.Equal(r, TLanes.Create(1)),
+            TLanes.Create(FifthRoot2),
+            TLanes.Select(TLanes.Equal(r, TLanes.Create(2)), TLanes.Create(FifthRoot4), TLanes.Select(TLanes.Equal(r, TLanes.Create(3)), TLanes.Create(FifthRoot8), TLanes.Select(TLanes.Equal(r, TLanes.Create(4)), TLanes.Create(FifthRoot16), TLanes.Create(1)))));
+        TLanes z = (TLanes.Pow2(q) * factor) * (TLanes.Create(Start0) + (m * (TLanes.Create(Start1) + (m * TLanes.Create(Start2)))));
+        for (int i = 0; i < 3; i++)
         {
-            TLanes yn1 = ((y * y) * y) * y;
-            TLanes next = y - (((yn1 * y) - x) / (five * yn1));
-            TLanes converged = TLanes.Equal(next, y);
-            TLanes cycle = TLanes.Equal(next, previous) & ~converged;
-            TLanes stepped = TLanes.Select(cycle, (61 - i) % 2 == 0 ? previous : y, TLanes.Select(converged, y, next));
-            previous = y;
-            y = TLanes.Select(done, y, stepped);
-            done |= converged | cycle;
+            TLanes z2 = z * z;
+            z += (z * TLanes.Create(0.2)) * (TLanes.Create(1) - (x * ((z2 * z2) * z)));
         }
 
-        return TLanes.Create(1) / TLanes.Select(special, x, y);
+        return z;
     }
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]

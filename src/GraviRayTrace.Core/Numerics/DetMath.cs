@@ -39,6 +39,15 @@ public static partial class DetMath
     private const double Pio2CT = 8.47842766036889956997e-32;
 
     private const double PiOver4 = 0.78539816339744830962;
+
+    // InverseFifthRootFixed: 2^(r/5) for r = 1 to 4, and the quadratic start for m^(-1/5) on [1, 2).
+    private const double FifthRoot2 = 1.148698354997035;
+    private const double FifthRoot4 = 1.3195079107728942;
+    private const double FifthRoot8 = 1.515716566510398;
+    private const double FifthRoot16 = 1.7411011265922482;
+    private const double Start0 = 1.2301105831983994;
+    private const double Start1 = -0.28294463454295665;
+    private const double Start2 = 0.05173968004345042;
     private const double MaxReducible = 823549.6654; // 2^19 * pi/2
 
     /// <summary>Sine and cosine of <paramref name="x"/> (radians) in one call.</summary>
@@ -248,6 +257,42 @@ public static partial class DetMath
     /// <param name="x">A positive finite number.</param>
     /// <returns>x^(-0.2).</returns>
     public static double InverseFifthRoot(double x) => 1.0 / Root(x, 5);
+
+    /// <summary>
+    /// x^(-1/5) within 1.25 ulps for x from 2^-1000 to 2^1000, by a fixed sequence of basic operations with no
+    /// division: the step-size controller's root, taken at most once a step.
+    /// </summary>
+    /// <remarks>
+    /// <para>
+    /// With x = m 2^e (m in [1, 2)) and -e = 5q + r (r from 0 to 4), x^(-1/5) = 2^q 2^(r/5) m^(-1/5). The start is
+    /// 2^q 2^(r/5) p(m), p the quadratic through m^(-1/5) at the three Chebyshev nodes of [1, 2] (relative error below
+    /// 1.1e-3). Three Newton steps for z^-5 = x, z &lt;- z + (z / 5)(1 - x z^5), take the error from d to about 3 d^2
+    /// each: 3.6e-6, 4e-11, then the last step's roundings (a test measures the error exactly on the range).
+    /// </para>
+    /// <para>
+    /// It replaced the Newton iteration of <see cref="InverseFifthRoot"/> run to its fixed point in the step control:
+    /// that loop took six to nine steps, each with a division, and a packet waited for its slowest lane. The packet's
+    /// form, <see cref="InverseFifthRootFixed{TLanes}(TLanes)"/>, is the same operations in the same order.
+    /// </para>
+    /// </remarks>
+    /// <param name="x">A number from 2^-1000 to 2^1000.</param>
+    /// <returns>x^(-0.2).</returns>
+    public static double InverseFifthRootFixed(double x)
+    {
+        double negE = -(double)Math.ILogB(x);
+        double q = Math.Floor(negE * 0.2);
+        double r = negE - (5 * q);
+        double m = Math.ScaleB(x, (int)negE);
+        double scale = Math.ScaleB(1.0, (int)q) * (r == 1 ? FifthRoot2 : r == 2 ? FifthRoot4 : r == 3 ? FifthRoot8 : r == 4 ? FifthRoot16 : 1.0);
+        double z = scale * (Start0 + (m * (Start1 + (m * Start2))));
+        for (int i = 0; i < 3; i++)
+        {
+            double z2 = z * z;
+            z += (z * 0.2) * (1 - (x * ((z2 * z2) * z)));
+        }
+
+        return z;
+    }
 
     /// <summary>The real cube root.</summary>
     /// <param name="x">Any finite number.</param>

@@ -81,7 +81,7 @@ public readonly record struct StepControl
     /// </summary>
     /// <param name="err">The accepted step's error norm.</param>
     /// <returns>From 1 to <see cref="MaxGrowth"/>.</returns>
-    public static double Growth(double err) => Growth(err, RootNeeded(err) ? Safety * DetMath.InverseFifthRoot(err) : double.NaN);
+    public static double Growth(double err) => Growth(err, RootNeeded(err) ? Safety * DetMath.InverseFifthRootFixed(err) : double.NaN);
 
     /// <summary><see cref="Growth(double)"/> with Safety x err^(-1/5) taken already (by a packet, for its lanes).</summary>
     /// <param name="err">The accepted step's error norm.</param>

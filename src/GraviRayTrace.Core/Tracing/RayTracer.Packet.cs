@@ -362,7 +362,6 @@ public static partial class RayTracer
         private LaneDoubles _error;
         private LaneDoubles _tolerance;
         private LaneDoubles _growth;
-        private LaneDoubles _growthScalar;
         private LaneDoubles _projection;
         private LaneConstants _constants;
         private LaneRays _lanes;
@@ -455,9 +454,7 @@ public static partial class RayTracer
                         // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
                         double hTry = lane.HTry;
                         // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
-                        double root = !StepControl.RootNeeded(err) ? double.NaN
-                            : _growthScalar[l] != 0 ? StepControl.Safety * DetMath.InverseFifthRoot(err)
-                            : _growth[l];
+                        double root = StepControl.RootNeeded(err) ? _growth[l] : double.NaN;
                         lane.H = hTry * StepControl.Growth(err, root);
                         lane.HTaken = hTry;
                         lane.Mode = LaneMode.Idle;
@@ -797,12 +794,11 @@ public static partial class RayTracer
             Store(norm, ref _error);
 
             // TryAdvance's growth factor, Safety * err^(-1/5), for the lanes where StepControl.Growth takes the root
-            // (read only for those): the others take the root of 1, which ends the Newton loop at once.
+            // (read only for those; the others take the root of 1, to stay in the root's range).
             TLanes band = TLanes.Greater(norm, V(StepControl.FullGrowthError)) & TLanes.Less(norm, V(StepControl.NoGrowthError)); // RootNeeded
             if (!TLanes.All(~band))
             {
-                Store(V(StepControl.Safety) * DetMath.InverseFifthRoot(TLanes.Select(band, norm, V(1)), out TLanes scalarLanes), ref _growth);
-                Store(scalarLanes, ref _growthScalar);
+                Store(V(StepControl.Safety) * DetMath.InverseFifthRootFixed(TLanes.Select(band, norm, V(1))), ref _growth);
             }
         }
 

@@ -1,4 +1,6 @@
 using System;
+using System.Collections.Generic;
+using System.Numerics;
 using GraviRayTrace.Numerics;
 using Xunit;
 
@@ -93,6 +95,51 @@ public class DetMathTests
     {
         // A step-size factor needs a few ulps, not correct rounding: root then reciprocal, two roundings.
         Assert.True(Ulps(DetMath.InverseFifthRoot(x), Math.Pow(x, -0.2)) <= 4);
+    }
+
+    [Fact]
+    public void TheFixedInverseFifthRootIsWithinAnUlpOverItsRange()
+    {
+        // Its claim: within 1.25 ulps of the true root for 2^-1000 to 2^1000 (the last step's roundings; 1.002 at worst
+        // here), measured exactly (Math.Pow(x, -0.2) is no reference: -0.2 is not -1/5, which moves 2^200 by 35 ulps).
+        // Two Newton steps instead of three err by 1e5 ulps.
+        var random = new Random(5);
+        var xs = new List<double> { Math.ScaleB(1, -1000), Math.ScaleB(1, 1000), 1, 2, 0.5, 32, 1.99999999, StepControl.FullGrowthError, StepControl.NoGrowthError };
+        for (int i = 0; i < 100_000; i++)
+        {
+            xs.Add(i % 2 == 0
+                ? StepControl.FullGrowthError + ((StepControl.NoGrowthError - StepControl.FullGrowthError) * random.NextDouble())
+                : Math.ScaleB(1 + random.NextDouble(), random.Next(-1000, 1000)));
+        }
+
+        foreach (double x in xs)
+        {
+            double z = DetMath.InverseFifthRootFixed(x);
+            Assert.True(FifthRootErrorInUlps(z, x) <= 1.25, $"{x:R}: {z:R} is {FifthRootErrorInUlps(z, x)} ulps from x^(-1/5)");
+        }
+    }
+
+    /// <summary>How far z is from x^(-1/5), in ulps of z, from z^5 x - 1 computed exactly in integers.</summary>
+    private static double FifthRootErrorInUlps(double z, double x)
+    {
+        (BigInteger mz, int ez) = Dyadic(z);
+        (BigInteger mx, int ex) = Dyadic(x);
+        BigInteger product = BigInteger.Pow(mz, 5) * mx;
+        int e = (5 * ez) + ex;
+
+        // z^5 x = product 2^e; with z = r (1 + d), z^5 x = 1 + 5 d to first order.
+        double deviation = e >= 0
+            ? (double)((product << e) - 1)
+            : (double)(product - (BigInteger.One << -e)) / Math.ScaleB(1.0, -e);
+        double relative = Math.Abs(deviation) / 5;
+        return relative * z / (Math.BitIncrement(z) - z);
+    }
+
+    private static (BigInteger Mantissa, int Exponent) Dyadic(double x)
+    {
+        long bits = BitConverter.DoubleToInt64Bits(x);
+        int biased = (int)((bits >> 52) & 0x7FF);
+        return ((bits & 0xFFFFFFFFFFFFFL) | (1L << 52), biased - 1075);
     }
 
     [Fact]

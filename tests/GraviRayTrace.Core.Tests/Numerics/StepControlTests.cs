@@ -21,7 +21,9 @@ public class StepControlTests
                 2 => StepControl.NoGrowthError * (0.95 + (0.1 * random.NextDouble())),
                 _ => random.NextDouble(),
             };
-            double clamped = Math.Min(StepControl.MaxGrowth, Math.Max(1.0, StepControl.Safety * DetMath.InverseFifthRoot(err)));
+            // Below the root's range (2^-1000) the root is larger than any clamp.
+            double root = err >= Math.ScaleB(1.0, -1000) ? DetMath.InverseFifthRootFixed(err) : double.PositiveInfinity;
+            double clamped = Math.Min(StepControl.MaxGrowth, Math.Max(1.0, StepControl.Safety * root));
             Assert.True(BitConverter.DoubleToInt64Bits(clamped) == BitConverter.DoubleToInt64Bits(StepControl.Growth(err)), $"err {err:R}: {StepControl.Growth(err):R}, the clamped root {clamped:R}");
         }
 

@@ -89,15 +89,17 @@ public class PacketTracerTests
     private static void InverseFifthRootBits<TLanes>()
         where TLanes : struct, ILanes<TLanes>
     {
+        // The step control's root: its band of errors, the range's ends and every binary exponent between.
         var random = new Random(5);
-        var xs = new List<double> { 0, 1, 0.5, 1e-300, 2.2250738585072014E-308, double.Epsilon, 1e-30, 32, 3.2e7, double.PositiveInfinity, double.NaN, 0.9999999999999999 };
-        for (int i = 0; i < 4000; i++)
+        var xs = new List<double> { 1, 0.5, 2, 32, Math.ScaleB(1, -1000), Math.ScaleB(1, 1000), StepControl.FullGrowthError, StepControl.NoGrowthError, 0.9999999999999999 };
+        for (int i = 0; i < 8000; i++)
         {
-            xs.Add(random.NextDouble() * Math.Pow(10, random.Next(-40, 3)));
+            xs.Add(i % 2 == 0
+                ? StepControl.FullGrowthError + ((StepControl.NoGrowthError - StepControl.FullGrowthError) * random.NextDouble())
+                : Math.ScaleB(1 + random.NextDouble(), random.Next(-1000, 1000)));
         }
 
-        double[] lanes = new double[LaneBits.Count], roots = new double[LaneBits.Count], flags = new double[LaneBits.Count];
-        int flagged = 0;
+        double[] lanes = new double[LaneBits.Count], roots = new double[LaneBits.Count];
         for (int start = 0; start < xs.Count; start += LaneBits.Count)
         {
             for (int l = 0; l < LaneBits.Count; l++)
@@ -105,24 +107,13 @@ public class PacketTracerTests
                 lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
 
-            TLanes.Store(DetMath.InverseFifthRoot(TLanes.Load(ref lanes[0]), out TLanes scalar), ref roots[0]);
-            TLanes.Store(scalar, ref flags[0]);
+            TLanes.Store(DetMath.InverseFifthRootFixed(TLanes.Load(ref lanes[0])), ref roots[0]);
             for (int l = 0; l < LaneBits.Count; l++)
             {
-                if (BitConverter.DoubleToInt64Bits(flags[l]) != 0)
-                {
-                    // Subnormal: the caller takes the scalar function.
-                    Assert.True(lanes[l] < 2.2250738585072014E-308, $"{lanes[l]:R} was flagged");
-                    flagged++;
-                    continue;
-                }
-
-                double expected = DetMath.InverseFifthRoot(lanes[l]);
+                double expected = DetMath.InverseFifthRootFixed(lanes[l]);
                 Assert.True(BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(roots[l]), $"{typeof(TLanes).Name}: {lanes[l]:R}: {expected:R} scalar, {roots[l]:R} vector");
             }
         }
-
-        Assert.True(flagged >= 1, "the subnormal input was not flagged");
     }
 
     [Theory]
