@@ -91,6 +91,15 @@ internal interface ILanes<TSelf>
     /// <summary>Whether every lane of the mask is set.</summary>
     static abstract bool All(TSelf mask);
 
+    /// <summary>The mask as bits, lane l in bit l.</summary>
+    static abstract uint Bits(TSelf mask);
+
+    /// <summary>The smaller of each pair, as <see cref="System.Math.Min(double, double)"/> for the values a packet meets: a NaN lane gives NaN.</summary>
+    static abstract TSelf Min(TSelf a, TSelf b);
+
+    /// <summary>The square root of each lane, correctly rounded, as <see cref="System.Math.Sqrt(double)"/>.</summary>
+    static abstract TSelf Sqrt(TSelf x);
+
     /// <summary>The biased binary exponent of each lane (0 to 2047, the sign ignored), as a double.</summary>
     static abstract TSelf Exponent(TSelf x);
 
@@ -192,6 +201,12 @@ internal readonly struct Lanes512 : ILanes<Lanes512>
     public static Lanes512 Max(Lanes512 a, Lanes512 b) => new(Vector512.Max(a._v0, b._v0), Vector512.Max(a._v1, b._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes512 Min(Lanes512 a, Lanes512 b) => new(Vector512.Min(a._v0, b._v0), Vector512.Min(a._v1, b._v1));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes512 Sqrt(Lanes512 x) => new(Vector512.Sqrt(x._v0), Vector512.Sqrt(x._v1));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes512 Abs(Lanes512 x) => new(Vector512.Abs(x._v0), Vector512.Abs(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -208,6 +223,9 @@ internal readonly struct Lanes512 : ILanes<Lanes512>
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static bool All(Lanes512 mask) => Vector512.EqualsAll((mask._v0 & mask._v1).AsInt64(), Vector512<long>.AllBitsSet);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static uint Bits(Lanes512 mask) => (uint)mask._v0.ExtractMostSignificantBits() | ((uint)mask._v1.ExtractMostSignificantBits() << 8);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes512 Exponent(Lanes512 x) => new(Exponent(x._v0), Exponent(x._v1));
@@ -305,6 +323,12 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
     public static Lanes256 Max(Lanes256 a, Lanes256 b) => new(Vector256.Max(a._v0, b._v0), Vector256.Max(a._v1, b._v1), Vector256.Max(a._v2, b._v2), Vector256.Max(a._v3, b._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes256 Min(Lanes256 a, Lanes256 b) => new(Vector256.Min(a._v0, b._v0), Vector256.Min(a._v1, b._v1), Vector256.Min(a._v2, b._v2), Vector256.Min(a._v3, b._v3));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes256 Sqrt(Lanes256 x) => new(Vector256.Sqrt(x._v0), Vector256.Sqrt(x._v1), Vector256.Sqrt(x._v2), Vector256.Sqrt(x._v3));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Abs(Lanes256 x) => new(Vector256.Abs(x._v0), Vector256.Abs(x._v1), Vector256.Abs(x._v2), Vector256.Abs(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -321,6 +345,9 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static bool All(Lanes256 mask) => Vector256.EqualsAll((mask._v0 & mask._v1 & mask._v2 & mask._v3).AsInt64(), Vector256<long>.AllBitsSet);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static uint Bits(Lanes256 mask) => (uint)mask._v0.ExtractMostSignificantBits() | ((uint)mask._v1.ExtractMostSignificantBits() << 4) | ((uint)mask._v2.ExtractMostSignificantBits() << 8) | ((uint)mask._v3.ExtractMostSignificantBits() << 12);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Exponent(Lanes256 x) => new(Exponent(x._v0), Exponent(x._v1), Exponent(x._v2), Exponent(x._v3));
@@ -430,6 +457,12 @@ internal readonly struct Lanes128 : ILanes<Lanes128>
     public static Lanes128 Max(Lanes128 a, Lanes128 b) => new(Vector128.Max(a._v0, b._v0), Vector128.Max(a._v1, b._v1), Vector128.Max(a._v2, b._v2), Vector128.Max(a._v3, b._v3), Vector128.Max(a._v4, b._v4), Vector128.Max(a._v5, b._v5), Vector128.Max(a._v6, b._v6), Vector128.Max(a._v7, b._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Min(Lanes128 a, Lanes128 b) => new(Vector128.Min(a._v0, b._v0), Vector128.Min(a._v1, b._v1), Vector128.Min(a._v2, b._v2), Vector128.Min(a._v3, b._v3), Vector128.Min(a._v4, b._v4), Vector128.Min(a._v5, b._v5), Vector128.Min(a._v6, b._v6), Vector128.Min(a._v7, b._v7));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lanes128 Sqrt(Lanes128 x) => new(Vector128.Sqrt(x._v0), Vector128.Sqrt(x._v1), Vector128.Sqrt(x._v2), Vector128.Sqrt(x._v3), Vector128.Sqrt(x._v4), Vector128.Sqrt(x._v5), Vector128.Sqrt(x._v6), Vector128.Sqrt(x._v7));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 Abs(Lanes128 x) => new(Vector128.Abs(x._v0), Vector128.Abs(x._v1), Vector128.Abs(x._v2), Vector128.Abs(x._v3), Vector128.Abs(x._v4), Vector128.Abs(x._v5), Vector128.Abs(x._v6), Vector128.Abs(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -446,6 +479,9 @@ internal readonly struct Lanes128 : ILanes<Lanes128>
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static bool All(Lanes128 mask) => Vector128.EqualsAll((mask._v0 & mask._v1 & mask._v2 & mask._v3 & mask._v4 & mask._v5 & mask._v6 & mask._v7).AsInt64(), Vector128<long>.AllBitsSet);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static uint Bits(Lanes128 mask) => (uint)mask._v0.ExtractMostSignificantBits() | ((uint)mask._v1.ExtractMostSignificantBits() << 2) | ((uint)mask._v2.ExtractMostSignificantBits() << 4) | ((uint)mask._v3.ExtractMostSignificantBits() << 6) | ((uint)mask._v4.ExtractMostSignificantBits() << 8) | ((uint)mask._v5.ExtractMostSignificantBits() << 10) | ((uint)mask._v6.ExtractMostSignificantBits() << 12) | ((uint)mask._v7.ExtractMostSignificantBits() << 14);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 Exponent(Lanes128 x) => new(Exponent(x._v0), Exponent(x._v1), Exponent(x._v2), Exponent(x._v3), Exponent(x._v4), Exponent(x._v5), Exponent(x._v6), Exponent(x._v7));

@@ -1,4 +1,5 @@
 using System;
+using System.Numerics;
 using System.Runtime.CompilerServices;
 using System.Runtime.Intrinsics;
 using GraviRayTrace.Numerics;
@@ -32,6 +33,9 @@ namespace GraviRayTrace.Tracing;
 public static partial class RayTracer
 {
     private const int Lanes = LaneBits.Count;
+
+    /// <summary>Gets a mask lane's true, as a double (all bits set).</summary>
+    private static double AllBits => BitConverter.Int64BitsToDouble(-1);
 
     /// <summary>The register widths a packet can run in.</summary>
     public enum PacketWidth
@@ -362,167 +366,273 @@ public static partial class RayTracer
         private LaneDoubles _error;
         private LaneDoubles _tolerance;
         private LaneDoubles _growth;
-        private LaneDoubles _projection;
+
+        // The scalar loop's per-ray numbers for the common paths, held per lane here (Classify and CommitMarked update
+        // them on whole packets; ToLane and FromLane copy them to and from a lane's LaneRay around its scalar code).
+        // Modes are LaneMode's values, counts whole numbers, masks all bits or none.
+        private LaneDoubles _active;
+        private LaneDoubles _mode;
+        private LaneDoubles _h;
+        private LaneDoubles _hTaken;
+        private LaneDoubles _limit;
+        private LaneDoubles _evaluations;
+        private LaneDoubles _accepted;
+        private LaneDoubles _rejected;
+        private LaneDoubles _mino;
+        private LaneDoubles _maxProjection;
+        private LaneDoubles _commit;
+
+        // RayProgress's event thresholds, for EventFlags' tests on whole packets.
+        private LaneDoubles _uHorizon;
+        private LaneDoubles _notEquatorial;
+        private LaneDoubles _throughPoles;
+        private LaneDoubles _discEdges;
         private LaneConstants _constants;
         private LaneRays _lanes;
         private int _next;
 
+        /// <summary>The scalar loop for every lane, its arithmetic and common paths in the packet's methods.</summary>
+        /// <remarks>
+        /// No lane operation of its own, and not inlined: a method this large took its caller's inlining budget, and
+        /// the lane operations were then called, not inlined (5 % of a frame in calls).
+        /// </remarks>
+        [MethodImpl(MethodImplOptions.NoInlining)]
         public void Run(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results)
         {
             // The step limits; each lane's tolerance is its own (_tolerance, as its ray's scalar StepControl has it).
             var control = new StepControl(settings.Tolerance, settings.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
+
+            // EventFlags' disc-edge thresholds, the same divisions once a run.
+            double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
             int active = 0;
             for (int l = 0; l < Lanes; l++)
             {
                 _lanes[l].Ray = -1;
                 active += Fill(l, starts, bounds, settings, results) ? 1 : 0;
+                FromLane(l);
             }
 
             while (active > 0)
             {
-                // Each lane at the top of the scalar loop: the budget, then TryAdvance's first try.
-                for (int l = 0; l < Lanes; l++)
+                // Each lane at the top of the scalar loop: the budget (its end is scalar), then TryAdvance's first try
+                // (lanes refilled there too, unchecked, as the scalar loop's own).
+                for (uint over = OverBudget(settings.MaxSteps); over != 0; over &= over - 1)
                 {
-                    ref LaneRay lane = ref _lanes[l];
-                    if (lane.Ray < 0 || lane.Mode != LaneMode.Idle)
-                    {
-                        continue;
-                    }
-
-                    if (lane.Accepted >= settings.MaxSteps)
-                    {
-                        Finish(l, UndeterminedReason.StepBudget, starts, bounds, settings, results, ref active);
-                        if (_lanes[l].Ray < 0 || _lanes[l].Mode != LaneMode.Idle)
-                        {
-                            continue;
-                        }
-                    }
-
-                    ref LaneRay now = ref _lanes[l];
-                    double limit = Math.Min(now.StepCap, control.MaxStep);
-                    now.HTry = Math.Min(now.H, limit);
-                    now.Mode = LaneMode.Trying;
+                    int l = BitOperations.TrailingZeroCount(over);
+                    ToLane(l);
+                    Finish(l, UndeterminedReason.StepBudget, starts, bounds, settings, results, ref active);
+                    FromLane(l);
                 }
 
-                // Every lane steps from its committed state: a trial, a step of event location, or the step to the event.
-                for (int l = 0; l < Lanes; l++)
-                {
-                    ref LaneRay lane = ref _lanes[l];
-                    _hTry[l] = lane.Ray < 0 ? 0 : lane.Mode switch
-                    {
-                        LaneMode.Locating => lane.Search.T,
-                        LaneMode.Final => lane.TEvent,
-                        _ => lane.HTry,
-                    };
-                }
+                BeginTrials();
 
+                // Every lane steps from its committed state (_hTry: a trial, a step of event location, or the step to
+                // the event; 0 for an empty lane).
                 StepExact();
+                uint special = Classify(uOuter, uInner);
 
-                bool anyCommit = false, anyEvent = false;
-                for (int l = 0; l < Lanes; l++)
+                // The rest in the scalar loop's own code, on the lane's own fields.
+                uint pending = 0;
+                for (; special != 0; special &= special - 1)
                 {
-                    ref LaneRay lane = ref _lanes[l];
-                    if (lane.Ray < 0)
-                    {
-                        continue;
-                    }
-
-                    lane.Evaluations += 5;
-                    if (lane.Mode == LaneMode.Locating)
-                    {
-                        LocateStep(l, bounds, lane.Progress.Tolerance);
-                        anyCommit |= lane.Commit;
-                        anyEvent |= lane.EventPending;
-                        continue;
-                    }
-
-                    if (lane.Mode == LaneMode.Final)
-                    {
-                        // The scalar loop's StepExact(tEvent), then Commit, then OnEvent (after the packet's commit).
-                        lane.HTaken = lane.TEvent;
-                        lane.Mode = LaneMode.Idle;
-                        lane.Commit = true;
-                        lane.EventPending = true;
-                        anyCommit = true;
-                        anyEvent = true;
-                        continue;
-                    }
-
-                    double err = _error[l];
-                    if (err <= 1.0)
-                    {
-                        // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
-                        double hTry = lane.HTry;
-                        // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
-                        double root = StepControl.RootNeeded(err) ? _growth[l] : double.NaN;
-                        lane.H = hTry * StepControl.Growth(err, root);
-                        lane.HTaken = hTry;
-                        lane.Mode = LaneMode.Idle;
-                        if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
-                        {
-                            lane.Progress.ExtraRejections++;
-                            lane.H = hTry * 0.25;
-                            if (lane.H < TraceSettings.MinStep)
-                            {
-                                Finish(l, UndeterminedReason.StepUnderflow, starts, bounds, settings, results, ref active);
-                            }
-
-                            continue;
-                        }
-
-                        var flags = new EventFlags(_y[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.Chi][l], lane.Progress, bounds);
-                        if (!flags.Any)
-                        {
-                            lane.Commit = true;
-                            anyCommit = true;
-                            continue;
-                        }
-
-                        // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
-                        lane.Flags = flags;
-                        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-                        {
-                            lane.Trial[i] = _yNew[i][l];
-                        }
-
-                        lane.Candidate = 0;
-                        lane.Kind = EventKind.None;
-                        lane.TEvent = double.PositiveInfinity;
-                        lane.InProposal = false;
-                        NextCandidate(l, bounds, lane.Progress.Tolerance);
-                        anyCommit |= lane.Commit;
-                        anyEvent |= lane.EventPending;
-                        continue;
-                    }
-
-                    lane.Rejected++;
-                    double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
-                    lane.HTry *= Math.Max(StepControl.MaxShrink, shrink);
-                    if (!(lane.HTry >= control.MinStep))
-                    {
-                        lane.H = lane.HTry;
-                        lane.Mode = LaneMode.Idle;
-                        Finish(l, UndeterminedReason.StepUnderflow, starts, bounds, settings, results, ref active);
-                    }
+                    int l = BitOperations.TrailingZeroCount(special);
+                    ToLane(l);
+                    Resolve(l, starts, bounds, settings, results, control, ref active);
+                    pending |= _lanes[l].Ray >= 0 && _lanes[l].EventPending ? 1u << l : 0;
+                    _lanes[l].EventPending = false;
+                    FromLane(l);
                 }
 
-                if (anyCommit)
-                {
-                    CommitMarked();
-                }
+                CommitMarked();
 
-                if (anyEvent)
+                for (; pending != 0; pending &= pending - 1)
                 {
-                    for (int l = 0; l < Lanes; l++)
-                    {
-                        if (_lanes[l].Ray >= 0 && _lanes[l].EventPending)
-                        {
-                            _lanes[l].EventPending = false;
-                            HandleEvent(l, starts, bounds, settings, results, ref active);
-                        }
-                    }
+                    int l = BitOperations.TrailingZeroCount(pending);
+                    ToLane(l);
+                    HandleEvent(l, starts, bounds, settings, results, ref active);
+                    FromLane(l);
                 }
             }
+        }
+
+        /// <summary>The scalar loop's own code for a lane the packet could not classify (its fields copied in).</summary>
+        private void Resolve(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, in StepControl control, ref int active)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            if (lane.Mode == LaneMode.Locating)
+            {
+                LocateStep(l, bounds, lane.Progress.Tolerance);
+                return;
+            }
+
+            if (lane.Mode == LaneMode.Final)
+            {
+                // The scalar loop's StepExact(tEvent), then Commit, then OnEvent (after the packet's commit).
+                lane.HTaken = lane.TEvent;
+                lane.Mode = LaneMode.Idle;
+                lane.Commit = true;
+                lane.EventPending = true;
+                return;
+            }
+
+            double err = _error[l];
+            if (err <= 1.0)
+            {
+                // TryAdvance's acceptance, then Advance's turning-point check, then the event flags.
+                double hTry = lane.HTry;
+                // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
+                double root = StepControl.RootNeeded(err) ? _growth[l] : double.NaN;
+                lane.H = hTry * StepControl.Growth(err, root);
+                lane.HTaken = hTry;
+                lane.Mode = LaneMode.Idle;
+                if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
+                {
+                    lane.Progress.ExtraRejections++;
+                    lane.H = hTry * 0.25;
+                    if (lane.H < TraceSettings.MinStep)
+                    {
+                        Finish(l, UndeterminedReason.StepUnderflow, starts, bounds, settings, results, ref active);
+                    }
+
+                    return;
+                }
+
+                var flags = new EventFlags(_y[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.U][l], _yNew[KerrPhotonSystem.Chi][l], lane.Progress, bounds);
+                if (!flags.Any)
+                {
+                    lane.Commit = true;
+                    return;
+                }
+
+                // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
+                lane.Flags = flags;
+                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                {
+                    lane.Trial[i] = _yNew[i][l];
+                }
+
+                lane.Candidate = 0;
+                lane.Kind = EventKind.None;
+                lane.TEvent = double.PositiveInfinity;
+                lane.InProposal = false;
+                NextCandidate(l, bounds, lane.Progress.Tolerance);
+                return;
+            }
+
+            lane.Rejected++;
+            double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
+            lane.HTry *= Math.Max(StepControl.MaxShrink, shrink);
+            if (!(lane.HTry >= control.MinStep))
+            {
+                lane.H = lane.HTry;
+                lane.Mode = LaneMode.Idle;
+                Finish(l, UndeterminedReason.StepUnderflow, starts, bounds, settings, results, ref active);
+            }
+        }
+
+        /// <summary>The idle lanes whose ray has taken its budget of steps.</summary>
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private uint OverBudget(int maxSteps)
+        {
+            TLanes idle = Load<TLanes>(ref _active) & TLanes.Equal(Load<TLanes>(ref _mode), V((int)LaneMode.Idle));
+            return TLanes.Bits(idle & TLanes.LessOrEqual(V(maxSteps), Load<TLanes>(ref _accepted)));
+        }
+
+        /// <summary>TryAdvance's first try for every idle lane: the next step within the ray's cap and the largest.</summary>
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void BeginTrials()
+        {
+            TLanes mode = Load<TLanes>(ref _mode);
+            TLanes idle = Load<TLanes>(ref _active) & TLanes.Equal(mode, V((int)LaneMode.Idle));
+            Store(TLanes.Select(idle, TLanes.Min(Load<TLanes>(ref _h), Load<TLanes>(ref _limit)), Load<TLanes>(ref _hTry)), ref _hTry);
+            Store(TLanes.Select(idle, V((int)LaneMode.Trying), mode), ref _mode);
+        }
+
+        /// <summary>
+        /// The common outcomes of the trials, on whole packets, with the scalar code's operations: an accepted trial with
+        /// no skipped turning point and no event (EventFlags' tests as masks) takes StepControl.Growth's next step and
+        /// is marked for commit; a rejected one takes TryAdvance's shrunken retry, unless that is below the least step.
+        /// </summary>
+        /// <returns>The lanes left to the scalar code: every other live one.</returns>
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private uint Classify(double uOuter, double uInner)
+        {
+            TLanes live = Load<TLanes>(ref _active);
+            Store(Load<TLanes>(ref _evaluations) + TLanes.Select(live, V(5), V(0)), ref _evaluations);
+            TLanes err = Load<TLanes>(ref _error), h = Load<TLanes>(ref _hTry);
+            TLanes trying = live & TLanes.Equal(Load<TLanes>(ref _mode), V((int)LaneMode.Trying));
+            TLanes acceptable = TLanes.LessOrEqual(err, V(1));
+
+            // Growth: err <= FullGrowthError ? MaxGrowth : err >= NoGrowthError ? 1 : Min(MaxGrowth, Max(1, root)).
+            TLanes clamped = TLanes.Min(V(StepControl.MaxGrowth), TLanes.Max(V(1), Load<TLanes>(ref _growth)));
+            TLanes growth = TLanes.Select(TLanes.LessOrEqual(err, V(StepControl.FullGrowthError)), V(StepControl.MaxGrowth), TLanes.Select(TLanes.Less(err, V(StepControl.NoGrowthError)), clamped, V(1)));
+
+            TLanes u0 = Load<TLanes>(ref _y[KerrPhotonSystem.U]), u1 = Load<TLanes>(ref _yNew[KerrPhotonSystem.U]), chi1 = Load<TLanes>(ref _yNew[KerrPhotonSystem.Chi]);
+            TLanes throughPoles = Load<TLanes>(ref _throughPoles);
+            TLanes pastPole = TLanes.Less(chi1, V(0));
+            TLanes outer = TLanes.Less(u0, V(uOuter)) & TLanes.LessOrEqual(V(uOuter), u1);
+            TLanes inner = TLanes.Greater(u0, V(uInner)) & TLanes.LessOrEqual(u1, V(uInner));
+            TLanes events = TLanes.LessOrEqual(u1, V(0))
+                | TLanes.LessOrEqual(Load<TLanes>(ref _uHorizon), u1)
+                | (Load<TLanes>(ref _notEquatorial) & TLanes.LessOrEqual(V(HalfPi), chi1))
+                | (throughPoles & pastPole)
+                | (Load<TLanes>(ref _discEdges) & (outer | inner));
+            TLanes accept = trying & acceptable & ~(pastPole & ~throughPoles) & ~events;
+
+            // The shrink: Safety / err^(1/4) where err is finite, else the most allowed.
+            TLanes shrink = TLanes.Select(IsFinite(err), V(StepControl.Safety) / TLanes.Sqrt(TLanes.Sqrt(err)), V(StepControl.MaxShrink));
+            TLanes retry = h * TLanes.Max(V(StepControl.MaxShrink), shrink);
+            TLanes reject = trying & ~acceptable & TLanes.LessOrEqual(V(TraceSettings.MinStep), retry);
+
+            Store(TLanes.Select(accept, h * growth, Load<TLanes>(ref _h)), ref _h);
+            Store(TLanes.Select(accept, h, Load<TLanes>(ref _hTaken)), ref _hTaken);
+            Store(TLanes.Select(accept, V((int)LaneMode.Idle), Load<TLanes>(ref _mode)), ref _mode);
+            Store(accept, ref _commit);
+            Store(Load<TLanes>(ref _rejected) + TLanes.Select(reject, V(1), V(0)), ref _rejected);
+            Store(TLanes.Select(reject, retry, h), ref _hTry);
+            return TLanes.Bits(live & ~(accept | reject));
+        }
+
+        /// <summary>Copies a lane's vector-held fields to its scalar ones, before the scalar code runs on it.</summary>
+        private void ToLane(int l)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            lane.H = _h[l];
+            lane.HTry = _hTry[l];
+            lane.HTaken = _hTaken[l];
+            lane.Mode = (LaneMode)(int)_mode[l];
+            lane.Evaluations = (long)_evaluations[l];
+            lane.Accepted = (int)_accepted[l];
+            lane.Rejected = (int)_rejected[l];
+            lane.Progress.Mino = _mino[l];
+            lane.MaxProjection = _maxProjection[l];
+        }
+
+        /// <summary>
+        /// Copies a lane's scalar fields back to the vectors after the scalar code ran on it (or filled it), with the
+        /// step it takes next (the trial's, the search's or the step to the event; 0 for an empty lane) and its commit.
+        /// </summary>
+        private void FromLane(int l)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            _active[l] = lane.Ray >= 0 ? AllBits : 0;
+            _h[l] = lane.H;
+            _hTry[l] = lane.Ray < 0 ? 0 : lane.Mode switch
+            {
+                LaneMode.Locating => lane.Search.T,
+                LaneMode.Final => lane.TEvent,
+                _ => lane.HTry,
+            };
+            _hTaken[l] = lane.HTaken;
+            _mode[l] = (int)lane.Mode;
+            _evaluations[l] = lane.Evaluations;
+            _accepted[l] = lane.Accepted;
+            _rejected[l] = lane.Rejected;
+            _mino[l] = lane.Progress.Mino;
+            _maxProjection[l] = lane.MaxProjection;
+            _limit[l] = Math.Min(lane.StepCap, TraceSettings.MaxStep);
+            _commit[l] = lane.Commit ? AllBits : 0;
+            lane.Commit = false;
         }
 
         /// <summary>
@@ -624,6 +734,10 @@ public static partial class RayTracer
                 Put(l, integrator.State, integrator.Derivative);
                 SetConstants(l, start.Constants, bounds.Metric);
                 _tolerance[l] = ray.Tolerance;
+                _uHorizon[l] = ray.UHorizon;
+                _notEquatorial[l] = ray.Equatorial ? 0 : AllBits;
+                _throughPoles[l] = ray.ThroughPoles ? AllBits : 0;
+                _discEdges[l] = ray.Equatorial && bounds.HasDisc ? AllBits : 0;
                 return true;
             }
 
@@ -827,20 +941,19 @@ public static partial class RayTracer
         /// <see cref="CashKarpIntegrator{TSystem, TState}.Commit"/> for the lanes marked: project the proposal, make it
         /// the state, evaluate its derivative. Unmarked lanes keep their state.
         /// </summary>
+        [MethodImpl(MethodImplOptions.NoInlining)]
         private void CommitMarked()
         {
+            if (TLanes.All(~Load<TLanes>(ref _commit)))
+            {
+                return;
+            }
+
             var c = new VectorConstants<TLanes>(ref _constants);
             TLanes u = Load<TLanes>(ref _yNew[0]), pu = Load<TLanes>(ref _yNew[1]), chi = Load<TLanes>(ref _yNew[2]), pChi = Load<TLanes>(ref _yNew[3]), phi = Load<TLanes>(ref _yNew[4]);
             Project(c, ref u, ref pu, ref chi, ref pChi, out TLanes projection);
             Evaluate(c, u, pu, chi, pChi, out TLanes d0, out TLanes d1, out TLanes d2, out TLanes d3, out TLanes d4);
-            Store(projection, ref _projection);
-            LaneDoubles mask = default;
-            for (int l = 0; l < Lanes; l++)
-            {
-                mask[l] = _lanes[l].Commit ? BitConverter.Int64BitsToDouble(-1) : 0;
-            }
-
-            TLanes m = Load<TLanes>(ref mask);
+            TLanes m = Load<TLanes>(ref _commit);
             Blend(ref _y[0], m, u);
             Blend(ref _y[1], m, pu);
             Blend(ref _y[2], m, chi);
@@ -851,20 +964,13 @@ public static partial class RayTracer
             Blend(ref _dydt[2], m, d2);
             Blend(ref _dydt[3], m, d3);
             Blend(ref _dydt[4], m, d4);
-            for (int l = 0; l < Lanes; l++)
-            {
-                ref LaneRay lane = ref _lanes[l];
-                if (!lane.Commit)
-                {
-                    continue;
-                }
 
-                lane.Commit = false;
-                lane.MaxProjection = Math.Max(lane.MaxProjection, _projection[l]);
-                lane.Evaluations++;
-                lane.Accepted++;
-                lane.Progress.Mino += lane.HTaken;
-            }
+            // The scalar Commit's bookkeeping and the loop's Mino, in its order.
+            Blend(ref _maxProjection, m, TLanes.Max(Load<TLanes>(ref _maxProjection), projection));
+            Blend(ref _evaluations, m, Load<TLanes>(ref _evaluations) + V(1));
+            Blend(ref _accepted, m, Load<TLanes>(ref _accepted) + V(1));
+            Blend(ref _mino, m, Load<TLanes>(ref _mino) + Load<TLanes>(ref _hTaken));
+            Store(V(0), ref _commit);
         }
 
         [MethodImpl(MethodImplOptions.AggressiveInlining)]

@@ -45,6 +45,48 @@ public class PacketTracerTests
         InverseFifthRootBits<Lanes128>();
     }
 
+    [Fact]
+    public void LaneBitsMinAndSqrtAreTheScalarOnesInEveryWidth()
+    {
+        LaneOperations<Lanes512>();
+        LaneOperations<Lanes256>();
+        LaneOperations<Lanes128>();
+    }
+
+    private static void LaneOperations<TLanes>()
+        where TLanes : struct, ILanes<TLanes>
+    {
+        // Bits: lane l in bit l, for every lane alone and for a mixed mask.
+        double[] lanes = new double[LaneBits.Count], other = new double[LaneBits.Count], result = new double[LaneBits.Count];
+        for (int l = 0; l < LaneBits.Count; l++)
+        {
+            Array.Clear(lanes);
+            lanes[l] = BitConverter.Int64BitsToDouble(-1);
+            Assert.Equal(1u << l, TLanes.Bits(TLanes.Load(ref lanes[0])));
+        }
+
+        double[] values = { 0.0, -0.0, 1e-300, 0.5, 2, 7.3e9, double.PositiveInfinity, double.NaN, 1e-10, 3, 0.25, 1e300, 4, 9, 1.5, 0.1 };
+        for (int l = 0; l < LaneBits.Count; l++)
+        {
+            lanes[l] = values[l];
+            other[l] = values[(l * 7) % values.Length];
+        }
+
+        Assert.Equal((1u << 5) | (1u << 8), TLanes.Bits(TLanes.Equal(TLanes.Load(ref lanes[0]), TLanes.Create(1e-10)) | TLanes.Equal(TLanes.Load(ref lanes[0]), TLanes.Create(7.3e9))));
+        TLanes.Store(TLanes.Sqrt(TLanes.Load(ref lanes[0])), ref result[0]);
+        for (int l = 0; l < LaneBits.Count; l++)
+        {
+            Assert.True(BitConverter.DoubleToInt64Bits(Math.Sqrt(lanes[l])) == BitConverter.DoubleToInt64Bits(result[l]), $"{typeof(TLanes).Name}: sqrt({lanes[l]:R})");
+        }
+
+        TLanes.Store(TLanes.Min(TLanes.Load(ref lanes[0]), TLanes.Load(ref other[0])), ref result[0]);
+        for (int l = 0; l < LaneBits.Count; l++)
+        {
+            double expected = Math.Min(lanes[l], other[l]);
+            Assert.True(double.IsNaN(expected) ? double.IsNaN(result[l]) : BitConverter.DoubleToInt64Bits(expected) == BitConverter.DoubleToInt64Bits(result[l]), $"{typeof(TLanes).Name}: min({lanes[l]:R}, {other[l]:R}): {result[l]:R}");
+        }
+    }
+
     private static void SinCosBits<TLanes>()
         where TLanes : struct, ILanes<TLanes>
     {
