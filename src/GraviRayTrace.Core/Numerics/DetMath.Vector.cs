@@ -35,7 +35,7 @@ public static partial class DetMath
     /// The reduced side: x = n pi/2 + (y0 + y1), then the kernels and the quadrant's swap. The quadrant is n mod 4 (the
     /// scalar code's (long)n &amp; 3), here n - 4 floor(n / 4): every step exact for the whole numbers n can be.
     /// </summary>
-    /// <remarks>A method of its own, so that with four 128-bit registers the JIT still inlines every lane operation.</remarks>
+    /// <remarks>A method of its own, so that the JIT inlines every lane operation even with eight 128-bit registers.</remarks>
     [MethodImpl(MethodImplOptions.NoInlining)]
     private static (TLanes Sin, TLanes Cos) SinCosReduced<TLanes>(TLanes x)
         where TLanes : struct, ILanes<TLanes>
