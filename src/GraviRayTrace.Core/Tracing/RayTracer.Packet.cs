@@ -19,8 +19,9 @@ namespace GraviRayTrace.Tracing;
 /// whatever its lane mates and whatever the width: the packet runs the scalar tracer's own state machine per lane,
 /// and only the arithmetic that dominates the time (the right-hand side with its sine and cosine, the six Cash-Karp
 /// stages, the error norm, the projection and the commit) is done on whole packets, with the same operations in the
-/// same order (no fused multiply-add on either path). What is rare or branchy (a ray's start, the step-size update,
-/// event location and the event itself) is the scalar code, called on one lane's numbers. So images stay
+/// same order (no fused multiply-add on either path), and so are a trial's common outcomes (accepted with no event,
+/// or rejected and retried: four lane-steps in five). What is rare or branchy (a ray's start, the trials that meet an
+/// event, event location and the event itself) is the scalar code, called on one lane's numbers. So images stay
 /// bit-identical for any thread count and on any machine.
 /// </para>
 /// <para>
@@ -28,7 +29,11 @@ namespace GraviRayTrace.Tracing;
 /// argument), as TensorPrimitives does with its operators. Sixteen lanes in every width are two registers of AVX-512
 /// (or four of AVX2): independent chains that fill each other's latencies.
 /// </para>
-/// <para>Invariant: a lane's scalar fields and its vector lanes always hold one ray's state at the same point.</para>
+/// <para>
+/// Invariants: a lane's vector lanes always hold one ray's state at the same point; the numbers of the common paths
+/// (the step sizes, the mode, the counts, Mino) are held per lane in the packet, and the lane's own fields hold them
+/// only between <c>ToLane</c> and <c>FromLane</c>, around the scalar code that runs on that lane.
+/// </para>
 /// </remarks>
 public static partial class RayTracer
 {
@@ -393,8 +398,8 @@ public static partial class RayTracer
 
         /// <summary>The scalar loop for every lane, its arithmetic and common paths in the packet's methods.</summary>
         /// <remarks>
-        /// No lane operation of its own, and not inlined: a method this large took its caller's inlining budget, and
-        /// the lane operations were then called, not inlined (5 % of a frame in calls).
+        /// No lane operation of its own, and not inlined: inlined into its caller, a method this large took the JIT's
+        /// inlining budget, and the lane operations were then calls (about 7 % of a frame's profile).
         /// </remarks>
         [MethodImpl(MethodImplOptions.NoInlining)]
         public void Run(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results)
