@@ -31,9 +31,6 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     // Cash-Karp coupling coefficients. The nodes (1/5, 3/10, 3/5, 1, 7/8) are not needed: systems are autonomous.
     internal const double A21 = 1.0 / 5.0;
 
-    // The range of DetMath.InverseFifthRootFixed: 2^-1000 to 2^1000.
-    private const double FixedRootLeast = 9.332636185032189e-302;
-    private const double FixedRootMost = 1.0715086071862673e301;
     internal const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
     internal const double A41 = 3.0 / 10.0, A42 = -9.0 / 10.0, A43 = 6.0 / 5.0;
     internal const double A51 = -11.0 / 54.0, A52 = 5.0 / 2.0, A53 = -70.0 / 27.0, A54 = 35.0 / 27.0;
@@ -197,7 +194,7 @@ public ref struct CashKarpIntegrator<TSystem, TState>
         // camera starts): once a ray, but Newton's loop to its fixed point took six to nine divisions in a chain.
         double x = 0.01 / dMax;
         double h1 = dMax <= 1e-15 ? Math.Max(1e-6, h0 * 1e-3)
-            : x >= FixedRootLeast && x <= FixedRootMost ? 1.0 / DetMath.InverseFifthRootFixed(x)
+            : x >= DetMath.FixedRootLeast && x <= DetMath.FixedRootMost ? 1.0 / DetMath.InverseFifthRootFixed(x)
             : 1.0 / DetMath.InverseFifthRoot(x);
         double h = Math.Min(100 * h0, h1);
         return Math.Clamp(h, _control.MinStep, _control.MaxStep);

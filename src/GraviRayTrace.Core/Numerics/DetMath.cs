@@ -253,7 +253,10 @@ public static partial class DetMath
     /// <returns>x^y.</returns>
     public static double Pow(double x, double y) => x == 0 ? (y > 0 ? 0 : double.PositiveInfinity) : Exp(y * Log(x));
 
-    /// <summary>x^(-1/5) for x &gt; 0, by Newton's method (a step-size heuristic needs this often).</summary>
+    /// <summary>
+    /// x^(-1/5) for any x &gt; 0, by Newton's method to its fixed point: for arguments outside the range of
+    /// <see cref="InverseFifthRootFixed(double)"/>, which the step control takes.
+    /// </summary>
     /// <param name="x">A positive finite number.</param>
     /// <returns>x^(-0.2).</returns>
     public static double InverseFifthRoot(double x) => 1.0 / Root(x, 5);
@@ -275,7 +278,7 @@ public static partial class DetMath
     /// form, <see cref="InverseFifthRootFixed{TLanes}(TLanes)"/>, is the same operations in the same order.
     /// </para>
     /// </remarks>
-    /// <param name="x">A number from 2^-1000 to 2^1000.</param>
+    /// <param name="x">A number from <see cref="FixedRootLeast"/> to <see cref="FixedRootMost"/>.</param>
     /// <returns>x^(-0.2).</returns>
     public static double InverseFifthRootFixed(double x)
     {
@@ -293,6 +296,12 @@ public static partial class DetMath
 
         return z;
     }
+
+    /// <summary>The least argument of <see cref="InverseFifthRootFixed(double)"/>, 2^-1000.</summary>
+    public const double FixedRootLeast = 9.332636185032189e-302;
+
+    /// <summary>The largest argument of <see cref="InverseFifthRootFixed(double)"/>, 2^1000.</summary>
+    public const double FixedRootMost = 1.0715086071862673e301;
 
     /// <summary>The real cube root.</summary>
     /// <param name="x">Any finite number.</param>

@@ -404,9 +404,8 @@ public static partial class RayTracer
         [MethodImpl(MethodImplOptions.NoInlining)]
         public void Run(ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results)
         {
-            // The step limits; each lane's tolerance is its own (_tolerance, as its ray's scalar StepControl has it).
-            var control = new StepControl(settings.Tolerance, settings.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
-
+            // Each lane's tolerance is its own (_tolerance, as its ray's scalar StepControl has it); the step limits are
+            // TraceSettings' for every ray.
             // EventFlags' disc-edge thresholds, the same divisions once a run.
             double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
             int active = 0;
@@ -442,7 +441,7 @@ public static partial class RayTracer
                 {
                     int l = BitOperations.TrailingZeroCount(special);
                     ToLane(l);
-                    Resolve(l, starts, bounds, settings, results, control, ref active);
+                    Resolve(l, starts, bounds, settings, results, ref active);
                     pending |= _lanes[l].Ray >= 0 && _lanes[l].EventPending ? 1u << l : 0;
                     _lanes[l].EventPending = false;
                     FromLane(l);
@@ -461,7 +460,7 @@ public static partial class RayTracer
         }
 
         /// <summary>The scalar loop's own code for a lane the packet could not classify (its fields copied in).</summary>
-        private void Resolve(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, in StepControl control, ref int active)
+        private void Resolve(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
             ref LaneRay lane = ref _lanes[l];
             if (lane.Mode == LaneMode.Locating)
@@ -527,7 +526,7 @@ public static partial class RayTracer
             lane.Rejected++;
             double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
             lane.HTry *= Math.Max(StepControl.MaxShrink, shrink);
-            if (!(lane.HTry >= control.MinStep))
+            if (!(lane.HTry >= TraceSettings.MinStep))
             {
                 lane.H = lane.HTry;
                 lane.Mode = LaneMode.Idle;

@@ -104,7 +104,9 @@ public class DetMathTests
         // here), measured exactly (Math.Pow(x, -0.2) is no reference: -0.2 is not -1/5, which moves 2^200 by 35 ulps).
         // Two Newton steps instead of three err by 1e5 ulps.
         var random = new Random(5);
-        var xs = new List<double> { Math.ScaleB(1, -1000), Math.ScaleB(1, 1000), 1, 2, 0.5, 32, 1.99999999, StepControl.FullGrowthError, StepControl.NoGrowthError };
+        Assert.Equal(DetMath.FixedRootLeast, Math.ScaleB(1, -1000));
+        Assert.Equal(DetMath.FixedRootMost, Math.ScaleB(1, 1000));
+        var xs = new List<double> { DetMath.FixedRootLeast, DetMath.FixedRootMost, 1, 2, 0.5, 32, 1.99999999, StepControl.FullGrowthError, StepControl.NoGrowthError };
         for (int i = 0; i < 100_000; i++)
         {
             xs.Add(i % 2 == 0

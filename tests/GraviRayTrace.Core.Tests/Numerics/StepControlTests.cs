@@ -22,7 +22,7 @@ public class StepControlTests
                 _ => random.NextDouble(),
             };
             // Below the root's range (2^-1000) the root is larger than any clamp.
-            double root = err >= Math.ScaleB(1.0, -1000) ? DetMath.InverseFifthRootFixed(err) : double.PositiveInfinity;
+            double root = err >= DetMath.FixedRootLeast ? DetMath.InverseFifthRootFixed(err) : double.PositiveInfinity;
             double clamped = Math.Min(StepControl.MaxGrowth, Math.Max(1.0, StepControl.Safety * root));
             Assert.True(BitConverter.DoubleToInt64Bits(clamped) == BitConverter.DoubleToInt64Bits(StepControl.Growth(err)), $"err {err:R}: {StepControl.Growth(err):R}, the clamped root {clamped:R}");
         }
