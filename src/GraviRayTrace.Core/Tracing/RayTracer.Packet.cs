@@ -81,8 +81,9 @@ public static partial class RayTracer
     /// also where the runtime prefers 256-bit vectors by default (<see cref="Vector512.IsHardwareAccelerated"/> false):
     /// the Vector512 operations still run in AVX-512 registers there, and were as fast as 256-bit registers or faster
     /// in most of the runs on such a Xeon (README). 128-bit registers are not chosen by default: on this x64 machine
-    /// they were no faster than one ray at a time, and on Arm64 (NEON) they are not measured yet
-    /// (<c>graviray bench film --packets 128</c> against <c>--packets off</c> would tell).
+    /// sixteen lanes in eight of them ran at 0.55 times one ray at a time (the registers spill), and on Arm64 (NEON,
+    /// twice the registers) they are not measured yet (<c>graviray bench film --packets 128</c> against
+    /// <c>--packets off</c> would tell).
     /// </summary>
     private static PacketWidth MachineWidth =>
         Lanes512.IsHardwareAccelerated ? PacketWidth.Two512
