@@ -30,7 +30,6 @@ public ref struct CashKarpIntegrator<TSystem, TState>
 {
     // Cash-Karp coupling coefficients. The nodes (1/5, 3/10, 3/5, 1, 7/8) are not needed: systems are autonomous.
     internal const double A21 = 1.0 / 5.0;
-
     internal const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
     internal const double A41 = 3.0 / 10.0, A42 = -9.0 / 10.0, A43 = 6.0 / 5.0;
     internal const double A51 = -11.0 / 54.0, A52 = 5.0 / 2.0, A53 = -70.0 / 27.0, A54 = 35.0 / 27.0;
