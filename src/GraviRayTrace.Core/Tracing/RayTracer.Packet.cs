@@ -397,6 +397,16 @@ public static partial class RayTracer
         private LaneRays _lanes;
         private int _next;
 
+        // The next rays' starts, prepared a packet at a time (PrepareStarts): the state's derivative and the first
+        // step, as the scalar Begin and InitialStep give them, for the rays from _startFirst to _startFirst + _startCount - 1.
+        private LaneState _startY;
+        private LaneState _startDydt;
+        private LaneDoubles _startH;
+        private LaneDoubles _startTolerance;
+        private LaneConstants _startConstants;
+        private int _startFirst;
+        private int _startCount;
+
         /// <summary>The scalar loop for every lane, its arithmetic and common paths in the packet's methods.</summary>
         /// <remarks>
         /// No lane operation of its own, and not inlined: inlined into its caller, a method this large took the JIT's
@@ -712,32 +722,40 @@ public static partial class RayTracer
             while (_next < starts.Length)
             {
                 int index = _next++;
+                if (index >= _startFirst + _startCount)
+                {
+                    PrepareStarts(index, starts, bounds, settings);
+                }
+
+                int k = index - _startFirst;
                 RayStart start = ThroughThePole(starts[index], out double poleTurn);
-                var ray = new RayProgress(start, bounds, poleTurn, settings.ToleranceFor(starts[index]));
-                var integrator = Begin(start, bounds, ray.Tolerance);
+                var ray = new RayProgress(start, bounds, poleTurn, _startTolerance[k]);
                 if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / start.State[KerrPhotonSystem.U]))
                 {
+                    var integrator = Begin(start, bounds, ray.Tolerance);
                     results[index] = ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, 0, start.Distance);
                     continue;
                 }
 
-                double stepCap = start.Constants.MinoPolarPeriod() / 8;
-                double h = integrator.InitialStep();
                 ref LaneRay lane = ref _lanes[l];
                 lane = new LaneRay
                 {
                     Ray = index,
                     Progress = ray,
                     Constants = start.Constants,
-                    H = h,
-                    StepCap = stepCap,
-                    Evaluations = integrator.Evaluations,
-                    Accepted = integrator.AcceptedSteps,
-                    Rejected = integrator.RejectedSteps,
-                    MaxProjection = integrator.MaxProjection,
+                    H = _startH[k],
+                    StepCap = start.Constants.MinoPolarPeriod() / 8,
+
+                    // Begin's evaluation and InitialStep's; no step yet.
+                    Evaluations = 2,
                 };
-                Put(l, integrator.State, integrator.Derivative);
-                SetConstants(l, start.Constants, bounds.Metric);
+                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                {
+                    _y[i][l] = _startY[i][k];
+                    _dydt[i][l] = _startDydt[i][k];
+                }
+
+                SetConstants(ref _constants, l, start.Constants, bounds.Metric);
                 _tolerance[l] = ray.Tolerance;
                 _uHorizon[l] = ray.UHorizon;
                 _notEquatorial[l] = ray.Equatorial ? 0 : AllBits;
@@ -750,22 +768,108 @@ public static partial class RayTracer
             return false;
         }
 
-        private void SetConstants(int l, in PhotonConstants c, in KerrMetric metric)
+        private static void SetConstants(ref LaneConstants constants, int l, in PhotonConstants c, in KerrMetric metric)
         {
             // As KerrPhotonSystem's constructor derives them.
-            _constants.A[l] = c.Spin;
-            _constants.Lambda[l] = c.Lambda;
-            _constants.ALambda[l] = c.Spin * c.Lambda;
-            _constants.C1[l] = c.U2;
-            _constants.C2[l] = 1.5 * c.U3;
-            _constants.C3[l] = 2 * c.U4;
-            _constants.MetricA2[l] = metric.A2;
-            _constants.A2[l] = c.A2;
-            _constants.Lambda2[l] = c.Lambda2;
-            _constants.Eta[l] = c.Eta;
-            _constants.U2[l] = c.U2;
-            _constants.U3[l] = c.U3;
-            _constants.U4[l] = c.U4;
+            constants.A[l] = c.Spin;
+            constants.Lambda[l] = c.Lambda;
+            constants.ALambda[l] = c.Spin * c.Lambda;
+            constants.C1[l] = c.U2;
+            constants.C2[l] = 1.5 * c.U3;
+            constants.C3[l] = 2 * c.U4;
+            constants.MetricA2[l] = metric.A2;
+            constants.A2[l] = c.A2;
+            constants.Lambda2[l] = c.Lambda2;
+            constants.Eta[l] = c.Eta;
+            constants.U2[l] = c.U2;
+            constants.U3[l] = c.U3;
+            constants.U4[l] = c.U4;
+        }
+
+        /// <summary>
+        /// The starts of the rays from <paramref name="first"/> on, a packet of them at once: the scalar Begin's
+        /// derivative and <see cref="CashKarpIntegrator{TSystem, TState}.InitialStep"/>, in its operations and order.
+        /// A lane whose root lies outside the fixed root's range (none a camera starts) takes the scalar code's own.
+        /// </summary>
+        /// <remarks>A ray's start was a sixth of a packet's time at the frame's tolerance, one ray at a time.</remarks>
+        [MethodImpl(MethodImplOptions.NoInlining)]
+        private void PrepareStarts(int first, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings)
+        {
+            _startFirst = first;
+            _startCount = Math.Min(Lanes, starts.Length - first);
+            for (int k = 0; k < Lanes; k++)
+            {
+                // Lanes past the last ray repeat the first, so that every lane holds numbers a ray has.
+                int index = k < _startCount ? first + k : first;
+                RayStart start = ThroughThePole(starts[index], out _);
+                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                {
+                    _startY[i][k] = start.State[i];
+                }
+
+                double tolerance = settings.ToleranceFor(starts[index]);
+                if (!(tolerance > 0 && double.IsFinite(tolerance)))
+                {
+                    // StepControl's own check, so that a bad tolerance throws as it does one ray at a time.
+                    _ = new StepControl(tolerance, tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
+                }
+
+                _startTolerance[k] = tolerance;
+                SetConstants(ref _startConstants, k, start.Constants, bounds.Metric);
+            }
+
+            var c = new VectorConstants<TLanes>(ref _startConstants);
+            TLanes y0 = Load<TLanes>(ref _startY[0]), y1 = Load<TLanes>(ref _startY[1]), y2 = Load<TLanes>(ref _startY[2]), y3 = Load<TLanes>(ref _startY[3]), y4 = Load<TLanes>(ref _startY[4]);
+            Evaluate(c, y0, y1, y2, y3, out TLanes f0, out TLanes f1, out TLanes f2, out TLanes f3, out TLanes f4);
+            StoreStage(ref _startDydt, f0, f1, f2, f3, f4);
+
+            // InitialStep: d0 and d1 from the state and its derivative, scaled as the step control scales.
+            TLanes tol = Load<TLanes>(ref _startTolerance);
+            TLanes d0 = V(0), d1 = V(0);
+            FirstScales(ref d0, ref d1, y0, f0, tol);
+            FirstScales(ref d0, ref d1, y1, f1, tol);
+            FirstScales(ref d0, ref d1, y2, f2, tol);
+            FirstScales(ref d0, ref d1, y3, f3, tol);
+            FirstScales(ref d0, ref d1, y4, f4, tol);
+            TLanes h0 = TLanes.Select(TLanes.Less(d0, V(1e-5)) | TLanes.Less(d1, V(1e-5)), V(1e-6), (V(0.01) * d0) / d1);
+            h0 = TLanes.Min(h0, V(TraceSettings.MaxStep));
+
+            // The explicit Euler step's derivative, and d2 from its change.
+            Evaluate(c, y0 + (h0 * f0), y1 + (h0 * f1), y2 + (h0 * f2), y3 + (h0 * f3), out TLanes g0, out TLanes g1, out TLanes g2, out TLanes g3, out TLanes g4);
+            TLanes d2 = V(0);
+            d2 = TLanes.Max(d2, TLanes.Abs(g0 - f0) / (tol + (tol * TLanes.Abs(y0))));
+            d2 = TLanes.Max(d2, TLanes.Abs(g1 - f1) / (tol + (tol * TLanes.Abs(y1))));
+            d2 = TLanes.Max(d2, TLanes.Abs(g2 - f2) / (tol + (tol * TLanes.Abs(y2))));
+            d2 = TLanes.Max(d2, TLanes.Abs(g3 - f3) / (tol + (tol * TLanes.Abs(y3))));
+            d2 = TLanes.Max(d2, TLanes.Abs(g4 - f4) / (tol + (tol * TLanes.Abs(y4))));
+            d2 /= h0;
+            TLanes dMax = TLanes.Max(d1, d2);
+            TLanes x = V(0.01) / dMax;
+            TLanes tiny = TLanes.LessOrEqual(dMax, V(1e-15));
+            TLanes fixedRange = TLanes.LessOrEqual(V(DetMath.FixedRootLeast), x) & TLanes.LessOrEqual(x, V(DetMath.FixedRootMost));
+            TLanes h1 = TLanes.Select(tiny, TLanes.Max(V(1e-6), h0 * V(1e-3)), V(1) / DetMath.InverseFifthRootFixed(TLanes.Select(fixedRange, x, V(1))));
+            TLanes h = TLanes.Min(V(100) * h0, h1);
+
+            // Math.Clamp(h, MinStep, MaxStep).
+            h = TLanes.Select(TLanes.Less(h, V(TraceSettings.MinStep)), V(TraceSettings.MinStep), TLanes.Select(TLanes.Greater(h, V(TraceSettings.MaxStep)), V(TraceSettings.MaxStep), h));
+            Store(h, ref _startH);
+            for (uint other = TLanes.Bits(~(tiny | fixedRange)); other != 0; other &= other - 1)
+            {
+                int k = BitOperations.TrailingZeroCount(other);
+                if (k < _startCount)
+                {
+                    var integrator = Begin(ThroughThePole(starts[first + k], out _), bounds, _startTolerance[k]);
+                    _startH[k] = integrator.InitialStep();
+                }
+            }
+        }
+
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        private static void FirstScales(ref TLanes d0, ref TLanes d1, TLanes y, TLanes dydt, TLanes tolerance)
+        {
+            TLanes scale = tolerance + (tolerance * TLanes.Abs(y));
+            d0 = TLanes.Max(d0, TLanes.Abs(y) / scale);
+            d1 = TLanes.Max(d1, TLanes.Abs(dydt) / scale);
         }
 
         private void Put(int l, in KerrState y, in KerrState dydt)

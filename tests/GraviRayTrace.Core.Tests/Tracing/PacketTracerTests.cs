@@ -217,6 +217,44 @@ public class PacketTracerTests
 
     [Theory]
     [MemberData(nameof(Widths))]
+    public void StartsNoCameraMakesEndAsOneRayAtATimeInAnyLane(RayTracer.PacketWidth width)
+    {
+        // The packet prepares its rays' first steps sixteen at a time. Starts no camera makes, mixed among camera rays
+        // (a derivative near 1e300 next to the pole, a NaN momentum, an infinite u), must still end with the scalar
+        // bits, whatever lane they land in and whatever lane a batch's end leaves unfilled.
+        (RayStart[] camera, TraceBounds bounds, _) = Class("camera");
+        TraceSettings settings = TraceSettings.Default with { MaxSteps = 30 };
+        var starts = new List<RayStart>();
+        for (int i = 0; i < 37; i++)
+        {
+            RayStart start = camera[i % camera.Length];
+            KerrState y = start.State;
+            switch (i % 4)
+            {
+                case 1:
+                    y[KerrPhotonSystem.Chi] = 1e-98;
+                    break;
+                case 2:
+                    y[KerrPhotonSystem.PU] = double.NaN;
+                    break;
+                case 3:
+                    y[KerrPhotonSystem.U] = double.PositiveInfinity;
+                    break;
+            }
+
+            starts.Add(start with { State = y });
+        }
+
+        var packed = new RayResult[starts.Count];
+        RayTracer.TracePackets(starts.ToArray(), bounds, settings, packed, width);
+        for (int i = 0; i < starts.Count; i++)
+        {
+            AssertSameBits(RayTracer.Trace(starts[i], bounds, settings), packed[i], $"start {i}");
+        }
+    }
+
+    [Theory]
+    [MemberData(nameof(Widths))]
     public void PacketsAllocateNothing(RayTracer.PacketWidth width)
     {
         (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class("camera");
