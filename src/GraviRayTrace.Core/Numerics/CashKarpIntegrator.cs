@@ -288,7 +288,7 @@ public ref struct CashKarpIntegrator<TSystem, TState>
         {
             yNew[i] = y[i] + (h * ((B1 * k1[i]) + (B3 * k3[i]) + (B4 * k4[i]) + (B6 * k6[i])));
             double err = h * ((E1 * k1[i]) + (E3 * k3[i]) + (E4 * k4[i]) + (E5 * k5[i]) + (E6 * k6[i]));
-            double scale = _control.Absolute + (_control.Relative * Math.Max(Math.Abs(y[i]), Math.Abs(yNew[i])));
+            double scale = _control.Absolute + (_control.Relative * Math.Max(Math.Max(Math.Abs(y[i]), Math.Abs(yNew[i])), _system.Threshold(i)));
             norm = Math.Max(norm, Math.Abs(err) / scale);
         }
 

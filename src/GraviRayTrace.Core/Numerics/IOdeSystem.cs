@@ -31,4 +31,14 @@ public interface IOdeSystem<TState>
     /// <param name="y">The state to correct in place.</param>
     /// <returns>The size of the violation that was corrected (0 for a system without invariants).</returns>
     double Project(ref TState y);
+
+    /// <summary>
+    /// The threshold of component <paramref name="index"/> in the error norm: its error is judged relative to the
+    /// largest of |y_i|, |y_new,i| and this, as RKSUITE's THRES (Brankin, Gladwell and Shampine 1991), so that a
+    /// component passing through zero is held to the size it has along the solution rather than to the absolute
+    /// tolerance alone. 0 for none.
+    /// </summary>
+    /// <param name="index">The component, 0 to Dimension - 1.</param>
+    /// <returns>The threshold, &gt;= 0.</returns>
+    double Threshold(int index);
 }

@@ -6,7 +6,8 @@ namespace GraviRayTrace.Numerics;
 /// Settings of the adaptive step-size controller.
 /// </summary>
 /// <remarks>
-/// Error norm: the maximum over components i of |e_i| / (Absolute + Relative * max(|y_i|, |y_new,i|)),
+/// Error norm: the maximum over components i of |e_i| / (Absolute + Relative * max(|y_i|, |y_new,i|, t_i)), t_i the
+/// system's threshold of the component (<see cref="IOdeSystem{TState}.Threshold"/>, 0 for most),
 /// where e is the Cash-Karp embedded error estimate (fifth minus fourth order solution). A step is
 /// accepted when the norm is at most 1. The fifth-order solution is propagated (local extrapolation).
 /// </remarks>

@@ -63,6 +63,7 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     private readonly double _c1;
     private readonly double _c2;
     private readonly double _c3;
+    private readonly double _polarMomentumBound;
 
     /// <summary>Creates the system for one photon.</summary>
     /// <param name="constants">The photon's constants of motion.</param>
@@ -86,6 +87,7 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
         _c1 = constants.U2;
         _c2 = 1.5 * constants.U3;
         _c3 = 2 * constants.U4;
+        _polarMomentumBound = constants.PolarMomentumBound;
     }
 
     /// <summary>Gets the constants of motion.</summary>
@@ -113,6 +115,21 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
         double lambdaTwist = _lambda == 0 ? 0 : _lambda * inverseSin2;
         dydt[Phi] = (_a * u * (2 - (_aLambda * u)) / deltaOverR2) + lambdaTwist;
     }
+
+    /// <summary>
+    /// The threshold of p_χ in the error norm is the bound of |p_χ| along the whole ray, <see cref="PhotonConstants.PolarMomentumBound"/>;
+    /// every other component has none.
+    /// </summary>
+    /// <remarks>
+    /// p_χ swings between +-sqrt(Θ) and passes through 0 at every polar turning point, where a relative scale of |p_χ|
+    /// alone held its error up to that bound times tighter than anywhere else on the ray (the tolerance becomes
+    /// absolute), for the same error in where the ray lands: near the turn the polar motion's phase moves by the
+    /// error in p_χ over |Θ'/2|, which is largest there. Judged against the bound, p_χ is held to the same fraction of
+    /// its swing all the way; measured with <c>bench accuracy</c> (README, "What accuracy costs").
+    /// </remarks>
+    /// <param name="index">The component.</param>
+    /// <returns>The bound for p_χ, else 0.</returns>
+    public double Threshold(int index) => index == PChi ? _polarMomentumBound : 0;
 
     /// <summary>
     /// Restores p_u² = U(u) and p_χ² = Θ(χ) by one Gauss-Newton step each along the gradient of the

@@ -57,6 +57,12 @@ public readonly struct PhotonConstants
     public double U4 { get; }
 
     /// <summary>
+    /// Gets a bound of |p_θ| along the ray: sqrt(eta + a²), since Θ(θ) = eta + a² cos²θ - lambda² cot²θ is at most
+    /// eta + a² (0 where that is negative, which no real ray has).
+    /// </summary>
+    public double PolarMomentumBound => Math.Sqrt(Math.Max(0, Eta + A2));
+
+    /// <summary>
     /// Constants of the ray through Bardeen's image-plane point (alpha, beta) of an observer at polar
     /// angle theta0 (Bardeen 1973; Cunningham and Bardeen 1973): lambda = -alpha sin theta0,
     /// eta = beta^2 + (alpha^2 - a^2) cos^2 theta0.

@@ -243,6 +243,7 @@ public static partial class RayTracer
         public LaneDoubles U2;
         public LaneDoubles U3;
         public LaneDoubles U4;
+        public LaneDoubles PolarMomentumBound;
     }
 
     /// <summary>
@@ -336,6 +337,12 @@ public static partial class RayTracer
         {
             [MethodImpl(MethodImplOptions.AggressiveInlining)]
             get => Load<TLanes>(ref _c.U4);
+        }
+
+        public TLanes PolarMomentumBound
+        {
+            [MethodImpl(MethodImplOptions.AggressiveInlining)]
+            get => Load<TLanes>(ref _c.PolarMomentumBound);
         }
 
         public TLanes LambdaZero
@@ -784,6 +791,7 @@ public static partial class RayTracer
             constants.U2[l] = c.U2;
             constants.U3[l] = c.U3;
             constants.U4[l] = c.U4;
+            constants.PolarMomentumBound[l] = c.PolarMomentumBound;
         }
 
         /// <summary>
@@ -1010,7 +1018,9 @@ public static partial class RayTracer
             TLanes absolute = Load<TLanes>(ref _tolerance), relative = absolute;
             for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
             {
-                Component(ref _yNew[i], ref norm, h, Load<TLanes>(ref _y[i]), Load<TLanes>(ref _dydt[i]), Load<TLanes>(ref _k[1][i]), Load<TLanes>(ref _k[2][i]), Load<TLanes>(ref _k[3][i]), Load<TLanes>(ref _k[4][i]), absolute, relative);
+                // KerrPhotonSystem.Threshold: p_chi's bound, 0 for the others (max(x, 0) is x for the |y| here, NaN kept).
+                TLanes threshold = i == KerrPhotonSystem.PChi ? Load<TLanes>(ref _constants.PolarMomentumBound) : V(0);
+                Component(ref _yNew[i], ref norm, h, Load<TLanes>(ref _y[i]), Load<TLanes>(ref _dydt[i]), Load<TLanes>(ref _k[1][i]), Load<TLanes>(ref _k[2][i]), Load<TLanes>(ref _k[3][i]), Load<TLanes>(ref _k[4][i]), absolute, relative, threshold);
             }
 
             norm = TLanes.Select(TLanes.IsNaN(norm), V(double.PositiveInfinity), norm);
@@ -1037,11 +1047,11 @@ public static partial class RayTracer
 
         /// <summary>One component's fifth-order proposal and its share of the error norm, in the scalar order.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static void Component(ref LaneDoubles proposed, ref TLanes norm, TLanes h, TLanes y, TLanes k1, TLanes k3, TLanes k4, TLanes k5, TLanes k6, TLanes absolute, TLanes relative)
+        private static void Component(ref LaneDoubles proposed, ref TLanes norm, TLanes h, TLanes y, TLanes k1, TLanes k3, TLanes k4, TLanes k5, TLanes k6, TLanes absolute, TLanes relative, TLanes threshold)
         {
             TLanes yNew = y + (h * ((((V(CA.B1) * k1) + (V(CA.B3) * k3)) + (V(CA.B4) * k4)) + (V(CA.B6) * k6)));
             TLanes err = h * (((((V(CA.E1) * k1) + (V(CA.E3) * k3)) + (V(CA.E4) * k4)) + (V(CA.E5) * k5)) + (V(CA.E6) * k6));
-            TLanes scale = absolute + (relative * TLanes.Max(TLanes.Abs(y), TLanes.Abs(yNew)));
+            TLanes scale = absolute + (relative * TLanes.Max(TLanes.Max(TLanes.Abs(y), TLanes.Abs(yNew)), threshold));
             norm = TLanes.Max(norm, TLanes.Abs(err) / scale);
             Store(yNew, ref proposed);
         }

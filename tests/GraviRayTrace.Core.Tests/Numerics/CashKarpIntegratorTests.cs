@@ -64,6 +64,24 @@ public class CashKarpIntegratorTests
     }
 
     [Fact]
+    public void AThresholdJudgesAComponentNearZeroAgainstItsSwing()
+    {
+        // From (1, 0), y' = -sin t is near 0: relative to |y'| alone its error counts about 1 / sin(0.1) = 10 times
+        // more than relative to a threshold of 1, its swing. Where |y'| reaches the threshold, it changes nothing.
+        var control = new StepControl(1e-300, 1e-6, 1e-12, 10);
+        var plain = new CashKarpIntegrator<ThresholdOscillator, Vec2>(new ThresholdOscillator(0), control);
+        var held = new CashKarpIntegrator<ThresholdOscillator, Vec2>(new ThresholdOscillator(1), control);
+        plain.Reset(Vec2.Of(1, 0));
+        held.Reset(Vec2.Of(1, 0));
+        double plainError = plain.StepExact(0.1), heldError = held.StepExact(0.1);
+        Assert.InRange(plainError / heldError, 5, 10.1);
+
+        plain.Reset(Vec2.Of(0, 1));
+        held.Reset(Vec2.Of(0, 1));
+        Assert.Equal(plain.StepExact(0.1), held.StepExact(0.1));
+    }
+
+    [Fact]
     public void ASingularityEndsInStepUnderflowNotAHang()
     {
         var integrator = new CashKarpIntegrator<BlowUp, Vec1>(new BlowUp(), new StepControl(1e-10, 1e-10, 1e-12, 1));

@@ -45,6 +45,8 @@ internal readonly struct HarmonicOscillator : IOdeSystem<Vec2>
     }
 
     public double Project(ref Vec2 y) => 0;
+
+    public double Threshold(int index) => 0;
 }
 
 /// <summary>y' = y^2 from y(0) = 1: blows up at t = 1, so no step size is small enough near it.</summary>
@@ -58,6 +60,8 @@ internal readonly struct BlowUp : IOdeSystem<Vec1>
     }
 
     public double Project(ref Vec1 y) => 0;
+
+    public double Threshold(int index) => 0;
 }
 
 /// <summary>A system that claims more components than its state holds: the integrator must refuse it.</summary>
@@ -70,6 +74,24 @@ internal readonly struct Mismatched : IOdeSystem<Vec2>
     }
 
     public double Project(ref Vec2 y) => 0;
+
+    public double Threshold(int index) => 0;
+}
+
+/// <summary>The harmonic oscillator with a threshold on y' in the error norm.</summary>
+internal readonly struct ThresholdOscillator(double threshold) : IOdeSystem<Vec2>
+{
+    public static int Dimension => 2;
+
+    public void Evaluate(in Vec2 y, ref Vec2 dydt)
+    {
+        dydt[0] = y[1];
+        dydt[1] = -y[0];
+    }
+
+    public double Project(ref Vec2 y) => 0;
+
+    public double Threshold(int index) => index == 1 ? threshold : 0;
 }
 
 internal static class Integrate

@@ -19,6 +19,35 @@ public class PhotonConstantsTests
         Assert.Equal(-alpha * Math.Sin(theta), photon.Lambda, 1e-15);
     }
 
+    [Theory]
+    [InlineData(0.9, 80.0)]
+    [InlineData(0.999, 5.0)]
+    [InlineData(-0.5, 120.0)]
+    [InlineData(0.0, 45.0)]
+    public void ThePolarMomentumBoundHoldsAllAlongTheMotion(double a, double inclination)
+    {
+        // Theta(theta) over the whole range the ray can reach, for image-plane points round the shadow and far out:
+        // never above PolarMomentumBound².
+        double theta0 = inclination * Math.PI / 180;
+        double largestRatio = 0;
+        for (int k = 0; k < 64; k++)
+        {
+            double angle = 2 * Math.PI * k / 64, radius = 2 + (k % 7 * 3);
+            var photon = PhotonConstants.FromImagePlane(a, Math.Sin(theta0), Math.Cos(theta0), radius * Math.Cos(angle), radius * Math.Sin(angle));
+            double bound2 = photon.PolarMomentumBound * photon.PolarMomentumBound;
+            for (int j = 1; j < 2000; j++)
+            {
+                double theta = Math.PI * j / 2000;
+                double potential = photon.PolarPotential(Math.Cos(theta), 1 / (Math.Sin(theta) * Math.Sin(theta)));
+                Assert.True(potential <= bound2 * (1 + 1e-14), $"Theta = {potential} above {bound2} at theta {theta} (ray {k})");
+                largestRatio = Math.Max(largestRatio, potential / bound2);
+            }
+        }
+
+        // The bound is tight enough to be the swing's size: some ray comes within 1 % of it.
+        Assert.True(largestRatio > 0.99, $"the largest Theta reached only {largestRatio} of the bound");
+    }
+
     [Fact]
     public void RadialPotentialInUIsR()
     {
@@ -160,5 +189,7 @@ public class PhotonConstantsTests
         }
 
         public double Project(ref Numerics.Vec2 y) => 0;
+
+        public double Threshold(int index) => 0;
     }
 }
