@@ -13,7 +13,8 @@ namespace GraviRayTrace.Rendering;
 /// The rule rests on a measurement, not on theory: <c>graviray bench accuracy</c> judges rays of every hard class
 /// (generic, polar, far, and near-critical ones 1e-3, 1e-5 and 1e-7 outside Bardeen's critical curve, which wind
 /// round the photon shell) against their own solutions at 1e-14. From tolerance 1e-10 to 1e-4 the largest direction
-/// error of any class was at most 38 times the tolerance (near-critical 1e-7 at 1e-5 and 1e-6; README, "What
+/// error of any class was at most 37 times the tolerance (near-critical 1e-7 at 1e-5, 38 there before p_χ's error
+/// threshold, <see cref="Spacetime.KerrPhotonSystem.Threshold"/>; README, "What
 /// accuracy costs"), so <see cref="Amplification"/> is 40; no ray's outcome or number of disc crossings changed. So
 /// a tolerance of <c>PixelFraction * pixel / Amplification</c> keeps every landing point within a tenth of a pixel,
 /// measured as an angle at the camera.
@@ -22,7 +23,7 @@ namespace GraviRayTrace.Rendering;
 /// Wide rays, whose impact parameter b = sqrt(lambda² + eta) is large (the edges of a wide field seen from afar:
 /// up to 270 M in the 2015 path's first frames), err more, in proportion to b: their periapsis lies near u = 1/b,
 /// and u is held to an absolute tolerance. The bench's wide class (pixels of the path's first frame with b of at least
-/// 50) measured at most 0.28 b times the tolerance from 1e-10 to 1e-5, so <see cref="ImpactAmplification"/> is 0.3:
+/// 50) measured at most 0.26 b times the tolerance from 1e-10 to 1e-5 (0.28 before p_χ's threshold), so <see cref="ImpactAmplification"/> is 0.3:
 /// past b = <see cref="ImpactScale"/> (133) a ray is traced at the tolerance times ImpactScale / b
 /// (<see cref="Settings"/>, <see cref="TraceSettings.ToleranceFor"/>). With one tolerance for all, such a ray of the
 /// film's first frame landed 0.14 pixel off.
@@ -56,7 +57,7 @@ public static class PictureTolerance
     /// <summary>
     /// The largest measured direction error per unit tolerance and per M of impact parameter b = sqrt(lambda² + eta),
     /// over wide rays (b from 50 to 270, the pixels of the 2015 path's first frame, r0 = 600, tolerance 1e-10 to 1e-5:
-    /// at most 0.28): a wide ray's error grows with b (its periapsis u ≈ 1/b is held to an absolute tolerance), past
+    /// at most 0.26): a wide ray's error grows with b (its periapsis u ≈ 1/b is held to an absolute tolerance), past
     /// <see cref="Amplification"/> beyond b = <see cref="ImpactScale"/>. Those rays get the tolerance over b / ImpactScale.
     /// </summary>
     public const double ImpactAmplification = 0.3;
