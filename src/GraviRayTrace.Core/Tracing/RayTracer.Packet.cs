@@ -339,12 +339,6 @@ public static partial class RayTracer
             get => Load<TLanes>(ref _c.U4);
         }
 
-        public TLanes PolarMomentumBound
-        {
-            [MethodImpl(MethodImplOptions.AggressiveInlining)]
-            get => Load<TLanes>(ref _c.PolarMomentumBound);
-        }
-
         public TLanes LambdaZero
         {
             [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -799,7 +793,7 @@ public static partial class RayTracer
         /// derivative and <see cref="CashKarpIntegrator{TSystem, TState}.InitialStep"/>, in its operations and order.
         /// A lane whose root lies outside the fixed root's range (none a camera starts) takes the scalar code's own.
         /// </summary>
-        /// <remarks>A ray's start was a sixth of a packet's time at the frame's tolerance, one ray at a time.</remarks>
+        /// <remarks>One ray at a time, a ray's start was about a sixteenth of a packet's time at the frame's tolerance.</remarks>
         [MethodImpl(MethodImplOptions.NoInlining)]
         private void PrepareStarts(int first, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings)
         {

@@ -24,7 +24,7 @@ public class PhotonConstantsTests
     [InlineData(0.999, 5.0)]
     [InlineData(-0.5, 120.0)]
     [InlineData(0.0, 45.0)]
-    public void ThePolarMomentumBoundHoldsAllAlongTheMotion(double a, double inclination)
+    public void ThePolarMomentumBoundHoldsOverTheWholePolarRange(double a, double inclination)
     {
         // Theta(theta) over the whole range the ray can reach, for image-plane points round the shadow and far out:
         // never above PolarMomentumBound².
