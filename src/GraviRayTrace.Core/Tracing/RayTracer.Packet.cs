@@ -905,8 +905,28 @@ public static partial class RayTracer
         /// <summary>The scalar loop's last part of an event step, for a lane whose step to its event is committed: the event itself.</summary>
         private void HandleEvent(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
-            var integrator = Resume(l, bounds);
             ref LaneRay lane = ref _lanes[l];
+            if (lane.Kind == EventKind.Equator && !(bounds.HasDisc && bounds.InDisc(1 / _y[KerrPhotonSystem.U][l])))
+            {
+                // OnEvent's crossing off the disc (the commonest event), on the lane's own state with no integrator
+                // resumed: into the other hemisphere, then f there as Refresh evaluates it (the same system and state).
+                lane.Progress.Crossings++;
+                lane.Progress.South = !lane.Progress.South;
+                KerrState y = default, dydt = default;
+                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                {
+                    y[i] = _y[i][l];
+                }
+
+                y[KerrPhotonSystem.Chi] = Math.PI - y[KerrPhotonSystem.Chi];
+                y[KerrPhotonSystem.PChi] = -y[KerrPhotonSystem.PChi];
+                new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(y, ref dydt);
+                lane.Evaluations++;
+                Put(l, y, dydt);
+                return;
+            }
+
+            var integrator = Resume(l, bounds);
             NoRayObserver none = default;
             RayResult? result = OnEvent(ref integrator, ref lane.Progress, ref none, bounds, lane.Kind);
             if (result is RayResult done)
