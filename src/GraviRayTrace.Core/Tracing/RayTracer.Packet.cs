@@ -926,6 +926,17 @@ public static partial class RayTracer
                 return;
             }
 
+            if (Ending(l, bounds) is RayResult end)
+            {
+                results[lane.Ray] = end;
+                if (!Fill(l, starts, bounds, settings, results))
+                {
+                    active--;
+                }
+
+                return;
+            }
+
             var integrator = Resume(l, bounds);
             NoRayObserver none = default;
             RayResult? result = OnEvent(ref integrator, ref lane.Progress, ref none, bounds, lane.Kind);
@@ -945,6 +956,26 @@ public static partial class RayTracer
             lane.Rejected = integrator.RejectedSteps;
             lane.MaxProjection = integrator.MaxProjection;
             Put(l, integrator.State, integrator.Derivative);
+        }
+
+        /// <summary>
+        /// OnEvent's result for an event that ends the ray (escape, horizon, a disc edge, an opaque disc at the equator),
+        /// from the lane's own state and counts, with no integrator resumed; null for the others (the observer's only
+        /// calls are points, and a packet has none).
+        /// </summary>
+        private readonly RayResult? Ending(int l, in TraceBounds bounds)
+        {
+            ref readonly LaneRay lane = ref _lanes[l];
+            double u = _y[KerrPhotonSystem.U][l], phi = _y[KerrPhotonSystem.Phi][l];
+            (RayOutcome Outcome, double Theta, double Phi, double R)? end = lane.Kind switch
+            {
+                EventKind.Escape => (RayOutcome.Escaped, lane.Progress.Theta(_y[KerrPhotonSystem.Chi][l]), phi, double.NaN),
+                EventKind.Horizon => (RayOutcome.Horizon, double.NaN, double.NaN, double.NaN),
+                EventKind.DiscEdge => (RayOutcome.Disc, HalfPi, phi, 1 / u),
+                EventKind.Equator when bounds.HasDisc && !bounds.Translucent && bounds.InDisc(1 / u) => (RayOutcome.Disc, HalfPi, phi, 1 / u),
+                _ => null,
+            };
+            return end is { } e ? lane.Progress.Finish(e.Outcome, e.Theta, e.Phi, e.R, lane.Accepted, lane.Rejected, lane.Evaluations, lane.MaxProjection) : null;
         }
 
         private void Finish(int l, UndeterminedReason reason, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)

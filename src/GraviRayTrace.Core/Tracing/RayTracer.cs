@@ -568,6 +568,10 @@ public static partial class RayTracer
         public readonly RayResult Finish(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, RayOutcome outcome, double theta, double phi, double r) =>
             Build(ref integrator, outcome, theta, phi, r, UndeterminedReason.None);
 
+        /// <summary><see cref="Finish(ref CashKarpIntegrator{KerrPhotonSystem, KerrState}, RayOutcome, double, double, double)"/> from the integrator's counts as a packet lane holds them.</summary>
+        public readonly RayResult Finish(RayOutcome outcome, double theta, double phi, double r, int accepted, int rejected, long evaluations, double maxProjection) =>
+            new(outcome, theta, phi, r, Crossings, accepted, rejected + ExtraRejections, evaluations, maxProjection, Mino, UndeterminedReason.None);
+
         private readonly RayResult Build(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, RayOutcome outcome, double theta, double phi, double r, UndeterminedReason reason) =>
             new(outcome, theta, phi, r, Crossings, integrator.AcceptedSteps, integrator.RejectedSteps + ExtraRejections,
                 integrator.Evaluations, integrator.MaxProjection, Mino, reason);
