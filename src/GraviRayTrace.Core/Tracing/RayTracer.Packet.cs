@@ -906,34 +906,32 @@ public static partial class RayTracer
         private void HandleEvent(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
         {
             ref LaneRay lane = ref _lanes[l];
-            if (lane.Kind == EventKind.Equator && !(bounds.HasDisc && bounds.InDisc(1 / _y[KerrPhotonSystem.U][l])))
+            KerrState y = default;
+            for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
             {
-                // OnEvent's crossing off the disc (the commonest event), on the lane's own state with no integrator
-                // resumed: into the other hemisphere, then f there as Refresh evaluates it (the same system and state).
-                lane.Progress.Crossings++;
-                lane.Progress.South = !lane.Progress.South;
-                KerrState y = default, dydt = default;
-                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-                {
-                    y[i] = _y[i][l];
-                }
-
-                y[KerrPhotonSystem.Chi] = Math.PI - y[KerrPhotonSystem.Chi];
-                y[KerrPhotonSystem.PChi] = -y[KerrPhotonSystem.PChi];
-                new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(y, ref dydt);
-                lane.Evaluations++;
-                Put(l, y, dydt);
-                return;
+                y[i] = _y[i][l];
             }
 
-            if (Ending(l, bounds) is RayResult end)
+            // OnEvent's commonest cases on the lane's own state and counts, with no integrator resumed: an event that
+            // ends the ray, and an equator crossing off the disc (then f there, as Refresh evaluates it).
+            if (Ending(lane.Kind, lane.Progress, bounds, y) is (RayOutcome, double, double, double) end)
             {
-                results[lane.Ray] = end;
+                results[lane.Ray] = lane.Progress.Finish(end.Outcome, end.Theta, end.Phi, end.R, lane.Accepted, lane.Rejected, lane.Evaluations, lane.MaxProjection);
                 if (!Fill(l, starts, bounds, settings, results))
                 {
                     active--;
                 }
 
+                return;
+            }
+
+            if (lane.Kind == EventKind.Equator && !(bounds.HasDisc && bounds.InDisc(1 / y[KerrPhotonSystem.U])))
+            {
+                KerrState dydt = default;
+                CrossEquator(ref lane.Progress, ref y);
+                new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(y, ref dydt);
+                lane.Evaluations++;
+                Put(l, y, dydt);
                 return;
             }
 
@@ -956,26 +954,6 @@ public static partial class RayTracer
             lane.Rejected = integrator.RejectedSteps;
             lane.MaxProjection = integrator.MaxProjection;
             Put(l, integrator.State, integrator.Derivative);
-        }
-
-        /// <summary>
-        /// OnEvent's result for an event that ends the ray (escape, horizon, a disc edge, an opaque disc at the equator),
-        /// from the lane's own state and counts, with no integrator resumed; null for the others (the observer's only
-        /// calls are points, and a packet has none).
-        /// </summary>
-        private readonly RayResult? Ending(int l, in TraceBounds bounds)
-        {
-            ref readonly LaneRay lane = ref _lanes[l];
-            double u = _y[KerrPhotonSystem.U][l], phi = _y[KerrPhotonSystem.Phi][l];
-            (RayOutcome Outcome, double Theta, double Phi, double R)? end = lane.Kind switch
-            {
-                EventKind.Escape => (RayOutcome.Escaped, lane.Progress.Theta(_y[KerrPhotonSystem.Chi][l]), phi, double.NaN),
-                EventKind.Horizon => (RayOutcome.Horizon, double.NaN, double.NaN, double.NaN),
-                EventKind.DiscEdge => (RayOutcome.Disc, HalfPi, phi, 1 / u),
-                EventKind.Equator when bounds.HasDisc && !bounds.Translucent && bounds.InDisc(1 / u) => (RayOutcome.Disc, HalfPi, phi, 1 / u),
-                _ => null,
-            };
-            return end is { } e ? lane.Progress.Finish(e.Outcome, e.Theta, e.Phi, e.R, lane.Accepted, lane.Rejected, lane.Evaluations, lane.MaxProjection) : null;
         }
 
         private void Finish(int l, UndeterminedReason reason, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)

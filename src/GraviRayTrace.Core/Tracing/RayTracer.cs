@@ -210,42 +210,34 @@ public static partial class RayTracer
         where TObserver : struct, IRayObserver
     {
         ref readonly KerrState y = ref integrator.State;
+        if (Ending(kind, ray, bounds, y) is (RayOutcome, double, double, double) end)
+        {
+            if (kind == EventKind.Escape)
+            {
+                // The observer's last point is at infinity.
+                integrator.SetComponent(KerrPhotonSystem.U, 0);
+            }
+
+            Report(ref observer, integrator.State, ray.South, ray.Mino);
+            return ray.Finish(ref integrator, end.Outcome, end.Theta, end.Phi, end.R);
+        }
+
         switch (kind)
         {
-            case EventKind.Escape:
-                integrator.SetComponent(KerrPhotonSystem.U, 0);
-                Report(ref observer, integrator.State, ray.South, ray.Mino);
-                return ray.Finish(ref integrator, RayOutcome.Escaped, ray.Theta(y[KerrPhotonSystem.Chi]), y[KerrPhotonSystem.Phi], double.NaN);
-
-            case EventKind.Horizon:
-                Report(ref observer, integrator.State, ray.South, ray.Mino);
-                return ray.Finish(ref integrator, RayOutcome.Horizon, double.NaN, double.NaN, double.NaN);
-
-            case EventKind.DiscEdge:
-                Report(ref observer, integrator.State, ray.South, ray.Mino);
-                return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], 1 / y[KerrPhotonSystem.U]);
-
             case EventKind.Equator:
             {
                 Report(ref observer, integrator.State, ray.South, ray.Mino);
                 double r = 1 / y[KerrPhotonSystem.U];
                 if (bounds.HasDisc && bounds.InDisc(r))
                 {
-                    if (!bounds.Translucent)
-                    {
-                        return ray.Finish(ref integrator, RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], r);
-                    }
-
-                    // The 2015 translucent disc: note the crossing and go on into the other hemisphere.
+                    // The 2015 translucent disc (Ending took the opaque one): note the crossing and go on.
                     observer.OnDiscCrossing(r, y[KerrPhotonSystem.Phi]);
                 }
 
-                // Into the other hemisphere: the same equations with χ measured from the other pole.
-                ray.Crossings++;
-                ray.South = !ray.South;
-                double chi = y[KerrPhotonSystem.Chi], pChi = y[KerrPhotonSystem.PChi];
-                integrator.SetComponent(KerrPhotonSystem.Chi, Math.PI - chi);
-                integrator.SetComponent(KerrPhotonSystem.PChi, -pChi);
+                KerrState mirrored = y;
+                CrossEquator(ref ray, ref mirrored);
+                integrator.SetComponent(KerrPhotonSystem.Chi, mirrored[KerrPhotonSystem.Chi]);
+                integrator.SetComponent(KerrPhotonSystem.PChi, mirrored[KerrPhotonSystem.PChi]);
                 integrator.Refresh();
                 return null;
             }
@@ -262,6 +254,28 @@ public static partial class RayTracer
                 return null;
             }
         }
+    }
+
+    /// <summary>
+    /// Where an event that ends the ray ends it, from the committed state: an escape, the horizon, a disc edge, or the
+    /// equator on an opaque disc; null for an event the ray goes on from. The scalar loop and a packet lane share it.
+    /// </summary>
+    private static (RayOutcome Outcome, double Theta, double Phi, double R)? Ending(EventKind kind, in RayProgress ray, in TraceBounds bounds, in KerrState y) => kind switch
+    {
+        EventKind.Escape => (RayOutcome.Escaped, ray.Theta(y[KerrPhotonSystem.Chi]), y[KerrPhotonSystem.Phi], double.NaN),
+        EventKind.Horizon => (RayOutcome.Horizon, double.NaN, double.NaN, double.NaN),
+        EventKind.DiscEdge => (RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], 1 / y[KerrPhotonSystem.U]),
+        EventKind.Equator when bounds.HasDisc && !bounds.Translucent && bounds.InDisc(1 / y[KerrPhotonSystem.U]) => (RayOutcome.Disc, HalfPi, y[KerrPhotonSystem.Phi], 1 / y[KerrPhotonSystem.U]),
+        _ => null,
+    };
+
+    /// <summary>Into the other hemisphere at an equator crossing: the same equations with χ measured from the other pole.</summary>
+    private static void CrossEquator(ref RayProgress ray, ref KerrState y)
+    {
+        ray.Crossings++;
+        ray.South = !ray.South;
+        y[KerrPhotonSystem.Chi] = Math.PI - y[KerrPhotonSystem.Chi];
+        y[KerrPhotonSystem.PChi] = -y[KerrPhotonSystem.PChi];
     }
 
     private static void Report<TObserver>(ref TObserver observer, in KerrState y, bool south, double mino)
