@@ -82,9 +82,6 @@ internal interface ILanes<TSelf>
     /// <summary>The largest whole number not above each lane, as <see cref="System.Math.Floor(double)"/>.</summary>
     static abstract TSelf Floor(TSelf x);
 
-    /// <summary>Rounded toward zero, as <see cref="System.Math.Truncate(double)"/>.</summary>
-    static abstract TSelf Truncate(TSelf x);
-
     /// <summary>The mask of lanes that are NaN.</summary>
     static abstract TSelf IsNaN(TSelf x);
 
@@ -216,9 +213,6 @@ internal readonly struct Lanes512 : ILanes<Lanes512>
     public static Lanes512 Floor(Lanes512 x) => new(Vector512.Floor(x._v0), Vector512.Floor(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes512 Truncate(Lanes512 x) => new(Vector512.Truncate(x._v0), Vector512.Truncate(x._v1));
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes512 IsNaN(Lanes512 x) => new(Vector512.IsNaN(x._v0), Vector512.IsNaN(x._v1));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
@@ -336,9 +330,6 @@ internal readonly struct Lanes256 : ILanes<Lanes256>
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 Floor(Lanes256 x) => new(Vector256.Floor(x._v0), Vector256.Floor(x._v1), Vector256.Floor(x._v2), Vector256.Floor(x._v3));
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes256 Truncate(Lanes256 x) => new(Vector256.Truncate(x._v0), Vector256.Truncate(x._v1), Vector256.Truncate(x._v2), Vector256.Truncate(x._v3));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes256 IsNaN(Lanes256 x) => new(Vector256.IsNaN(x._v0), Vector256.IsNaN(x._v1), Vector256.IsNaN(x._v2), Vector256.IsNaN(x._v3));
@@ -470,9 +461,6 @@ internal readonly struct Lanes128 : ILanes<Lanes128>
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 Floor(Lanes128 x) => new(Vector128.Floor(x._v0), Vector128.Floor(x._v1), Vector128.Floor(x._v2), Vector128.Floor(x._v3), Vector128.Floor(x._v4), Vector128.Floor(x._v5), Vector128.Floor(x._v6), Vector128.Floor(x._v7));
-
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lanes128 Truncate(Lanes128 x) => new(Vector128.Truncate(x._v0), Vector128.Truncate(x._v1), Vector128.Truncate(x._v2), Vector128.Truncate(x._v3), Vector128.Truncate(x._v4), Vector128.Truncate(x._v5), Vector128.Truncate(x._v6), Vector128.Truncate(x._v7));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lanes128 IsNaN(Lanes128 x) => new(Vector128.IsNaN(x._v0), Vector128.IsNaN(x._v1), Vector128.IsNaN(x._v2), Vector128.IsNaN(x._v3), Vector128.IsNaN(x._v4), Vector128.IsNaN(x._v5), Vector128.IsNaN(x._v6), Vector128.IsNaN(x._v7));
