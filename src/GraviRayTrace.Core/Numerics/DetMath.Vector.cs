@@ -15,9 +15,15 @@ public static partial class DetMath
     /// <summary>Sine and cosine of each lane, bit for bit <see cref="SinCos(double)"/>.</summary>
     /// <typeparam name="TLanes">The register width.</typeparam>
     /// <param name="x">Radians.</param>
-    /// <returns>(sin, cos) per lane.</returns>
+    /// <param name="sin">The sine of each lane.</param>
+    /// <param name="cos">The cosine of each lane.</param>
+    /// <remarks>
+    /// The lanes go in and out by reference: a struct passed by value is copied into the call's arguments in 16- or
+    /// 32-byte pieces, and the callee's 64-byte loads of those pieces cannot be forwarded from the stores, so each
+    /// waited for the stores to retire, on the sine's chain of dependent operations.
+    /// </remarks>
     [MethodImpl(MethodImplOptions.NoInlining)]
-    internal static (TLanes Sin, TLanes Cos) SinCos<TLanes>(TLanes x)
+    internal static void SinCos<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
         where TLanes : struct, ILanes<TLanes>
     {
         TLanes ax = TLanes.Abs(x);
@@ -26,9 +32,10 @@ public static partial class DetMath
 
         // One side for every lane: the scalar code's |x| <= pi/4 branch is the reduced side with n = 0 (y0 = x,
         // y1 = 0 exactly), so the reduction gives those lanes its bits too.
-        (TLanes sinReduced, TLanes cosReduced) = SinCosReduced(x);
+        SinCosReduced(x, out TLanes sinReduced, out TLanes cosReduced);
         TLanes nan = TLanes.Create(double.NaN);
-        return (TLanes.Select(reducible, TLanes.Select(tiny, x, sinReduced), nan), TLanes.Select(reducible, TLanes.Select(tiny, TLanes.Create(1), cosReduced), nan));
+        sin = TLanes.Select(reducible, TLanes.Select(tiny, x, sinReduced), nan);
+        cos = TLanes.Select(reducible, TLanes.Select(tiny, TLanes.Create(1), cosReduced), nan);
     }
 
     /// <summary>
@@ -37,7 +44,7 @@ public static partial class DetMath
     /// </summary>
     /// <remarks>A method of its own, so that the JIT inlines every lane operation even with eight 128-bit registers.</remarks>
     [MethodImpl(MethodImplOptions.NoInlining)]
-    private static (TLanes Sin, TLanes Cos) SinCosReduced<TLanes>(TLanes x)
+    private static void SinCosReduced<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
         where TLanes : struct, ILanes<TLanes>
     {
         TLanes fn = TLanes.Round(x * TLanes.Create(InvPio2));
@@ -48,7 +55,8 @@ public static partial class DetMath
         TLanes q1 = TLanes.Equal(quadrant, TLanes.Create(1));
         TLanes q2 = TLanes.Equal(quadrant, TLanes.Create(2));
         TLanes q3 = TLanes.Equal(quadrant, TLanes.Create(3));
-        return (TLanes.Select(q1, c, TLanes.Select(q2, -s, TLanes.Select(q3, -c, s))), TLanes.Select(q1, -s, TLanes.Select(q2, -c, TLanes.Select(q3, s, c))));
+        sin = TLanes.Select(q1, c, TLanes.Select(q2, -s, TLanes.Select(q3, -c, s)));
+        cos = TLanes.Select(q1, -s, TLanes.Select(q2, -c, TLanes.Select(q3, s, c)));
     }
 
     /// <summary><see cref="InverseFifthRootFixed(double)"/> per lane, bit for bit.</summary>

@@ -822,7 +822,8 @@ public static partial class RayTracer
 
             var c = new VectorConstants<TLanes>(ref _startConstants);
             TLanes y0 = Load<TLanes>(ref _startY[0]), y1 = Load<TLanes>(ref _startY[1]), y2 = Load<TLanes>(ref _startY[2]), y3 = Load<TLanes>(ref _startY[3]), y4 = Load<TLanes>(ref _startY[4]);
-            Evaluate(c, y0, y1, y2, y3, out TLanes f0, out TLanes f1, out TLanes f2, out TLanes f3, out TLanes f4);
+            Evaluate(c, y0, y1, y2, y3, out TLanes f1, out TLanes f3, out TLanes f4);
+            TLanes f0 = y1, f2 = y3;
             StoreStage(ref _startDydt, f0, f1, f2, f3, f4);
 
             // InitialStep: d0 and d1 from the state and its derivative, scaled as the step control scales.
@@ -837,7 +838,8 @@ public static partial class RayTracer
             h0 = TLanes.Min(h0, V(TraceSettings.MaxStep));
 
             // The explicit Euler step's derivative, and d2 from its change.
-            Evaluate(c, y0 + (h0 * f0), y1 + (h0 * f1), y2 + (h0 * f2), y3 + (h0 * f3), out TLanes g0, out TLanes g1, out TLanes g2, out TLanes g3, out TLanes g4);
+            TLanes g0 = y1 + (h0 * f1), g2 = y3 + (h0 * f3);
+            Evaluate(c, y0 + (h0 * f0), g0, y2 + (h0 * f2), g2, out TLanes g1, out TLanes g3, out TLanes g4);
             TLanes d2 = V(0);
             d2 = TLanes.Max(d2, TLanes.Abs(g0 - f0) / (tol + (tol * TLanes.Abs(y0))));
             d2 = TLanes.Max(d2, TLanes.Abs(g1 - f1) / (tol + (tol * TLanes.Abs(y1))));
@@ -991,18 +993,18 @@ public static partial class RayTracer
         private void Stage2(VectorConstants<TLanes> c)
         {
             TLanes hA21 = Load<TLanes>(ref _hTry) * V(CA.A21);
+            TLanes pu = Load<TLanes>(ref _y[1]) + (hA21 * Load<TLanes>(ref _dydt[1]));
+            TLanes pChi = Load<TLanes>(ref _y[3]) + (hA21 * Load<TLanes>(ref _dydt[3]));
             Evaluate(
                 c,
                 Load<TLanes>(ref _y[0]) + (hA21 * Load<TLanes>(ref _dydt[0])),
-                Load<TLanes>(ref _y[1]) + (hA21 * Load<TLanes>(ref _dydt[1])),
+                pu,
                 Load<TLanes>(ref _y[2]) + (hA21 * Load<TLanes>(ref _dydt[2])),
-                Load<TLanes>(ref _y[3]) + (hA21 * Load<TLanes>(ref _dydt[3])),
-                out TLanes k0,
+                pChi,
                 out TLanes k1,
-                out TLanes k2,
                 out TLanes k3,
                 out TLanes k4);
-            StoreStage(ref _k[0], k0, k1, k2, k3, k4);
+            StoreStage(ref _k[0], pu, k1, pChi, k3, k4);
         }
 
         /// <summary>
@@ -1013,8 +1015,9 @@ public static partial class RayTracer
         private void Stage(VectorConstants<TLanes> c, ReadOnlySpan<double> row, ref LaneState k)
         {
             TLanes h = Load<TLanes>(ref _hTry);
-            Evaluate(c, StageInput(0, row, h), StageInput(1, row, h), StageInput(2, row, h), StageInput(3, row, h), out TLanes k0, out TLanes k1, out TLanes k2, out TLanes k3, out TLanes k4);
-            StoreStage(ref k, k0, k1, k2, k3, k4);
+            TLanes pu = StageInput(1, row, h), pChi = StageInput(3, row, h);
+            Evaluate(c, StageInput(0, row, h), pu, StageInput(2, row, h), pChi, out TLanes k1, out TLanes k3, out TLanes k4);
+            StoreStage(ref k, pu, k1, pChi, k3, k4);
         }
 
         /// <summary>One component of a stage's input; phi (component 4) is not an input of the equations.</summary>
@@ -1094,7 +1097,8 @@ public static partial class RayTracer
             var c = new VectorConstants<TLanes>(ref _constants);
             TLanes u = Load<TLanes>(ref _yNew[0]), pu = Load<TLanes>(ref _yNew[1]), chi = Load<TLanes>(ref _yNew[2]), pChi = Load<TLanes>(ref _yNew[3]), phi = Load<TLanes>(ref _yNew[4]);
             Project(c, ref u, ref pu, ref chi, ref pChi, out TLanes projection);
-            Evaluate(c, u, pu, chi, pChi, out TLanes d0, out TLanes d1, out TLanes d2, out TLanes d3, out TLanes d4);
+            Evaluate(c, u, pu, chi, pChi, out TLanes d1, out TLanes d3, out TLanes d4);
+            TLanes d0 = pu, d2 = pChi;
             TLanes m = Load<TLanes>(ref _commit);
             Blend(ref _y[0], m, u);
             Blend(ref _y[1], m, pu);
@@ -1122,16 +1126,22 @@ public static partial class RayTracer
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
         private static TLanes V(double x) => TLanes.Create(x);
 
-        /// <summary><see cref="KerrPhotonSystem.Evaluate"/> on every lane (phi is not an input).</summary>
+        /// <summary>
+        /// <see cref="KerrPhotonSystem.Evaluate"/> on every lane, but for du = p_u and dchi = p_chi, which the caller
+        /// has (phi is not an input).
+        /// </summary>
+        /// <remarks>
+        /// The lanes go in by reference, as into <see cref="DetMath.SinCos{TLanes}(in TLanes, out TLanes, out TLanes)"/>,
+        /// and the two copies are left to the caller, whose values are in registers: a struct copied here is copied in
+        /// 32-byte pieces that the caller's 64-byte loads cannot be forwarded from.
+        /// </remarks>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private static void Evaluate(VectorConstants<TLanes> c, TLanes u, TLanes pu, TLanes chi, TLanes pChi, out TLanes du, out TLanes dpu, out TLanes dchi, out TLanes dpChi, out TLanes dphi)
+        private static void Evaluate(VectorConstants<TLanes> c, in TLanes u, in TLanes pu, in TLanes chi, in TLanes pChi, out TLanes dpu, out TLanes dpChi, out TLanes dphi)
         {
-            (TLanes sin, TLanes cos) = DetMath.SinCos(chi);
+            DetMath.SinCos(chi, out TLanes sin, out TLanes cos);
             TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
             TLanes deltaOverR2 = (TLanes.Create(1) - (V(2) * u)) + ((c.MetricA2 * u) * u);
-            du = pu;
             dpu = u * (c.C1 + (u * (c.C2 + (u * c.C3))));
-            dchi = pChi;
             dpChi = PolarForce(c, sin, cos, inverseSin2);
             TLanes lambdaTwist = TLanes.Select(c.LambdaZero, TLanes.Create(0), c.Lambda * inverseSin2);
             dphi = ((((c.A * u) * (V(2) - (c.ALambda * u))) / deltaOverR2)) + lambdaTwist;
@@ -1161,7 +1171,7 @@ public static partial class RayTracer
             u = TLanes.Select(radial, uNew, u);
             pu = TLanes.Select(radial, puNew, pu);
 
-            (TLanes sin, TLanes cos) = DetMath.SinCos(chi);
+            DetMath.SinCos(chi, out TLanes sin, out TLanes cos);
             TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
             TLanes c2 = cos * cos;
             TLanes lambdaTerm = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), (c.Lambda2 * c2) * inverseSin2);

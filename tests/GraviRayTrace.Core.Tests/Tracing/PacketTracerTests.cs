@@ -116,7 +116,7 @@ public class PacketTracerTests
                 lanes[l] = xs[Math.Min(start + l, xs.Count - 1)];
             }
 
-            (TLanes sin, TLanes cos) = DetMath.SinCos(TLanes.Load(ref lanes[0]));
+            DetMath.SinCos(TLanes.Load(ref lanes[0]), out TLanes sin, out TLanes cos);
             TLanes.Store(sin, ref sins[0]);
             TLanes.Store(cos, ref coses[0]);
             for (int l = 0; l < LaneBits.Count; l++)
