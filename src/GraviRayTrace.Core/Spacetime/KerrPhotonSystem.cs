@@ -103,7 +103,8 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
         double u = y[U];
         double chi = y[Chi];
         (double sin, double cos) = DetMath.SinCos(chi);
-        double inverseSin2 = 1.0 / (sin * sin);
+        double inverseSin = 1.0 / sin;
+        double inverseSin2 = inverseSin * inverseSin;
 
         // Delta / r^2: zero on the horizons; the tracer stops before the outer one.
         double deltaOverR2 = _metric.DeltaOverR2(u);
@@ -111,7 +112,7 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
         dydt[U] = y[PU];
         dydt[PU] = u * (_c1 + (u * (_c2 + (u * _c3))));
         dydt[Chi] = y[PChi];
-        dydt[PChi] = Constants.PolarForce(sin, cos, inverseSin2);
+        dydt[PChi] = Constants.PolarForce(sin, cos, inverseSin, inverseSin2);
         double lambdaTwist = _lambda == 0 ? 0 : _lambda * inverseSin2;
         dydt[Phi] = (_a * u * (2 - (_aLambda * u)) / deltaOverR2) + lambdaTwist;
     }
@@ -153,9 +154,10 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
 
         double chi = y[Chi], pChi = y[PChi];
         (double sin, double cos) = DetMath.SinCos(chi);
-        double inverseSin2 = 1.0 / (sin * sin);
+        double inverseSin = 1.0 / sin;
+        double inverseSin2 = inverseSin * inverseSin;
         double theta = Constants.PolarPotential(cos, inverseSin2);
-        double dTheta = 2 * Constants.PolarForce(sin, cos, inverseSin2);
+        double dTheta = 2 * Constants.PolarForce(sin, cos, inverseSin, inverseSin2);
         double gPolar = (pChi * pChi) - theta;
         double normPolar2 = (dTheta * dTheta) + (4 * pChi * pChi);
         if (normPolar2 > 0 && double.IsFinite(gPolar) && double.IsFinite(normPolar2))

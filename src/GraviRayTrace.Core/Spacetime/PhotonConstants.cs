@@ -172,12 +172,17 @@ public readonly struct PhotonConstants
     /// </summary>
     /// <param name="sin">sin theta.</param>
     /// <param name="cos">cos theta.</param>
-    /// <param name="inverseSin2">1 / sin^2 theta.</param>
+    /// <param name="inverseSin">1 / sin theta.</param>
+    /// <param name="inverseSin2">1 / sin^2 theta, as the square of <paramref name="inverseSin"/>.</param>
     /// <returns>dp_theta / d lambda_M.</returns>
+    /// <remarks>
+    /// 1 / sin^3 as a product of the one reciprocal: a division is the dearest operation of the right-hand side (16
+    /// cycles a register on this Xeon, against 4 for a product), and one less changes the result by about an ulp.
+    /// </remarks>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public double PolarForce(double sin, double cos, double inverseSin2)
+    public double PolarForce(double sin, double cos, double inverseSin, double inverseSin2)
     {
-        double lambdaForce = Lambda2 == 0 ? 0 : Lambda2 * cos * inverseSin2 / sin;
+        double lambdaForce = Lambda2 == 0 ? 0 : Lambda2 * cos * inverseSin2 * inverseSin;
         return (-A2 * sin * cos) + lambdaForce;
     }
 

@@ -1139,19 +1139,20 @@ public static partial class RayTracer
         private static void Evaluate(VectorConstants<TLanes> c, in TLanes u, in TLanes pu, in TLanes chi, in TLanes pChi, out TLanes dpu, out TLanes dpChi, out TLanes dphi)
         {
             DetMath.SinCos(chi, out TLanes sin, out TLanes cos);
-            TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
+            TLanes inverseSin = TLanes.Create(1) / sin;
+            TLanes inverseSin2 = inverseSin * inverseSin;
             TLanes deltaOverR2 = (TLanes.Create(1) - (V(2) * u)) + ((c.MetricA2 * u) * u);
             dpu = u * (c.C1 + (u * (c.C2 + (u * c.C3))));
-            dpChi = PolarForce(c, sin, cos, inverseSin2);
+            dpChi = PolarForce(c, sin, cos, inverseSin, inverseSin2);
             TLanes lambdaTwist = TLanes.Select(c.LambdaZero, TLanes.Create(0), c.Lambda * inverseSin2);
             dphi = ((((c.A * u) * (V(2) - (c.ALambda * u))) / deltaOverR2)) + lambdaTwist;
         }
 
         /// <summary><see cref="PhotonConstants.PolarForce"/> on every lane.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        private static TLanes PolarForce(VectorConstants<TLanes> c, TLanes sin, TLanes cos, TLanes inverseSin2)
+        private static TLanes PolarForce(VectorConstants<TLanes> c, TLanes sin, TLanes cos, TLanes inverseSin, TLanes inverseSin2)
         {
-            TLanes lambdaForce = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), ((c.Lambda2 * cos) * inverseSin2) / sin);
+            TLanes lambdaForce = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), ((c.Lambda2 * cos) * inverseSin2) * inverseSin);
             return (((-c.A2) * sin) * cos) + lambdaForce;
         }
 
@@ -1172,11 +1173,12 @@ public static partial class RayTracer
             pu = TLanes.Select(radial, puNew, pu);
 
             DetMath.SinCos(chi, out TLanes sin, out TLanes cos);
-            TLanes inverseSin2 = TLanes.Create(1) / (sin * sin);
+            TLanes inverseSin = TLanes.Create(1) / sin;
+            TLanes inverseSin2 = inverseSin * inverseSin;
             TLanes c2 = cos * cos;
             TLanes lambdaTerm = TLanes.Select(c.Lambda2Zero, TLanes.Create(0), (c.Lambda2 * c2) * inverseSin2);
             TLanes theta = (c.Eta + (c.A2 * c2)) - lambdaTerm;
-            TLanes dTheta = V(2) * PolarForce(c, sin, cos, inverseSin2);
+            TLanes dTheta = V(2) * PolarForce(c, sin, cos, inverseSin, inverseSin2);
             TLanes gPolar = (pChi * pChi) - theta;
             TLanes normPolar2 = (dTheta * dTheta) + ((V(4) * pChi) * pChi);
             TLanes polar = TLanes.Greater(normPolar2, TLanes.Create(0)) & IsFinite(gPolar) & IsFinite(normPolar2);
