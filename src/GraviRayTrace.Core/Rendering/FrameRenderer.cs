@@ -202,20 +202,36 @@ public sealed class FrameRenderer
     /// threshold gets 2 x 2 supersampling (both pixels of such a pair are marked). Each row writes only its own marks,
     /// from reads of the finished Medium image, so rows run in parallel and the marks do not depend on the threads.
     /// </summary>
+    /// <remarks>
+    /// The roots <see cref="Rgb.PerceptualDifference"/> takes are taken for the row and its two neighbours
+    /// (<see cref="Rgb.Roots"/>, the same bits), not twice in each of the four comparisons: 9 square roots a pixel
+    /// instead of 24, which were about 2 % of a frame's profile.
+    /// </remarks>
     private readonly struct EdgeRows(Rgb[] pixels, bool[] marked, int w, int h, double threshold) : IRowOperation
     {
         public void Invoke(int y)
         {
+            Rgb[] roots = ArrayPool<Rgb>.Shared.Rent(3 * w);
+            int first = Math.Max(0, y - 1), last = Math.Min(h - 1, y + 1);
+            for (int i = 0; i < ((last - first + 1) * w); i++)
+            {
+                roots[i] = pixels[(first * w) + i].Roots();
+            }
+
+            // The row's roots and its neighbours', where they exist.
+            int at = (y - first) * w, above = at - w, below = at + w;
             int row = y * w;
             for (int x = 0; x < w; x++)
             {
-                Rgb c = pixels[row + x];
+                Rgb c = roots[at + x];
                 marked[row + x] =
-                    (x + 1 < w && c.PerceptualDifference(pixels[row + x + 1]) > threshold)
-                    || (x > 0 && pixels[row + x - 1].PerceptualDifference(c) > threshold)
-                    || (y + 1 < h && c.PerceptualDifference(pixels[row + w + x]) > threshold)
-                    || (y > 0 && pixels[row - w + x].PerceptualDifference(c) > threshold);
+                    (x + 1 < w && c.MaxDifference(roots[at + x + 1]) > threshold)
+                    || (x > 0 && roots[at + x - 1].MaxDifference(c) > threshold)
+                    || (y + 1 < h && c.MaxDifference(roots[below + x]) > threshold)
+                    || (y > 0 && roots[above + x].MaxDifference(c) > threshold);
             }
+
+            ArrayPool<Rgb>.Shared.Return(roots);
         }
     }
 

@@ -69,6 +69,14 @@ public readonly record struct Rgb(double R, double G, double B)
         Math.Abs(Root(R) - Root(other.R)),
         Math.Max(Math.Abs(Root(G) - Root(other.G)), Math.Abs(Root(B) - Root(other.B))));
 
+    /// <summary>
+    /// The channels' roots as <see cref="PerceptualDifference"/> takes them: a.PerceptualDifference(b) is
+    /// a.Roots().MaxDifference(b.Roots()), bit for bit, for a pass that compares each colour with several others
+    /// (a method, not a property: a record's ToString prints its properties, and this one is an Rgb too).
+    /// </summary>
+    /// <returns>(sqrt R, sqrt G, sqrt B), negative channels as 0.</returns>
+    public Rgb Roots() => new(Root(R), Root(G), Root(B));
+
     private static double Root(double c) => c > 0 ? Math.Sqrt(c) : 0;
 
     /// <summary>Gets a value indicating whether every channel is a finite number.</summary>

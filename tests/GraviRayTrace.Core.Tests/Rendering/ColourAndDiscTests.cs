@@ -100,4 +100,27 @@ public class ColourAndDiscTests
         Assert.True(new DiscPhysics(0.9, true).AngularVelocity(10) < 0);
         Assert.Equal(GraviRayTrace.Spacetime.Kerr.Isco(0.9, false), new DiscPhysics(0.9, true).Isco);
     }
+
+    [Fact]
+    public void TheRootsGiveThePerceptualDifferenceBitForBit()
+    {
+        // High's edge pass compares colours by their roots, taken once a pixel: it must mark exactly what
+        // PerceptualDifference marks, negative and zero channels (counted as 0) included.
+        var random = new Random(7);
+        double Channel() => random.Next(8) switch
+        {
+            0 => 0,
+            1 => -random.NextDouble(),
+            2 => random.NextDouble() * 1e-12,
+            _ => random.NextDouble() * 4,
+        };
+
+        for (int i = 0; i < 20000; i++)
+        {
+            var a = new Rgb(Channel(), Channel(), Channel());
+            var b = new Rgb(Channel(), Channel(), Channel());
+            Assert.Equal(BitConverter.DoubleToInt64Bits(a.PerceptualDifference(b)), BitConverter.DoubleToInt64Bits(a.Roots().MaxDifference(b.Roots())));
+            Assert.Equal(BitConverter.DoubleToInt64Bits(a.PerceptualDifference(b)), BitConverter.DoubleToInt64Bits(b.Roots().MaxDifference(a.Roots())));
+        }
+    }
 }
