@@ -24,6 +24,22 @@ public static partial class DetMath
     /// </remarks>
     [MethodImpl(MethodImplOptions.NoInlining)]
     internal static void SinCos<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
+        where TLanes : struct, ILanes<TLanes> =>
+        SinCosInline(x, out sin, out cos);
+
+    /// <summary>
+    /// <see cref="SinCos{TLanes}(in TLanes, out TLanes, out TLanes)"/> inlined into its caller: for the right-hand
+    /// side in two 512-bit registers, six evaluations a step, where the calls' own work (the masks kept across them,
+    /// which the callee's registers clobber, and the loads of results) held rays 1.05 to 1.08 times back. A caller with
+    /// more lane work of its own, or more registers a lane operation, takes the call instead: inlined there, the sine
+    /// used up the JIT's inlining budget and the caller's own lane operations became calls (half the speed).
+    /// </summary>
+    /// <typeparam name="TLanes">The register width.</typeparam>
+    /// <param name="x">Radians.</param>
+    /// <param name="sin">The sine of each lane.</param>
+    /// <param name="cos">The cosine of each lane.</param>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    internal static void SinCosInline<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
         where TLanes : struct, ILanes<TLanes>
     {
         TLanes ax = TLanes.Abs(x);
@@ -32,18 +48,33 @@ public static partial class DetMath
 
         // One side for every lane: the scalar code's |x| <= pi/4 branch is the reduced side with n = 0 (y0 = x,
         // y1 = 0 exactly), so the reduction gives those lanes its bits too.
-        SinCosReduced(x, out TLanes sinReduced, out TLanes cosReduced);
+        TLanes sinReduced, cosReduced;
+        if (typeof(TLanes) == typeof(Lanes128))
+        {
+            // Eight registers a lane operation: inlined here the reduction used up the JIT's inlining budget.
+            SinCosReducedCall(x, out sinReduced, out cosReduced);
+        }
+        else
+        {
+            SinCosReduced(x, out sinReduced, out cosReduced);
+        }
+
         TLanes nan = TLanes.Create(double.NaN);
         sin = TLanes.Select(reducible, TLanes.Select(tiny, x, sinReduced), nan);
         cos = TLanes.Select(reducible, TLanes.Select(tiny, TLanes.Create(1), cosReduced), nan);
     }
 
+    /// <summary><see cref="SinCosReduced{TLanes}(in TLanes, out TLanes, out TLanes)"/> as a call of its own.</summary>
+    [MethodImpl(MethodImplOptions.NoInlining)]
+    private static void SinCosReducedCall<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
+        where TLanes : struct, ILanes<TLanes> =>
+        SinCosReduced(x, out sin, out cos);
+
     /// <summary>
     /// The reduced side: x = n pi/2 + (y0 + y1), then the kernels and the quadrant's swap. The quadrant is n mod 4 (the
     /// scalar code's (long)n &amp; 3), here n - 4 floor(n / 4): every step exact for the whole numbers n can be.
     /// </summary>
-    /// <remarks>A method of its own, so that the JIT inlines every lane operation even with eight 128-bit registers.</remarks>
-    [MethodImpl(MethodImplOptions.NoInlining)]
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static void SinCosReduced<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
         where TLanes : struct, ILanes<TLanes>
     {

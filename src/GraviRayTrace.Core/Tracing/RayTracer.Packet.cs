@@ -1138,7 +1138,18 @@ public static partial class RayTracer
         [MethodImpl(MethodImplOptions.NoInlining)]
         private static void Evaluate(VectorConstants<TLanes> c, in TLanes u, in TLanes pu, in TLanes chi, in TLanes pChi, out TLanes dpu, out TLanes dpChi, out TLanes dphi)
         {
-            DetMath.SinCos(chi, out TLanes sin, out TLanes cos);
+            // The sine inlined where the JIT's inlining budget holds it with the rest (two registers a lane operation);
+            // with four, the evaluation's own lane operations became calls (half the speed), so those call it.
+            TLanes sin, cos;
+            if (typeof(TLanes) == typeof(Lanes512))
+            {
+                DetMath.SinCosInline(chi, out sin, out cos);
+            }
+            else
+            {
+                DetMath.SinCos(chi, out sin, out cos);
+            }
+
             TLanes inverseSin = TLanes.Create(1) / sin;
             TLanes inverseSin2 = inverseSin * inverseSin;
             TLanes deltaOverR2 = (TLanes.Create(1) - (V(2) * u)) + ((c.MetricA2 * u) * u);
