@@ -5,7 +5,6 @@ using System.Collections.Generic;
 using System.Diagnostics;
 using System.Linq;
 using System.Threading;
-using System.Threading.Tasks;
 using GraviRayTrace.Scenes;
 using GraviRayTrace.Tracing;
 
@@ -85,20 +84,19 @@ public sealed record RenderReport(long Rays, double RaysPerPixel, long Undetermi
 public sealed record Frame(int Width, int Height, Rgb[] Pixels, RenderReport Report);
 
 /// <summary>
-/// Renders a frame: every pixel's colour is a pure function of its rays, each stage of a quality mode
-/// finishes before the next starts, and stages are spread over all cores in tiles of rows handed out
-/// dynamically, so the image is bit-identical for any thread count.
+/// Renders a frame: every pixel's colour is a pure function of its rays, and each stage of a quality mode reads only
+/// rows of the stage before that are finished, rows handed out to all cores as they become ready
+/// (<see cref="RowPipeline"/>), so the image is bit-identical for any thread count.
 /// </summary>
 /// <remarks>
 /// A renderer holds only what a frame's rays share (camera, shader, trace bounds, made once); everything one
 /// render counts lives in a <see cref="Pass"/> made by that render, so rendering twice reports the same counts
-/// twice. Each stage is a <c>readonly struct</c> row operation run by <see cref="ForRows{TOperation}"/> (as
-/// ImageSharp's ParallelRowIterator does): no closure per block or per pixel.
+/// twice. Each stage is a <c>readonly struct</c> row operation (as ImageSharp's ParallelRowIterator has), boxed once
+/// a stage: no closure per row, block or pixel.
 /// </remarks>
 public sealed class FrameRenderer
 {
     private const int Block = 4;
-    private const int TileRows = 8;
     private const int MaxBadPixelsKept = 10;
 
     private readonly RenderSettings _settings;
@@ -147,10 +145,11 @@ public sealed class FrameRenderer
         var watch = Stopwatch.StartNew();
         int w = _settings.Width, h = _settings.Height;
         var pass = new Pass(this, new Rgb[w * h]);
+        RowPipeline pipeline;
         switch (_settings.Quality)
         {
             case QualityMode.UltraHigh:
-                ForRows(h, new SupersampleRows(pass, null, 4), new Stage(progress, 0, 1), cancel);
+                pipeline = new RowPipeline(new RowStage(new SupersampleRows(pass, null, 4), h, null, 1));
                 break;
             default:
                 // Weights: Low traces only the corners; Medium's fill and High's edges trace about as many again each.
@@ -158,18 +157,29 @@ public sealed class FrameRenderer
                 double fill = _settings.Quality == QualityMode.High ? 0.3 : 1 - corners;
                 int nx = (w + Block - 1) / Block, ny = (h + Block - 1) / Block;
                 var nodes = new Rgb[nx * ny];
-                ForRows(ny, new BlockCornerRows(pass, nodes, nx), new Stage(progress, 0, corners), cancel);
-                ForRows(ny, new BlockFillRows(pass, nodes, nx, ny, _settings.Quality != QualityMode.Low), new Stage(progress, corners, fill), cancel);
+
+                // A row of blocks reads its own corners and the next row's; a row's marks read the pixels of the rows
+                // beside it (so their blocks' fill), and its supersamples overwrite pixels the marks beside it read.
+                var cornerStage = new RowStage(new BlockCornerRows(pass, nodes, nx), ny, null, corners);
+                var fillStage = new RowStage(new BlockFillRows(pass, nodes, nx, ny, _settings.Quality != QualityMode.Low), ny, bj => Math.Min(bj + 1, ny - 1), fill);
                 if (_settings.Quality == QualityMode.High)
                 {
                     bool[] marked = new bool[w * h];
-                    ForRows(h, new EdgeRows(pass.Pixels, marked, w, h, _settings.Threshold), new Stage(null, 0, 0), cancel);
-                    ForRows(h, new SupersampleRows(pass, marked, 2), new Stage(progress, corners + fill, 1 - corners - fill), cancel);
+                    pipeline = new RowPipeline(
+                        cornerStage,
+                        fillStage,
+                        new RowStage(new EdgeRows(pass.Pixels, marked, w, h, _settings.Threshold), h, y => Math.Min((y + 1) / Block, ny - 1), 0),
+                        new RowStage(new SupersampleRows(pass, marked, 2), h, y => Math.Min(y + 1, h - 1), 1 - corners - fill));
+                }
+                else
+                {
+                    pipeline = new RowPipeline(cornerStage, fillStage);
                 }
 
                 break;
         }
 
+        pipeline.Run(RenderSettings.ResolveThreads(_settings.Threads), progress, cancel);
         BadPixel[] bad = pass.Bad.OrderBy(p => p.Y).ThenBy(p => p.X).Take(MaxBadPixelsKept).ToArray();
         var report = new RenderReport(pass.Rays, (double)pass.Rays / (w * (long)h), pass.Undetermined, watch.Elapsed, bad);
         return new Frame(w, h, pass.Pixels, report);
@@ -184,18 +194,6 @@ public sealed class FrameRenderer
         long rays = 0;
         return new Pass(this, []).Sample(x, y, ref rays);
     }
-
-    /// <summary>Runs a row operation over all rows in tiles of <see cref="TileRows"/>, on the settings' threads.</summary>
-    private void ForRows<TOperation>(int rows, TOperation operation, Stage stage, CancellationToken cancel)
-        where TOperation : struct, IRowOperation
-    {
-        int tiles = (rows + TileRows - 1) / TileRows;
-        var options = new ParallelOptions { MaxDegreeOfParallelism = RenderSettings.ResolveThreads(_settings.Threads), CancellationToken = cancel };
-        Parallel.For(0, tiles, options, new TileBody<TOperation>(operation, rows, tiles, stage).Invoke);
-    }
-
-    /// <summary>A stage's share of the progress: it runs from <paramref name="Start"/> to Start + Weight.</summary>
-    private readonly record struct Stage(Action<double>? Progress, double Start, double Weight);
 
     /// <summary>
     /// High's marks: every pixel that differs from a neighbour to its left, right, top or bottom by more than the
@@ -232,33 +230,6 @@ public sealed class FrameRenderer
             }
 
             ArrayPool<Rgb>.Shared.Return(roots);
-        }
-    }
-
-    /// <summary>One row of a stage.</summary>
-    private interface IRowOperation
-    {
-        void Invoke(int y);
-    }
-
-    /// <summary>Runs the rows of one tile; one instance per stage, its bound method the only delegate.</summary>
-    private sealed class TileBody<TOperation>(TOperation operation, int rows, int tiles, Stage stage)
-        where TOperation : struct, IRowOperation
-    {
-        private int _done;
-
-        public void Invoke(int tile)
-        {
-            int end = Math.Min(rows, (tile + 1) * TileRows);
-            for (int y = tile * TileRows; y < end; y++)
-            {
-                operation.Invoke(y);
-            }
-
-            if (stage.Progress is Action<double> progress)
-            {
-                progress(stage.Start + (stage.Weight * Interlocked.Increment(ref _done) / tiles));
-            }
         }
     }
 

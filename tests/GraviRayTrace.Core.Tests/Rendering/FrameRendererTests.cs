@@ -159,8 +159,11 @@ public class FrameRendererTests
         var scene = new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift | Effects.Beaming };
         Frame one = Render(scene, 36, 28, QualityMode.High, threads: 1);
         Frame two = Render(scene, 36, 28, QualityMode.High, threads: 2);
+        Frame seven = Render(scene, 36, 28, QualityMode.High, threads: 7);
         Assert.Equal(one.Pixels, two.Pixels);
+        Assert.Equal(one.Pixels, seven.Pixels);
         Assert.Equal(one.Report.Rays, two.Report.Rays);
+        Assert.Equal(one.Report.Rays, seven.Report.Rays);
     }
 
     [Fact]
