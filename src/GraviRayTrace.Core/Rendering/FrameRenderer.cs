@@ -202,8 +202,8 @@ public sealed class FrameRenderer
     /// </summary>
     /// <remarks>
     /// The roots <see cref="Rgb.PerceptualDifference"/> takes are taken for the row and its two neighbours
-    /// (<see cref="Rgb.Roots"/>, the same bits), not twice in each of the four comparisons: 9 square roots a pixel
-    /// instead of 24, which were about 2 % of a frame's profile.
+    /// (<see cref="Rgb.Roots(ReadOnlySpan{Rgb}, Span{Rgb})"/>, the same bits, in vectors), not twice in each of the four
+    /// comparisons: 9 square roots a pixel instead of 24, which were about 2 % of a frame's profile.
     /// </remarks>
     private readonly struct EdgeRows(Rgb[] pixels, bool[] marked, int w, int h, double threshold) : IRowOperation
     {
@@ -211,10 +211,8 @@ public sealed class FrameRenderer
         {
             Rgb[] roots = ArrayPool<Rgb>.Shared.Rent(3 * w);
             int first = Math.Max(0, y - 1), last = Math.Min(h - 1, y + 1);
-            for (int i = 0; i < ((last - first + 1) * w); i++)
-            {
-                roots[i] = pixels[(first * w) + i].Roots();
-            }
+            int count = (last - first + 1) * w;
+            Rgb.Roots(pixels.AsSpan(first * w, count), roots.AsSpan(0, count));
 
             // The row's roots and its neighbours', where they exist.
             int at = (y - first) * w, above = at - w, below = at + w;

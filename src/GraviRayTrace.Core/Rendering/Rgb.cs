@@ -1,5 +1,7 @@
 using System;
+using System.Numerics;
 using System.Runtime.CompilerServices;
+using System.Runtime.InteropServices;
 
 namespace GraviRayTrace.Rendering;
 
@@ -76,6 +78,38 @@ public readonly record struct Rgb(double R, double G, double B)
     /// </summary>
     /// <returns>(sqrt R, sqrt G, sqrt B), negative channels as 0.</returns>
     public Rgb Roots() => new(Root(R), Root(G), Root(B));
+
+    /// <summary>
+    /// <see cref="Roots()"/> of every colour of a span, in vectors where the machine has them: a square root is
+    /// correctly rounded in a vector as in a scalar, so each is <see cref="Roots()"/>'s, bit for bit.
+    /// </summary>
+    /// <param name="colours">The colours.</param>
+    /// <param name="roots">Their roots, as long as <paramref name="colours"/>.</param>
+    public static void Roots(ReadOnlySpan<Rgb> colours, Span<Rgb> roots)
+    {
+        if (roots.Length != colours.Length)
+        {
+            throw new ArgumentException("needs one root per colour", nameof(roots));
+        }
+
+        // A colour is three doubles in a row, so the channels of a span are one span of doubles.
+        ReadOnlySpan<double> channels = MemoryMarshal.Cast<Rgb, double>(colours);
+        Span<double> rooted = MemoryMarshal.Cast<Rgb, double>(roots);
+        int i = 0;
+        if (Vector.IsHardwareAccelerated)
+        {
+            for (; i <= channels.Length - Vector<double>.Count; i += Vector<double>.Count)
+            {
+                var c = new Vector<double>(channels[i..]);
+                Vector.ConditionalSelect(Vector.GreaterThan(c, Vector<double>.Zero), Vector.SquareRoot(c), Vector<double>.Zero).CopyTo(rooted[i..]);
+            }
+        }
+
+        for (; i < channels.Length; i++)
+        {
+            rooted[i] = Root(channels[i]);
+        }
+    }
 
     private static double Root(double c) => c > 0 ? Math.Sqrt(c) : 0;
 

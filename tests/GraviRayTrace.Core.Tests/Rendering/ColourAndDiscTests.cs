@@ -123,4 +123,41 @@ public class ColourAndDiscTests
             Assert.Equal(BitConverter.DoubleToInt64Bits(a.PerceptualDifference(b)), BitConverter.DoubleToInt64Bits(b.Roots().MaxDifference(a.Roots())));
         }
     }
+
+    [Fact]
+    public void TheRootsOfASpanAreEachColoursRootsBitForBit()
+    {
+        // The edge pass takes a row's roots in vectors: every length (the scalar tail too) and every kind of channel,
+        // NaN, infinities, negative zero and subnormals included, must give Roots()' bits.
+        var random = new Random(11);
+        double Channel() => random.Next(10) switch
+        {
+            0 => 0,
+            1 => -0.0,
+            2 => -random.NextDouble(),
+            3 => random.NextDouble() * 1e-310,
+            4 => double.NaN,
+            5 => random.Next(2) == 0 ? double.PositiveInfinity : double.NegativeInfinity,
+            _ => random.NextDouble() * 4,
+        };
+
+        for (int length = 0; length <= 41; length++)
+        {
+            var colours = new Rgb[length];
+            for (int i = 0; i < length; i++)
+            {
+                colours[i] = new Rgb(Channel(), Channel(), Channel());
+            }
+
+            var roots = new Rgb[length];
+            Rgb.Roots(colours, roots);
+            for (int i = 0; i < length; i++)
+            {
+                Rgb one = colours[i].Roots();
+                Assert.Equal(BitConverter.DoubleToInt64Bits(one.R), BitConverter.DoubleToInt64Bits(roots[i].R));
+                Assert.Equal(BitConverter.DoubleToInt64Bits(one.G), BitConverter.DoubleToInt64Bits(roots[i].G));
+                Assert.Equal(BitConverter.DoubleToInt64Bits(one.B), BitConverter.DoubleToInt64Bits(roots[i].B));
+            }
+        }
+    }
 }
