@@ -155,6 +155,21 @@ public ref struct CashKarpIntegrator<TSystem, TState>
         Evaluations++;
     }
 
+    /// <summary>f at <see cref="Proposed"/>. Costs one evaluation.</summary>
+    /// <param name="derivative">Receives f there.</param>
+    public void EvaluateProposed(ref TState derivative)
+    {
+        _system.Evaluate(in _yNew, ref derivative);
+        Evaluations++;
+    }
+
+    /// <summary>Replaces <see cref="Proposed"/> (with a state found between steps, such as an event's).</summary>
+    /// <param name="state">The state.</param>
+    public void Propose(in TState state)
+    {
+        _yNew = state;
+    }
+
     /// <summary>
     /// A starting step from the usual estimate (Hairer, Norsett and Wanner, Solving ODE I, II.4),
     /// in the same error norm as the step control. Costs one evaluation.

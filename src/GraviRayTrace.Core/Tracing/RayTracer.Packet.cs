@@ -709,10 +709,37 @@ public static partial class RayTracer
         private void LocateStep(int l, in TraceBounds bounds, double tolerance)
         {
             ref LaneRay lane = ref _lanes[l];
+            double tStep = lane.Search.T;
             if (lane.Search.Next(_yNew[lane.X][l] - lane.Target, _yNew[lane.P][l], out double t))
             {
                 Consider(t, true, lane.Locating, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
                 NextCandidate(l, bounds, tolerance);
+                return;
+            }
+
+            if (lane.Search.Newton)
+            {
+                // Locate's Euler finish, on the lane's numbers as the scalar loop has them.
+                KerrState y0 = default, f0 = default, y = default, f = default;
+                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                {
+                    y0[i] = _y[i][l];
+                    f0[i] = _dydt[i][l];
+                    y[i] = _yNew[i][l];
+                }
+
+                new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(y, ref f);
+                lane.Evaluations++;
+                if (EulerFinish(y0, f0, y, f, lane.P, tStep, t - tStep, tolerance, out KerrState located))
+                {
+                    for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+                    {
+                        _yNew[i][l] = located[i];
+                    }
+
+                    Consider(t, true, lane.Locating, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
+                    NextCandidate(l, bounds, tolerance);
+                }
             }
         }
 

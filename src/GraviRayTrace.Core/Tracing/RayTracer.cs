@@ -14,8 +14,9 @@ namespace GraviRayTrace.Tracing;
 /// <para>Stages, one function each: <see cref="Begin"/> sets up the integrator; <see cref="Advance"/> takes one
 /// adaptive Cash-Karp step of <see cref="KerrPhotonSystem"/>; <see cref="FirstEvent"/> checks the trial step for
 /// events, each located by Newton iteration on the step length from the state before it, to a thousandth of the
-/// tolerance (see <see cref="EventSearch"/>; each iterate is a full Cash-Karp step, the event function's derivative
-/// is its coordinate's own momentum, named by an <see cref="EventCoordinate"/>), never by stepping past it; <see cref="OnEvent"/> ends the ray or carries it on.</para>
+/// tolerance (see <see cref="EventSearch"/>; each iterate is a full Cash-Karp step, the last correction an Euler step
+/// where that is as close (<see cref="EulerFinish"/>), the event function's derivative is its coordinate's own
+/// momentum, named by an <see cref="EventCoordinate"/>), never by stepping past it; <see cref="OnEvent"/> ends the ray or carries it on.</para>
 /// <para>Events: escape (u = 0), horizon (r = r+ (1 + margin), or, in renders, the capture radius once the ray is proven
 /// to fall in: <see cref="TraceBounds.CaptureRadius"/>), equator crossing (χ = π/2: disc hit or
 /// mirror χ → π - χ and count), pole passage for lambda = 0 rays (χ = 0: reflect χ → -χ, φ += π; see
@@ -403,11 +404,71 @@ public static partial class RayTracer
         while (true)
         {
             integrator.StepExact(t);
+            double tStep = t;
             if (search.Next(integrator.Proposed[x] - target, integrator.Proposed[p], out t))
             {
                 return t;
             }
+
+            if (search.Newton)
+            {
+                KerrState derivative = default;
+                integrator.EvaluateProposed(ref derivative);
+                if (EulerFinish(integrator.State, integrator.Derivative, integrator.Proposed, derivative, p, tStep, t - tStep, tolerance, out KerrState located))
+                {
+                    integrator.Propose(located);
+                    return t;
+                }
+            }
         }
+    }
+
+    /// <summary>
+    /// The event's state one Euler step of Newton's correction <paramref name="delta"/> past a search's step, where
+    /// that lands as close to the event as the search asks (else false, and the search takes its next Cash-Karp step):
+    /// one evaluation instead of a step's five. Nearly every event needed a second step before (its first correction
+    /// 1e-8 to 1e-5 of the trial step, past the search's resolution, far inside Euler's reach).
+    /// </summary>
+    /// <remarks>
+    /// <para>Its error in component i: δ²/2 |y_i''| from the Euler step, with y'' taken as f's mean change over the
+    /// step, (f(t) - f(0)) / t; and |f_i| times Newton's own error in the time, δ²/2 |g''/g'|, where g' is the
+    /// coordinate's momentum and g'' that momentum's derivative, both known at t. Each must be at most
+    /// <see cref="EventSearch.ResolutionPerTolerance"/> of what the step control lets one step err by in that
+    /// component, tolerance x (1 + |y_i|).</para>
+    /// <para>The scalar tracer and a packet lane call it with the same numbers, so both give the same bits.</para>
+    /// </remarks>
+    /// <param name="y0">The committed state (the step's start).</param>
+    /// <param name="f0">f there.</param>
+    /// <param name="y">The state after the search's step.</param>
+    /// <param name="f">f there.</param>
+    /// <param name="momentum">The event coordinate's momentum component.</param>
+    /// <param name="t">The search's step.</param>
+    /// <param name="delta">Newton's correction to it.</param>
+    /// <param name="tolerance">The ray's tolerance.</param>
+    /// <param name="located">The event's state, when it returns true.</param>
+    /// <returns>Whether the Euler step is close enough.</returns>
+    internal static bool EulerFinish(in KerrState y0, in KerrState f0, in KerrState y, in KerrState f, int momentum, double t, double delta, double tolerance, out KerrState located)
+    {
+        located = y;
+        double delta2 = 0.5 * delta * delta;
+        double timeError = delta2 * Math.Abs(f[momentum] / y[momentum]);
+        if (!(t > 0) || !double.IsFinite(timeError))
+        {
+            return false;
+        }
+
+        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+        {
+            double error = (delta2 * Math.Abs(f[i] - f0[i]) / t) + (timeError * Math.Abs(f[i]));
+            if (!(error <= EventSearch.ResolutionPerTolerance * tolerance * (1 + Math.Abs(y[i]))))
+            {
+                return false;
+            }
+
+            located[i] = y[i] + (delta * f[i]);
+        }
+
+        return true;
     }
 
     /// <summary>
@@ -421,9 +482,11 @@ public static partial class RayTracer
     /// needs one or two steps instead of four.</para>
     /// <para>The search ends when Newton's correction is below <see cref="ResolutionPerTolerance"/> times the
     /// tolerance times the trial step (or below the resolution of t, which rules at tight tolerances), and the event
-    /// is the last step taken: its state is in the proposal, so it is committed as it stands. The error that leaves
-    /// in the state is the correction times the state's rate, a thousandth of what the step itself may err by; the
-    /// event handlers set or reflect the located component exactly, so they need no particular side of the root.</para>
+    /// is the last step taken: its state is in the proposal, so it is committed as it stands (where Newton's correction
+    /// is small enough, <see cref="EulerFinish"/> takes it as an Euler step instead of a further Cash-Karp step). The
+    /// error that leaves in the state is the correction times the state's rate, a thousandth of what the step itself
+    /// may err by; the event handlers set or reflect the located component exactly, so they need no particular side of
+    /// the root.</para>
     /// <para>Invariant: g has the sign of gLo at lo and the other sign at hi (the bracket from the trial step).</para>
     /// </remarks>
     private struct EventSearch
@@ -440,6 +503,9 @@ public static partial class RayTracer
 
         /// <summary>Gets the step the search tries next (after a <see cref="Begin"/> or <see cref="Next"/> that returned false).</summary>
         public readonly double T => _t;
+
+        /// <summary>Gets a value indicating whether the last <see cref="Next"/> that returned false took Newton's step (not a bisection).</summary>
+        public bool Newton { readonly get; private set; }
 
         /// <summary>Starts the search from the trial step's two ends.</summary>
         /// <param name="gLo">Coordinate minus target at the committed state.</param>
@@ -491,7 +557,8 @@ public static partial class RayTracer
             }
 
             double next = t - (g / slope);
-            if (!(next > _lo && next < _hi))
+            Newton = next > _lo && next < _hi;
+            if (!Newton)
             {
                 next = 0.5 * (_lo + _hi);
             }

@@ -1,5 +1,7 @@
+using GraviRayTrace.Numerics;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
+using GraviRayTrace.Spacetime;
 using GraviRayTrace.Tracing;
 using Xunit;
 
@@ -8,13 +10,14 @@ namespace GraviRayTrace.Tests.Tracing;
 public class EventLocationTests
 {
     [Fact]
-    public void AnEventCostsAboutTwoCashKarpStepsBeyondItsTrial()
+    public void AnEventCostsOneCashKarpStepAndOneEvaluationBeyondItsTrial()
     {
         // Sky rays of a 2015-path frame, each ending in an escape after its equator crossings. Every right-hand side not
         // spent on accepted steps (six each), rejected trials (five), the start (two) or a crossing's refresh (one) went
-        // to locating events, five per Cash-Karp step: the trial that found the event, and the search's steps but the
-        // committed last. Started from the secant and run to full precision, then stepped to once more, this was 4.7
-        // steps per event; from the Hermite root and ended at a thousandth of the tolerance, 2.3.
+        // to locating events, counted here in Cash-Karp steps of five: the trial that found the event, and the search's
+        // steps but the committed last. Started from the secant and run to full precision, then stepped to once more,
+        // this was 4.7 steps per event; from the Hermite root and ended at a thousandth of the tolerance, 2.3; with
+        // Newton's last correction taken as an Euler step (one evaluation) where that is as close, 1.2.
         SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 4648, 25);
         var camera = new Camera(scene, 1600, 1200);
         TraceSettings settings = camera.Settings;
@@ -38,6 +41,37 @@ public class EventLocationTests
 
         Assert.True(events >= 60, $"only {events} events");
         double stepsPerEvent = locating / 5.0 / events;
-        Assert.True(stepsPerEvent <= 3, $"{stepsPerEvent:F2} Cash-Karp steps per event");
+        Assert.True(stepsPerEvent <= 1.5, $"{stepsPerEvent:F2} Cash-Karp steps per event");
+    }
+
+    [Fact]
+    public void NewtonsLastCorrectionIsAnEulerStepOnlyWhereThatIsAsCloseAsTheSearchAsks()
+    {
+        // A sky ray's first step, and the state a fifth of the way along it: f's change over the fifth sets the Euler
+        // step's error, which grows with the correction squared.
+        var camera = new Camera(new SceneDescription(), 640, 480);
+        RayStart start = camera.RayThrough(100.5, 200.5).Start;
+        var system = new KerrPhotonSystem(start.Constants);
+        var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(system, new StepControl(1e-9, 1e-9, TraceSettings.MinStep, TraceSettings.MaxStep));
+        integrator.Reset(start.State);
+        double t = integrator.InitialStep() / 5;
+        integrator.StepExact(t);
+        KerrState y = integrator.Proposed, f = default;
+        system.Evaluate(y, ref f);
+
+        // A correction a millionth of the step: the located state is y + delta f, bit for bit.
+        double small = 1e-6 * t;
+        Assert.True(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, small, 1e-9, out KerrState located));
+        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+        {
+            Assert.Equal(y[i] + (small * f[i]), located[i]);
+        }
+
+        // A hundredth of the step: the Euler step would err by far more than a thousandth of the tolerance.
+        Assert.False(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-2 * t, 1e-9, out _));
+
+        // At a looser tolerance the same correction may be taken: the bound follows the tolerance.
+        Assert.True(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-4 * t, 1e-5, out _));
+        Assert.False(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-4 * t, 1e-12, out _));
     }
 }
