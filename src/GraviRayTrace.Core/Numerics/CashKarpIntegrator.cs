@@ -59,6 +59,8 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     private TState _k6;
     private TState _tmp;
     private readonly StepControl _control;
+    private double _hAccepted;
+    private double _rootAccepted;
 
     /// <summary>Creates an integrator; all its storage is inside it (on the caller's stack).</summary>
     /// <param name="system">The system (copied; it is a struct).</param>
@@ -103,6 +105,17 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     /// <summary>Gets the largest invariant violation corrected at any commit (see <see cref="IOdeSystem{TState}.Project"/>).</summary>
     public double MaxProjection { readonly get; private set; }
 
+    /// <summary>
+    /// Gets or sets whether an accepted step's growth is also capped by the error's trend (<see cref="StepControl.PredictiveGrowth"/>).
+    /// </summary>
+    public bool Predictive { readonly get; set; }
+
+    /// <summary>
+    /// Gets the last accepted trial step and its error norm's <see cref="StepControl.PredictiveRoot"/> (0 before the
+    /// first), for the predictive cap; kept only while <see cref="Predictive"/>.
+    /// </summary>
+    public readonly (double Step, double Root) LastAccepted => (_hAccepted, _rootAccepted);
+
     /// <summary>Gets the system, so a caller can read its constants.</summary>
     public readonly TSystem System => _system;
 
@@ -126,8 +139,11 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     /// <param name="accepted">Accepted steps so far.</param>
     /// <param name="rejected">Rejected steps so far.</param>
     /// <param name="maxProjection">The largest projection so far.</param>
-    internal void Restore(in TState y, in TState dydt, in TState proposed, long evaluations, int accepted, int rejected, double maxProjection)
+    /// <param name="lastAccepted">The last accepted trial step and its root (see <see cref="LastAccepted"/>).</param>
+    internal void Restore(in TState y, in TState dydt, in TState proposed, long evaluations, int accepted, int rejected, double maxProjection, (double Step, double Root) lastAccepted)
     {
+        _hAccepted = lastAccepted.Step;
+        _rootAccepted = lastAccepted.Root;
         _y = y;
         _dydt = dydt;
         _yNew = proposed;
@@ -232,7 +248,18 @@ public ref struct CashKarpIntegrator<TSystem, TState>
             if (err <= 1.0)
             {
                 hTaken = hTry;
-                h = hTry * StepControl.Growth(err);
+                if (!Predictive)
+                {
+                    h = hTry * StepControl.Growth(err);
+                    return true;
+                }
+
+                // One root for both factors: where the plain factor takes it, it is the same fixed root.
+                double root = StepControl.PredictiveRoot(err);
+                double growth = StepControl.PredictiveGrowth(StepControl.Growth(err, StepControl.Safety * root), hTry, _hAccepted, root, _rootAccepted);
+                _hAccepted = hTry;
+                _rootAccepted = root;
+                h = hTry * growth;
                 return true;
             }
 

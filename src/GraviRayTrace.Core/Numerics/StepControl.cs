@@ -93,6 +93,46 @@ public readonly record struct StepControl
         : err >= NoGrowthError ? 1.0
         : Math.Min(MaxGrowth, Math.Max(1.0, safetyTimesRoot));
 
+    /// <summary>The least an accepted step may shrink to by <see cref="PredictiveGrowth"/>.</summary>
+    public const double MinPredictiveGrowth = 0.2;
+
+    /// <summary>
+    /// err^(-1/5) as <see cref="PredictiveGrowth"/> takes it: the fixed root (<see cref="DetMath.InverseFifthRootFixed(double)"/>,
+    /// the same bits as <see cref="Growth(double)"/>'s) where its range holds err, else 0 (no root: the cap is left out).
+    /// </summary>
+    /// <param name="err">An accepted step's error norm.</param>
+    /// <returns>err^(-1/5), or 0.</returns>
+    public static double PredictiveRoot(double err) =>
+        err >= DetMath.FixedRootLeast && err <= DetMath.FixedRootMost ? DetMath.InverseFifthRootFixed(err) : 0;
+
+    /// <summary>
+    /// <see cref="Growth(double)"/>'s factor capped by the error's trend (Gustafsson's predictive control, Hairer and
+    /// Wanner, Solving ODE II, IV.8): Safety (h_n / h_n-1) err_n^(-1/5) (err_n-1 / err_n)^(1/5), at least
+    /// <see cref="MinPredictiveGrowth"/>. Where the error per unit step grows along a ray (a sky ray falling toward its
+    /// periapsis: it doubles from one step to the next), the plain factor proposes a step just too long, and one trial
+    /// in four was rejected.
+    /// </summary>
+    /// <remarks>
+    /// The cap is Safety h_n r_n² / (h_n-1 r_n-1) with r = err^(-1/5) (<see cref="PredictiveRoot"/>), the roots each
+    /// step takes anyway: one division and no root of its own.
+    /// </remarks>
+    /// <param name="growth">The plain factor.</param>
+    /// <param name="h">The accepted step.</param>
+    /// <param name="hPrevious">The accepted step before it, 0 for none.</param>
+    /// <param name="root">Its error norm's <see cref="PredictiveRoot"/>.</param>
+    /// <param name="rootPrevious">That of the step before, 0 for none.</param>
+    /// <returns>The factor.</returns>
+    public static double PredictiveGrowth(double growth, double h, double hPrevious, double root, double rootPrevious)
+    {
+        if (!(hPrevious > 0) || !(root > 0) || !(rootPrevious > 0))
+        {
+            return growth;
+        }
+
+        double predicted = (Safety * (h * (root * root))) / (hPrevious * rootPrevious);
+        return Math.Max(MinPredictiveGrowth, Math.Min(growth, predicted));
+    }
+
     /// <summary>Whether <see cref="Growth(double)"/> needs the root for this error norm (the clamp does not decide).</summary>
     /// <param name="err">The accepted step's error norm.</param>
     /// <returns>True strictly between <see cref="FullGrowthError"/> and <see cref="NoGrowthError"/>.</returns>

@@ -374,6 +374,13 @@ public static partial class RayTracer
         private LaneDoubles _tolerance;
         private LaneDoubles _growth;
 
+        // CashKarpIntegrator.Predictive and LastAccepted, per lane (all bits set: predictive), and the trial's
+        // StepControl.PredictiveRoot (0 where not taken).
+        private LaneDoubles _predictive;
+        private LaneDoubles _hAccepted;
+        private LaneDoubles _rootAccepted;
+        private LaneDoubles _root;
+
         // The scalar loop's per-ray numbers for the common paths, held per lane here (Classify and CommitMarked update
         // them on whole packets; ToLane and FromLane copy them to and from a lane's LaneRay around its scalar code).
         // Modes are LaneMode's values, counts whole numbers, masks all bits or none.
@@ -498,7 +505,15 @@ public static partial class RayTracer
                 double hTry = lane.HTry;
                 // StepControl.Growth, with the root (where the clamp does not decide) from the packet's.
                 double root = StepControl.RootNeeded(err) ? _growth[l] : double.NaN;
-                lane.H = hTry * StepControl.Growth(err, root);
+                double growth = StepControl.Growth(err, root);
+                if (_predictive[l] != 0)
+                {
+                    growth = StepControl.PredictiveGrowth(growth, hTry, _hAccepted[l], _root[l], _rootAccepted[l]);
+                    _hAccepted[l] = hTry;
+                    _rootAccepted[l] = _root[l];
+                }
+
+                lane.H = hTry * growth;
                 lane.HTaken = hTry;
                 lane.Mode = LaneMode.Idle;
                 if (_yNew[KerrPhotonSystem.Chi][l] < 0 && !lane.Progress.ThroughPoles)
@@ -583,6 +598,15 @@ public static partial class RayTracer
             TLanes clamped = TLanes.Min(V(StepControl.MaxGrowth), TLanes.Max(V(1), Load<TLanes>(ref _growth)));
             TLanes growth = TLanes.Select(TLanes.LessOrEqual(err, V(StepControl.FullGrowthError)), V(StepControl.MaxGrowth), TLanes.Select(TLanes.Less(err, V(StepControl.NoGrowthError)), clamped, V(1)));
 
+            // StepControl.PredictiveGrowth for the lanes that have it, from the roots Proposal took.
+            TLanes hPrevious = Load<TLanes>(ref _hAccepted), rootPrevious = Load<TLanes>(ref _rootAccepted), root = Load<TLanes>(ref _root);
+            TLanes predicting = Load<TLanes>(ref _predictive) & TLanes.Greater(hPrevious, V(0)) & TLanes.Greater(root, V(0)) & TLanes.Greater(rootPrevious, V(0));
+            if (!TLanes.All(~(predicting & trying & acceptable)))
+            {
+                TLanes predicted = (V(StepControl.Safety) * (h * (root * root))) / (hPrevious * rootPrevious);
+                growth = TLanes.Select(predicting, TLanes.Max(V(StepControl.MinPredictiveGrowth), TLanes.Min(growth, predicted)), growth);
+            }
+
             TLanes u0 = Load<TLanes>(ref _y[KerrPhotonSystem.U]), u1 = Load<TLanes>(ref _yNew[KerrPhotonSystem.U]), chi1 = Load<TLanes>(ref _yNew[KerrPhotonSystem.Chi]);
             TLanes throughPoles = Load<TLanes>(ref _throughPoles);
             TLanes pastPole = TLanes.Less(chi1, V(0));
@@ -602,6 +626,8 @@ public static partial class RayTracer
 
             Store(TLanes.Select(accept, h * growth, Load<TLanes>(ref _h)), ref _h);
             Store(TLanes.Select(accept, h, Load<TLanes>(ref _hTaken)), ref _hTaken);
+            Store(TLanes.Select(accept, h, hPrevious), ref _hAccepted);
+            Store(TLanes.Select(accept, root, rootPrevious), ref _rootAccepted);
             Store(TLanes.Select(accept, V((int)LaneMode.Idle), Load<TLanes>(ref _mode)), ref _mode);
             Store(accept, ref _commit);
             Store(Load<TLanes>(ref _rejected) + TLanes.Select(reject, V(1), V(0)), ref _rejected);
@@ -789,6 +815,9 @@ public static partial class RayTracer
                 _notEquatorial[l] = ray.Equatorial ? 0 : AllBits;
                 _throughPoles[l] = ray.ThroughPoles ? AllBits : 0;
                 _discEdges[l] = ray.Equatorial && bounds.HasDisc ? AllBits : 0;
+                _predictive[l] = StaysOutside(start) ? AllBits : 0;
+                _hAccepted[l] = 0;
+                _rootAccepted[l] = 0;
                 return true;
             }
 
@@ -927,7 +956,8 @@ public static partial class RayTracer
                 proposed[i] = _yNew[i][l];
             }
 
-            integrator.Restore(y, dydt, proposed, lane.Evaluations, lane.Accepted, lane.Rejected, lane.MaxProjection);
+            integrator.Restore(y, dydt, proposed, lane.Evaluations, lane.Accepted, lane.Rejected, lane.MaxProjection, (_hAccepted[l], _rootAccepted[l]));
+            integrator.Predictive = _predictive[l] != 0;
             return integrator;
         }
 
@@ -1082,9 +1112,18 @@ public static partial class RayTracer
             // TryAdvance's growth factor, Safety * err^(-1/5), for the lanes where StepControl.Growth takes the root
             // (read only for those; the others take the root of 1, to stay in the root's range).
             TLanes band = TLanes.Greater(norm, V(StepControl.FullGrowthError)) & TLanes.Less(norm, V(StepControl.NoGrowthError)); // RootNeeded
-            if (!TLanes.All(~band))
+            // StepControl.PredictiveRoot for the predictive lanes that may be accepted (the same root where both take it).
+            TLanes predictive = Load<TLanes>(ref _predictive) & TLanes.LessOrEqual(V(DetMath.FixedRootLeast), norm) & TLanes.LessOrEqual(norm, V(1));
+            TLanes rooted = band | predictive;
+            if (!TLanes.All(~rooted))
             {
-                Store(V(StepControl.Safety) * DetMath.InverseFifthRootFixed(TLanes.Select(band, norm, V(1))), ref _growth);
+                TLanes root = DetMath.InverseFifthRootFixed(TLanes.Select(rooted, norm, V(1)));
+                Store(V(StepControl.Safety) * root, ref _growth);
+                Store(TLanes.Select(predictive, root, V(0)), ref _root);
+            }
+            else
+            {
+                Store(V(0), ref _root);
             }
         }
 

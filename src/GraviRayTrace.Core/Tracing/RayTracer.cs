@@ -24,6 +24,10 @@ namespace GraviRayTrace.Tracing;
 /// A step is capped at an eighth of the exact Mino-time polar period
 /// (<see cref="PhotonConstants.MinoPolarPeriod"/>): crossings are half a period apart, so no step can
 /// hold two of them, however close to the equator the polar turning point lies.</para>
+/// <para>Step control: the plain factor, capped by the error's trend (Gustafsson's predictive control,
+/// <see cref="StepControl.PredictiveGrowth"/>) on the rays proven to stay outside <see cref="PredictiveRadius"/>
+/// (<see cref="StaysOutside"/>): their rejections fell from about 6 to 2 a ray, with landing errors within the measured
+/// bounds; the near-critical rays, whose errors the cap let add up, keep the plain factor.</para>
 /// <para>Nothing here allocates: the state and the integrator's stages are fixed-size values on the stack.</para>
 /// </remarks>
 public static partial class RayTracer
@@ -91,6 +95,7 @@ public static partial class RayTracer
         RayStart traced = ThroughThePole(start, out double poleTurn);
         var ray = new RayProgress(traced, bounds, poleTurn, settings.ToleranceFor(start));
         var integrator = Begin(traced, bounds, ray.Tolerance);
+        integrator.Predictive = StaysOutside(traced);
         Report(ref observer, integrator.State, ray.South, ray.Mino);
 
         if (ray.Equatorial && bounds.HasDisc && bounds.InDisc(1 / traced.State[KerrPhotonSystem.U]))
@@ -182,6 +187,28 @@ public static partial class RayTracer
         var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(system, control);
         integrator.Reset(start.State);
         return integrator;
+    }
+
+    /// <summary>The radius, M, outside which a ray proven to stay there gets the predictive step control.</summary>
+    public const double PredictiveRadius = 10;
+
+    /// <summary>
+    /// Whether a ray is proven to stay outside <see cref="PredictiveRadius"/>, and so gets the predictive step control
+    /// (<see cref="CashKarpIntegrator{TSystem, TState}.Predictive"/>): it starts outside, U(u) &gt; 0 from its start out
+    /// to infinity (so it does not turn outward of its start), and U &lt; 0 at the radius (so it turns before it).
+    /// </summary>
+    /// <remarks>
+    /// The rays it leaves out are those that come close: among them every near-critical ray, whose errors the plain
+    /// control's rejections kept from adding up (with the predictive control everywhere, rays 1e-7 outside Bardeen's
+    /// curve erred by 80 to 90 times the tolerance, against 19 to 22; README).
+    /// </remarks>
+    /// <param name="start">The ray's start.</param>
+    /// <returns>True when proven.</returns>
+    internal static bool StaysOutside(in RayStart start)
+    {
+        double u0 = start.State[KerrPhotonSystem.U], uLimit = 1 / PredictiveRadius;
+        PhotonConstants c = start.Constants;
+        return u0 >= 0 && u0 < uLimit && c.RadialPotential(uLimit) < 0 && c.RadialPotentialPositive(0, u0);
     }
 
     /// <summary>
