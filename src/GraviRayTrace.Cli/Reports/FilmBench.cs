@@ -35,7 +35,7 @@ public static class FilmBench
         return Enumerable.Range(0, count).Select(i => count == 1 ? 0 : (int)Math.Round((frameCount - 1) * (double)i / (count - 1))).Distinct().ToArray();
     }
 
-    /// <summary>Renders and times the sample.</summary>
+    /// <summary>Renders and times the sample, after one untimed frame at a quarter of the size (the runtime's warm-up).</summary>
     /// <param name="job">The film.</param>
     /// <param name="frames">The frames.</param>
     /// <param name="threads">Threads (0: all cores).</param>
@@ -51,6 +51,17 @@ public static class FilmBench
         ArgumentNullException.ThrowIfNull(textures);
         ArgumentNullException.ThrowIfNull(done);
         var rows = new List<FilmBenchRow>();
+        if (frames.Count > 0)
+        {
+            // One untimed frame first, at a quarter of the size: a worker renders its frames in one process, so the
+            // runtime's warm-up (the JIT's tiering; about a fifth of a second on the cold process's first frame) is
+            // paid once a film, not once a frame, and the projection should not charge it to every frame.
+            (SceneDescription scene, RenderSettings settings) = job.Frame(frames[0], threads);
+            (Texture? sky, Texture? disc) = textures(scene);
+            var small = settings with { Width = Math.Max(1, settings.Width / 4), Height = Math.Max(1, settings.Height / 4), Packets = packets };
+            new FrameRenderer(tolerance is double t ? scene with { Tolerance = t } : scene, small, sky, disc).Render();
+        }
+
         foreach (int frame in frames)
         {
             (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
@@ -105,7 +116,7 @@ public static class FilmBench
         double mean = rows.Average(r => r.Seconds);
         var text = new StringBuilder();
         text.Append(CultureInfo.InvariantCulture, $"Film bench: {Path.GetFileName(job.Path)} ({job.Generator.Name}), {job.Render.Width} x {job.Render.Height} {job.Render.Quality}, tolerance {(tolerance is double t ? t.ToString("0e0", CultureInfo.InvariantCulture) : job.BaseScene.Tolerance is double own ? own.ToString("0e0", CultureInfo.InvariantCulture) + " (the film's)" : "from each frame's pixels")}, {(threads == 0 ? Environment.ProcessorCount : threads)} threads\n");
-        text.Append(CultureInfo.InvariantCulture, $"Machine: {Machine()}\nPackets: {packets}\n\n");
+        text.Append(CultureInfo.InvariantCulture, $"Machine: {Machine()}\nPackets: {packets}\nEach frame timed alone (render only), after one untimed frame at a quarter of the size (the runtime's warm-up, which a worker pays once)\n\n");
         text.Append("| frame | r | tolerance | seconds | rays | rays/s | undetermined |\n|---|---|---|---|---|---|---|\n");
         foreach (FilmBenchRow r in rows)
         {

@@ -67,6 +67,7 @@ public sealed class BenchAndPlotCommandTests : IDisposable
         Assert.Contains("| 2840 |", run.Output, StringComparison.Ordinal);
         Assert.Contains("| 5681 | 25.1 |", run.Output, StringComparison.Ordinal);
         Assert.Contains($"{Environment.ProcessorCount} cores", run.Output, StringComparison.Ordinal);
+        Assert.Contains("after one untimed frame at a quarter of the size", run.Output, StringComparison.Ordinal);
         Assert.Matches(@"Mean \d+\.\d\d s per frame over 3 frames: the film's 5682 frames would take \d+\.\d hours", run.Output);
         Assert.Equal(run.Output[run.Output.IndexOf("Film bench", StringComparison.Ordinal)..].Replace("\r", string.Empty, StringComparison.Ordinal), File.ReadAllText(report));
         Assert.False(Directory.Exists(Path.Combine(_folder, "frames")), "the bench wrote frames");
