@@ -110,12 +110,6 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     /// </summary>
     public bool Predictive { readonly get; set; }
 
-    /// <summary>
-    /// Gets the last accepted trial step and its error norm's <see cref="StepControl.PredictiveRoot"/> (0 before the
-    /// first), for the predictive cap; kept only while <see cref="Predictive"/>.
-    /// </summary>
-    public readonly (double Step, double Root) LastAccepted => (_hAccepted, _rootAccepted);
-
     /// <summary>Gets the system, so a caller can read its constants.</summary>
     public readonly TSystem System => _system;
 
@@ -123,6 +117,9 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     /// <param name="y0">The start state.</param>
     public void Reset(in TState y0)
     {
+        // A new start has no step history for the predictive cap.
+        _hAccepted = 0;
+        _rootAccepted = 0;
         _y = y0;
         _system.Evaluate(in _y, ref _dydt);
         Evaluations++;
@@ -139,7 +136,10 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     /// <param name="accepted">Accepted steps so far.</param>
     /// <param name="rejected">Rejected steps so far.</param>
     /// <param name="maxProjection">The largest projection so far.</param>
-    /// <param name="lastAccepted">The last accepted trial step and its root (see <see cref="LastAccepted"/>).</param>
+    /// <param name="lastAccepted">
+    /// The last accepted trial step and its error norm's <see cref="StepControl.PredictiveRoot"/> (0 for none), which the
+    /// predictive cap reads.
+    /// </param>
     internal void Restore(in TState y, in TState dydt, in TState proposed, long evaluations, int accepted, int rejected, double maxProjection, (double Step, double Root) lastAccepted)
     {
         _hAccepted = lastAccepted.Step;

@@ -115,12 +115,7 @@ internal sealed class RowPipeline
             }
             catch (Exception e)
             {
-                lock (_gate)
-                {
-                    _failure ??= ExceptionDispatchInfo.Capture(e);
-                    Monitor.PulseAll(_gate);
-                }
-
+                Fail(e);
                 return;
             }
 
@@ -142,7 +137,26 @@ internal sealed class RowPipeline
                 }
             }
 
-            progress?.Invoke(fraction);
+            try
+            {
+                progress?.Invoke(fraction);
+            }
+            catch (Exception e)
+            {
+                // The caller's callback fails as a row would: on a helper thread it must not escape the thread.
+                Fail(e);
+                return;
+            }
+        }
+    }
+
+    /// <summary>Keeps the first failure and ends every thread's loop (each returns at its next claim).</summary>
+    private void Fail(Exception e)
+    {
+        lock (_gate)
+        {
+            _failure ??= ExceptionDispatchInfo.Capture(e);
+            Monitor.PulseAll(_gate);
         }
     }
 

@@ -374,8 +374,8 @@ public static partial class RayTracer
         private LaneDoubles _tolerance;
         private LaneDoubles _growth;
 
-        // CashKarpIntegrator.Predictive and LastAccepted, per lane (all bits set: predictive), and the trial's
-        // StepControl.PredictiveRoot (0 where not taken).
+        // CashKarpIntegrator.Predictive and its last accepted step and root, per lane (all bits set: predictive), and
+        // the trial's StepControl.PredictiveRoot (0 where not taken).
         private LaneDoubles _predictive;
         private LaneDoubles _hAccepted;
         private LaneDoubles _rootAccepted;

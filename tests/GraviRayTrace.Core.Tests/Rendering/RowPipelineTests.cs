@@ -56,6 +56,23 @@ public class RowPipelineTests
     }
 
     [Fact]
+    public void AFailingProgressCallbackIsRethrownOnTheCallersThreadNotLostOnAHelper()
+    {
+        // Called from any thread: on a helper an escaping exception would end the process.
+        var pipeline = new RowPipeline(new RowStage(new Throwing(-1), 200, null, 1));
+        int calls = 0;
+        void Progress(double fraction)
+        {
+            if (Interlocked.Increment(ref calls) == 50)
+            {
+                throw new FormatException("progress");
+            }
+        }
+
+        Assert.Throws<FormatException>(() => pipeline.Run(4, Progress, CancellationToken.None));
+    }
+
+    [Fact]
     public void CancellingStopsTheRunWithOperationCanceled()
     {
         using var cancel = new CancellationTokenSource();
