@@ -193,6 +193,9 @@ public static partial class RayTracer
         public double TEvent;
         public bool InProposal;
 
+        // Whether the trial that met the event was aimed at infinity (EscapeAim), for FirstEvent's escape.
+        public bool Aimed;
+
         // Locate's search for the event being located (it holds the step to try next).
         public EventKind Locating;
         public int X;
@@ -381,6 +384,9 @@ public static partial class RayTracer
         private LaneDoubles _rootAccepted;
         private LaneDoubles _root;
 
+        // The trial's aim at infinity (EscapeAim; infinity where not aimed).
+        private LaneDoubles _aim;
+
         // The scalar loop's per-ray numbers for the common paths, held per lane here (Classify and CommitMarked update
         // them on whole packets; ToLane and FromLane copy them to and from a lane's LaneRay around its scalar code).
         // Modes are LaneMode's values, counts whole numbers, masks all bits or none.
@@ -447,7 +453,15 @@ public static partial class RayTracer
                     FromLane(l);
                 }
 
-                BeginTrials();
+                // The trials that would reach infinity, aimed just past it (the scalar loop's EscapeAim on the lanes its
+                // first test leaves).
+                for (uint outgoing = BeginTrials(); outgoing != 0; outgoing &= outgoing - 1)
+                {
+                    int l = BitOperations.TrailingZeroCount(outgoing);
+                    double aim = EscapeAim(_y[KerrPhotonSystem.U][l], _y[KerrPhotonSystem.PU][l], _dydt[KerrPhotonSystem.PU][l], _lanes[l].Constants, _hTry[l]);
+                    _aim[l] = aim;
+                    _hTry[l] = Math.Min(_hTry[l], aim);
+                }
 
                 // Every lane steps from its committed state (_hTry: a trial, a step of event location, or the step to
                 // the event; 0 for an empty lane).
@@ -543,6 +557,7 @@ public static partial class RayTracer
                 }
 
                 lane.Candidate = 0;
+                lane.Aimed = hTry == _aim[l];
                 lane.Kind = EventKind.None;
                 lane.TEvent = double.PositiveInfinity;
                 lane.InProposal = false;
@@ -569,14 +584,21 @@ public static partial class RayTracer
             return TLanes.Bits(idle & TLanes.LessOrEqual(V(maxSteps), Load<TLanes>(ref _accepted)));
         }
 
-        /// <summary>TryAdvance's first try for every idle lane: the next step within the ray's cap and the largest.</summary>
+        /// <summary>
+        /// TryAdvance's first try for every idle lane: the next step within the ray's cap and the largest, not aimed yet.
+        /// </summary>
+        /// <returns>The idle lanes that pass <see cref="EscapeAim"/>'s first test (outgoing, and u / -p_u below twice the trial).</returns>
         [MethodImpl(MethodImplOptions.NoInlining)]
-        private void BeginTrials()
+        private uint BeginTrials()
         {
             TLanes mode = Load<TLanes>(ref _mode);
             TLanes idle = Load<TLanes>(ref _active) & TLanes.Equal(mode, V((int)LaneMode.Idle));
-            Store(TLanes.Select(idle, TLanes.Min(Load<TLanes>(ref _h), Load<TLanes>(ref _limit)), Load<TLanes>(ref _hTry)), ref _hTry);
+            TLanes h = TLanes.Min(Load<TLanes>(ref _h), Load<TLanes>(ref _limit));
+            Store(TLanes.Select(idle, h, Load<TLanes>(ref _hTry)), ref _hTry);
             Store(TLanes.Select(idle, V((int)LaneMode.Trying), mode), ref _mode);
+            Store(TLanes.Select(idle, V(double.PositiveInfinity), Load<TLanes>(ref _aim)), ref _aim);
+            TLanes u = Load<TLanes>(ref _y[KerrPhotonSystem.U]), pu = Load<TLanes>(ref _y[KerrPhotonSystem.PU]);
+            return TLanes.Bits(idle & TLanes.Greater(u, V(0)) & TLanes.Less(pu, V(0)) & TLanes.Less(u + ((V(2) * h) * pu), V(0)));
         }
 
         /// <summary>
@@ -694,6 +716,12 @@ public static partial class RayTracer
                     continue;
                 }
 
+                if (kind == EventKind.Escape && lane.Aimed && AimedEscape(l, bounds, tolerance, out double tAimed))
+                {
+                    Consider(tAimed, true, kind, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
+                    continue;
+                }
+
                 // Locate's start, from the trial step's two ends.
                 int x = coordinate.Coordinate, p = coordinate.Momentum;
                 if (lane.Search.Begin(_y[x][l] - target, lane.Trial[x] - target, _y[p][l], lane.Trial[p], lane.HTaken, tolerance, out double t))
@@ -729,6 +757,34 @@ public static partial class RayTracer
             }
 
             lane.Mode = LaneMode.Final;
+        }
+
+        /// <summary>The scalar FirstEvent's <see cref="RayTracer.AimedEscape"/>, on the lane's numbers (its proposal the trial's end).</summary>
+        private bool AimedEscape(int l, in TraceBounds bounds, double tolerance, out double t)
+        {
+            ref LaneRay lane = ref _lanes[l];
+            KerrState y0 = default, f0 = default, f = default;
+            for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+            {
+                y0[i] = _y[i][l];
+                f0[i] = _dydt[i][l];
+            }
+
+            new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(lane.Trial, ref f);
+            lane.Evaluations++;
+            double delta = -lane.Trial[KerrPhotonSystem.U] / lane.Trial[KerrPhotonSystem.PU];
+            t = lane.HTaken + delta;
+            if (!EulerFinish(y0, f0, lane.Trial, f, KerrPhotonSystem.PU, lane.HTaken, delta, tolerance, out KerrState located))
+            {
+                return false;
+            }
+
+            for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+            {
+                _yNew[i][l] = located[i];
+            }
+
+            return true;
         }
 
         /// <summary>Locate's iteration after the lane's step to its t; then, once located, the next candidate.</summary>

@@ -113,7 +113,9 @@ public static partial class RayTracer
                 return ray.Undetermined(ref integrator, UndeterminedReason.StepBudget);
             }
 
-            StepOutcome step = Advance(ref integrator, ref ray, ref h, stepCap, out double hTaken);
+            // A trial that would reach infinity is aimed just past it (EscapeAim).
+            double aim = EscapeAim(integrator.State[KerrPhotonSystem.U], integrator.State[KerrPhotonSystem.PU], integrator.Derivative[KerrPhotonSystem.PU], traced.Constants, Math.Min(h, Math.Min(stepCap, TraceSettings.MaxStep)));
+            StepOutcome step = Advance(ref integrator, ref ray, ref h, Math.Min(stepCap, aim), out double hTaken);
             if (step == StepOutcome.Underflow)
             {
                 return ray.Undetermined(ref integrator, UndeterminedReason.StepUnderflow);
@@ -124,7 +126,7 @@ public static partial class RayTracer
                 continue;
             }
 
-            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, ray.Tolerance, out double tEvent, out bool inProposal);
+            EventKind kind = FirstEvent(ref integrator, ray, bounds, hTaken, ray.Tolerance, hTaken == aim, out double tEvent, out bool inProposal);
             if (kind == EventKind.None)
             {
                 integrator.Commit();
@@ -316,9 +318,10 @@ public static partial class RayTracer
 
     /// <summary>
     /// Which event, if any, the trial step holds first, and when; and whether <c>Proposed</c> holds the state there
-    /// already (the last step of its search), so the tracer need not step to it again.
+    /// already (the last step of its search), so the tracer need not step to it again. An escape of a trial aimed at
+    /// it (<see cref="EscapeAim"/>) is first taken as one Euler step back from the trial's end (<see cref="AimedEscape"/>).
     /// </summary>
-    private static EventKind FirstEvent(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in RayProgress ray, in TraceBounds bounds, double hTaken, double tolerance, out double tEvent, out bool inProposal)
+    private static EventKind FirstEvent(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in RayProgress ray, in TraceBounds bounds, double hTaken, double tolerance, bool aimed, out double tEvent, out bool inProposal)
     {
         double u1 = integrator.Proposed[KerrPhotonSystem.U];
         double chi1 = integrator.Proposed[KerrPhotonSystem.Chi];
@@ -344,7 +347,18 @@ public static partial class RayTracer
                 continue;
             }
 
-            double t = Locate(ref integrator, trial, coordinate, target, hTaken, tolerance, out bool stepped);
+            double t;
+            bool stepped;
+            if (aimed && candidateKind == EventKind.Escape && AimedEscape(ref integrator, trial, hTaken, tolerance, out double tAimed))
+            {
+                t = tAimed;
+                stepped = true;
+            }
+            else
+            {
+                t = Locate(ref integrator, trial, coordinate, target, hTaken, tolerance, out stepped);
+            }
+
             Consider(t, stepped, candidateKind, ref kind, ref tEvent, ref inProposal);
         }
 
@@ -448,6 +462,101 @@ public static partial class RayTracer
                 }
             }
         }
+    }
+
+    /// <summary>
+    /// How far off, per unit step, the Taylor root of <see cref="EscapeAim"/> may be estimated to lie and still be aimed
+    /// at: beyond it the aimed trial would mostly end out of the Euler step's reach, and the search's step would be
+    /// needed after all.
+    /// </summary>
+    private const double AimReach = 1e-3;
+
+    /// <summary>
+    /// A trial step aimed just past infinity, where the ray would reach it within the trial: the step at which u's
+    /// Taylor polynomial to fourth order (its derivatives from the radial equation, u'' = U'(u)/2) meets 0, plus twice
+    /// its estimated error (the fifth-order term) so that the trial ends past it; else infinity (not aimed).
+    /// </summary>
+    /// <remarks>
+    /// <para>Near infinity u'' = u (U2 + 1.5 U3 u + 2 U4 u²) vanishes with u, so u is nearly linear in Mino time and
+    /// its Taylor root is close: the trial then ends within reach of <see cref="AimedEscape"/>'s Euler step back to
+    /// u = 0, and the escape costs that one evaluation instead of a search's Cash-Karp step and an Euler step. An aim
+    /// that falls short (the trial ends before infinity) costs a step to it; one whose Euler step is too far takes the
+    /// search as before: either way no escape is located less closely.</para>
+    /// <para>The scalar tracer and a packet lane call it with the same numbers, so both aim alike. Only an outgoing ray
+    /// whose linear estimate of the time to infinity, u / -p_u, is below twice the trial is considered (a test the
+    /// packet makes on whole packets, with the same operations).</para>
+    /// </remarks>
+    /// <param name="u">u at the committed state.</param>
+    /// <param name="pu">p_u there (u').</param>
+    /// <param name="dpu">dp_u/dλ there (u'', the derivative's component).</param>
+    /// <param name="c">The ray's constants.</param>
+    /// <param name="hTry">The trial step the ray would take.</param>
+    /// <returns>The aimed step, below <paramref name="hTry"/>, or infinity.</returns>
+    internal static double EscapeAim(double u, double pu, double dpu, in PhotonConstants c, double hTry)
+    {
+        if (!(u > 0 && pu < 0 && u + (2 * hTry * pu) < 0))
+        {
+            return double.PositiveInfinity;
+        }
+
+        // u'' = g(u) = c1 u + c2 u² + c3 u³ (KerrPhotonSystem's dp_u), and u''' to u^(5) by the chain rule from g',
+        // g'' and g''' = 6 c3.
+        double c1 = c.U2, c2 = 1.5 * c.U3, c3 = 2 * c.U4;
+        double slope = c1 + (u * ((2 * c2) + (3 * c3 * u)));
+        double curve = (2 * c2) + (6 * c3 * u);
+        double d3u = pu * slope;
+        double d4u = (dpu * slope) + (pu * pu * curve);
+        double d5u = (6 * c3 * pu * pu * pu) + (3 * curve * pu * dpu) + (slope * d3u);
+
+        // The root of the Taylor polynomial u + pu t + q2 t² + q3 t³ + q4 t⁴: its series reversion in powers of the
+        // linear root x = -u / pu (r_k = q_k / pu; u is nearly linear, r2 x about a hundredth), then one Newton step,
+        // whose error is about r2 times its correction squared. Two divisions: this runs once or twice a sky ray.
+        double inverse = 1 / pu;
+        double q2 = 0.5 * dpu, q3 = d3u * (1.0 / 6), q4 = d4u * (1.0 / 24);
+        double x = -u * inverse, r2 = q2 * inverse, r3 = q3 * inverse, r4 = q4 * inverse;
+        double r22 = r2 * r2;
+        double t = x * (1 + (x * (-r2 + (x * (((2 * r22) - r3) + (x * ((5 * r2 * r3) - r4 - (5 * r22 * r2))))))));
+        double value = u + (t * (pu + (t * (q2 + (t * (q3 + (t * q4)))))));
+        double rate = pu + (t * ((2 * q2) + (t * ((3 * q3) + (t * 4 * q4)))));
+        double correction = value / rate;
+        t -= correction;
+
+        // The fifth-order Taylor term, as an error in the time (over u's rate), and Newton's (twice its estimate).
+        double t2 = t * t;
+        double error = (Math.Abs(d5u) * (1.0 / 120) * t2 * t2 * t * Math.Abs(inverse)) + (2 * Math.Abs(r2) * correction * correction);
+        if (!(t > 0) || !(error <= AimReach * t))
+        {
+            return double.PositiveInfinity;
+        }
+
+        double aim = t + (2 * error) + (1e-12 * t);
+        return aim < hTry ? aim : double.PositiveInfinity;
+    }
+
+    /// <summary>
+    /// The escape of a trial aimed past infinity (<see cref="EscapeAim"/>): Newton's correction from the trial's end,
+    /// δ = -u / p_u there, taken as one Euler step where <see cref="EulerFinish"/> finds it as close as the search asks;
+    /// else false, and the search runs as for any event. Costs one evaluation.
+    /// </summary>
+    /// <param name="integrator">The integrator, its proposal the trial's end.</param>
+    /// <param name="trial">The trial's end.</param>
+    /// <param name="hTaken">The trial step.</param>
+    /// <param name="tolerance">The ray's tolerance.</param>
+    /// <param name="t">The escape's step length, when it returns true.</param>
+    /// <returns>Whether the proposal now holds the escape's state.</returns>
+    private static bool AimedEscape(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in KerrState trial, double hTaken, double tolerance, out double t)
+    {
+        KerrState derivative = default;
+        integrator.EvaluateProposed(ref derivative);
+        double delta = -trial[KerrPhotonSystem.U] / trial[KerrPhotonSystem.PU];
+        t = hTaken + delta;
+        if (EulerFinish(integrator.State, integrator.Derivative, trial, derivative, KerrPhotonSystem.PU, hTaken, delta, tolerance, out KerrState located))
+        {
+            integrator.Propose(located);
+            return true;
+        }
+
+        return false;
     }
 
     /// <summary>

@@ -1,3 +1,4 @@
+using System;
 using GraviRayTrace.Numerics;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
@@ -73,5 +74,68 @@ public class EventLocationTests
         // At a looser tolerance the same correction may be taken: the bound follows the tolerance.
         Assert.True(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-4 * t, 1e-5, out _));
         Assert.False(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-4 * t, 1e-12, out _));
+    }
+    [Fact]
+    public void AnAimedEscapeCostsItsTrialAndOneEvaluation()
+    {
+        // Sky rays of a 2015-path frame that escape without crossing the equator: every right-hand side not spent on
+        // accepted steps (six each, the escape's trial among them), rejected trials (five) or the start (two) went to
+        // locating the escape. Located by the search, that is its Cash-Karp step and an Euler step's evaluation (six);
+        // aimed past infinity, the Euler step back from the trial's end alone (one).
+        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 0, 25);
+        var camera = new Camera(scene, 1600, 1200);
+        TraceSettings settings = camera.Settings;
+        TraceBounds bounds = camera.Bounds(settings);
+        long locating = 0;
+        int escapes = 0;
+        for (int j = 0; j < 12; j++)
+        {
+            for (int i = 0; i < 16; i++)
+            {
+                RayResult result = RayTracer.Trace(camera.RayThrough(50 + (100 * i), 50 + (100 * j)).Start, bounds, settings);
+                if (result.Outcome != RayOutcome.Escaped || result.Crossings != 0)
+                {
+                    continue;
+                }
+
+                locating += result.RhsEvaluations - (6L * result.Steps) - (5L * result.RejectedSteps) - 2;
+                escapes++;
+            }
+        }
+
+        Assert.True(escapes >= 40, $"only {escapes} escapes");
+        double perEscape = (double)locating / escapes;
+        Assert.True(perEscape <= 1.5, $"{perEscape:F2} evaluations per escape");
+    }
+
+    [Theory]
+    [InlineData(0.0, 0.0, 27.0, 0.01)]
+    [InlineData(0.0, 4.0, 30.0, 0.03)]
+    [InlineData(0.9, -6.0, 12.0, 0.02)]
+    [InlineData(0.998, 2.0, 40.0, 0.005)]
+    public void AnEscapeIsAimedJustPastTheTimeToInfinity(double spin, double lambda, double eta, double u0)
+    {
+        // An outgoing ray at u0 with U > 0 down to 0 reaches infinity after the Mino time t = the integral of
+        // du / sqrt(U(u)) from 0 to u0 (Simpson's rule here, to rounding). The aim must lie past it, so that the trial
+        // ends beyond infinity, and no further than twice the root's allowed error (EscapeAim's reach, a thousandth).
+        var c = new PhotonConstants(spin, lambda, eta);
+        Assert.True(c.RadialPotentialPositive(0, u0));
+        const int n = 20000;
+        double w = u0 / n, sum = 0;
+        for (int k = 0; k <= n; k++)
+        {
+            double weight = k == 0 || k == n ? 1 : k % 2 == 1 ? 4 : 2;
+            sum += weight / Math.Sqrt(c.RadialPotential(k * w));
+        }
+
+        double exact = sum * w / 3;
+        double pu = -Math.Sqrt(c.RadialPotential(u0)), dpu = 0.5 * c.RadialPotentialDerivative(u0);
+        double aim = RayTracer.EscapeAim(u0, pu, dpu, c, hTry: 2 * exact);
+        Assert.True(aim > exact, $"aim {aim:R} before infinity at {exact:R}");
+        Assert.True(aim - exact <= 2e-3 * exact, $"aim {aim:R} past infinity at {exact:R} by more than twice the reach");
+
+        // Not aimed: a trial that ends before infinity, or a ray moving inward.
+        Assert.Equal(double.PositiveInfinity, RayTracer.EscapeAim(u0, pu, dpu, c, hTry: 0.9 * exact));
+        Assert.Equal(double.PositiveInfinity, RayTracer.EscapeAim(u0, -pu, dpu, c, hTry: 2 * exact));
     }
 }
