@@ -184,11 +184,11 @@ public static partial class RayTracer
         public bool Commit;
         public bool EventPending;
 
-        // FirstEvent's progress through the flagged events: the trial step's end (every search starts from it), the
-        // next to consider, the first found so far and whether the proposal holds its state.
+        // FirstEvent's progress through the flagged events: the trial step's end (every search starts from it), those
+        // left to consider (EventFlags.Candidates' bits), the first found so far and whether the proposal holds its state.
         public EventFlags Flags;
         public KerrState Trial;
-        public int Candidate;
+        public uint Candidates;
         public EventKind Kind;
         public double TEvent;
         public bool InProposal;
@@ -556,7 +556,7 @@ public static partial class RayTracer
                     lane.Trial[i] = _yNew[i][l];
                 }
 
-                lane.Candidate = 0;
+                lane.Candidates = flags.Candidates;
                 lane.Aimed = hTry == _aim[l];
                 lane.Kind = EventKind.None;
                 lane.TEvent = double.PositiveInfinity;
@@ -708,14 +708,10 @@ public static partial class RayTracer
         private void NextCandidate(int l, in TraceBounds bounds, double tolerance)
         {
             ref LaneRay lane = ref _lanes[l];
-            while (lane.Candidate < EventCandidates)
+            while (lane.Candidates != 0)
             {
-                (bool flagged, EventCoordinate coordinate, double target, EventKind kind) = Candidate(lane.Candidate++, lane.Flags, bounds);
-                if (!flagged)
-                {
-                    continue;
-                }
-
+                (EventCoordinate coordinate, double target, EventKind kind) = Candidate(BitOperations.TrailingZeroCount(lane.Candidates), lane.Flags);
+                lane.Candidates &= lane.Candidates - 1;
                 if (kind == EventKind.Escape && lane.Aimed && AimedEscape(l, bounds, tolerance, out double tAimed))
                 {
                     Consider(tAimed, true, kind, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);

@@ -1,4 +1,5 @@
 using System;
+using System.Numerics;
 using GraviRayTrace.Numerics;
 using GraviRayTrace.Spacetime;
 
@@ -339,14 +340,9 @@ public static partial class RayTracer
         }
 
         KerrState trial = integrator.Proposed;
-        for (int candidate = 0; candidate < EventCandidates; candidate++)
+        for (uint candidates = flags.Candidates; candidates != 0; candidates &= candidates - 1)
         {
-            (bool flagged, EventCoordinate coordinate, double target, EventKind candidateKind) = Candidate(candidate, flags, bounds);
-            if (!flagged)
-            {
-                continue;
-            }
-
+            (EventCoordinate coordinate, double target, EventKind candidateKind) = Candidate(BitOperations.TrailingZeroCount(candidates), flags);
             double t;
             bool stepped;
             if (aimed && candidateKind == EventKind.Escape && AimedEscape(ref integrator, trial, hTaken, tolerance, out double tAimed))
@@ -407,23 +403,24 @@ public static partial class RayTracer
         }
 
         public bool Any => Escape || Horizon || Equator || Pole || OuterEdge || InnerEdge;
+
+        /// <summary>Gets the flagged candidates as bits, bit i for <see cref="Candidate"/>'s index i.</summary>
+        public uint Candidates =>
+            (Escape ? 1u : 0) | (Horizon ? 2u : 0) | (Equator ? 4u : 0) | (Pole ? 8u : 0) | (OuterEdge ? 16u : 0) | (InnerEdge ? 32u : 0);
     }
 
-    /// <summary>How many events <see cref="FirstEvent"/> considers, in the order of <see cref="Candidate"/>.</summary>
-    private const int EventCandidates = 6;
-
     /// <summary>
-    /// FirstEvent's candidates in the order it considers them (the first located wins a tie): whether the step flagged
-    /// it, the coordinate and target its search solves for, and the event.
+    /// FirstEvent's candidates in the order it considers them (the first located wins a tie; <see cref="EventFlags.Candidates"/>
+    /// has a bit for each, in this order): the coordinate and target its search solves for, and the event.
     /// </summary>
-    private static (bool Flagged, EventCoordinate Coordinate, double Target, EventKind Kind) Candidate(int index, in EventFlags flags, in TraceBounds bounds) => index switch
+    private static (EventCoordinate Coordinate, double Target, EventKind Kind) Candidate(int index, in EventFlags flags) => index switch
     {
-        0 => (flags.Escape, KerrPhotonSystem.Radial, 0.0, EventKind.Escape),
-        1 => (flags.Horizon, KerrPhotonSystem.Radial, flags.UHorizon, EventKind.Horizon),
-        2 => (flags.Equator, KerrPhotonSystem.Polar, HalfPi, EventKind.Equator),
-        3 => (flags.Pole, KerrPhotonSystem.Polar, 0.0, EventKind.Pole),
-        4 => (flags.OuterEdge, KerrPhotonSystem.Radial, flags.UOuter, EventKind.DiscEdge),
-        _ => (flags.InnerEdge, KerrPhotonSystem.Radial, flags.UInner, EventKind.DiscEdge),
+        0 => (KerrPhotonSystem.Radial, 0.0, EventKind.Escape),
+        1 => (KerrPhotonSystem.Radial, flags.UHorizon, EventKind.Horizon),
+        2 => (KerrPhotonSystem.Polar, HalfPi, EventKind.Equator),
+        3 => (KerrPhotonSystem.Polar, 0.0, EventKind.Pole),
+        4 => (KerrPhotonSystem.Radial, flags.UOuter, EventKind.DiscEdge),
+        _ => (KerrPhotonSystem.Radial, flags.UInner, EventKind.DiscEdge),
     };
 
     /// <summary>
