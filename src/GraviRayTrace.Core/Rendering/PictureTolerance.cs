@@ -23,7 +23,7 @@ namespace GraviRayTrace.Rendering;
 /// Wide rays, whose impact parameter b = sqrt(lambda² + eta) is large (the edges of a wide field seen from afar:
 /// up to 270 M in the 2015 path's first frames), err more, in proportion to b: their periapsis lies near u = 1/b,
 /// and u is held to an absolute tolerance. The bench's wide class (pixels of the path's first frame with b of at least
-/// 50) measured at most 0.25 b times the tolerance from 1e-10 to 1e-5 (0.26 before the predictive step control, 0.28
+/// 50) measured at most 0.27 b times the tolerance from 1e-10 to 1e-5 (0.25 before aimed equator crossings, 0.26 before the predictive step control, 0.28
 /// before p_χ's threshold), so <see cref="ImpactAmplification"/> is 0.3:
 /// past b = <see cref="ImpactScale"/> (133) a ray is traced at the tolerance times ImpactScale / b
 /// (<see cref="Settings"/>, <see cref="TraceSettings.ToleranceFor"/>). With one tolerance for all, such a ray of the
@@ -58,7 +58,7 @@ public static class PictureTolerance
     /// <summary>
     /// The largest measured direction error per unit tolerance and per M of impact parameter b = sqrt(lambda² + eta),
     /// over wide rays (b from 50 to 270, the pixels of the 2015 path's first frame, r0 = 600, tolerance 1e-10 to 1e-5:
-    /// at most 0.25): a wide ray's error grows with b (its periapsis u ≈ 1/b is held to an absolute tolerance), past
+    /// at most 0.27): a wide ray's error grows with b (its periapsis u ≈ 1/b is held to an absolute tolerance), past
     /// <see cref="Amplification"/> beyond b = <see cref="ImpactScale"/>. Those rays get the tolerance over b / ImpactScale.
     /// </summary>
     public const double ImpactAmplification = 0.3;

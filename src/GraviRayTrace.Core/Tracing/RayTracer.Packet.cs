@@ -193,8 +193,10 @@ public static partial class RayTracer
         public double TEvent;
         public bool InProposal;
 
-        // Whether the trial that met the event was aimed at infinity (EscapeAim), for FirstEvent's escape.
-        public bool Aimed;
+        // What the trial was aimed at (Aim), and what the trial that met the event was aimed at (None: not aimed), for
+        // FirstEvent's AimedEvent.
+        public EventKind AimedAt;
+        public EventKind Aimed;
 
         // Locate's search for the event being located (it holds the step to try next).
         public EventKind Locating;
@@ -384,7 +386,7 @@ public static partial class RayTracer
         private LaneDoubles _rootAccepted;
         private LaneDoubles _root;
 
-        // The trial's aim at infinity (EscapeAim; infinity where not aimed).
+        // The trial's aim at infinity or the equator (Aim; infinity where not aimed).
         private LaneDoubles _aim;
 
         // The scalar loop's per-ray numbers for the common paths, held per lane here (Classify and CommitMarked update
@@ -453,12 +455,13 @@ public static partial class RayTracer
                     FromLane(l);
                 }
 
-                // The trials that would reach infinity, aimed just past it (the scalar loop's EscapeAim on the lanes its
-                // first test leaves).
-                for (uint outgoing = BeginTrials(); outgoing != 0; outgoing &= outgoing - 1)
+                // The trials that would reach infinity or the equator, aimed just past it (the scalar loop's Aim on the
+                // lanes its first tests leave).
+                for (uint nearing = BeginTrials(); nearing != 0; nearing &= nearing - 1)
                 {
-                    int l = BitOperations.TrailingZeroCount(outgoing);
-                    double aim = EscapeAim(_y[KerrPhotonSystem.U][l], _y[KerrPhotonSystem.PU][l], _dydt[KerrPhotonSystem.PU][l], _lanes[l].Constants, _hTry[l]);
+                    int l = BitOperations.TrailingZeroCount(nearing);
+                    ref LaneRay lane = ref _lanes[l];
+                    double aim = Aim(_y[KerrPhotonSystem.U][l], _y[KerrPhotonSystem.PU][l], _dydt[KerrPhotonSystem.PU][l], _y[KerrPhotonSystem.Chi][l], _y[KerrPhotonSystem.PChi][l], _dydt[KerrPhotonSystem.PChi][l], lane.Constants, lane.Progress.Equatorial, _hTry[l], out lane.AimedAt);
                     _aim[l] = aim;
                     _hTry[l] = Math.Min(_hTry[l], aim);
                 }
@@ -557,7 +560,7 @@ public static partial class RayTracer
                 }
 
                 lane.Candidates = flags.Candidates;
-                lane.Aimed = hTry == _aim[l];
+                lane.Aimed = hTry == _aim[l] ? lane.AimedAt : EventKind.None;
                 lane.Kind = EventKind.None;
                 lane.TEvent = double.PositiveInfinity;
                 lane.InProposal = false;
@@ -587,7 +590,10 @@ public static partial class RayTracer
         /// <summary>
         /// TryAdvance's first try for every idle lane: the next step within the ray's cap and the largest, not aimed yet.
         /// </summary>
-        /// <returns>The idle lanes that pass <see cref="EscapeAim"/>'s first test (outgoing, and u / -p_u below twice the trial).</returns>
+        /// <returns>
+        /// The idle lanes that pass <see cref="EscapeAim"/>'s or <see cref="CrossingAim"/>'s first test (moving toward
+        /// infinity or the equator, its linear estimate of the time to it below AimWindow trials).
+        /// </returns>
         [MethodImpl(MethodImplOptions.NoInlining)]
         private uint BeginTrials()
         {
@@ -598,7 +604,10 @@ public static partial class RayTracer
             Store(TLanes.Select(idle, V((int)LaneMode.Trying), mode), ref _mode);
             Store(TLanes.Select(idle, V(double.PositiveInfinity), Load<TLanes>(ref _aim)), ref _aim);
             TLanes u = Load<TLanes>(ref _y[KerrPhotonSystem.U]), pu = Load<TLanes>(ref _y[KerrPhotonSystem.PU]);
-            return TLanes.Bits(idle & TLanes.Greater(u, V(0)) & TLanes.Less(pu, V(0)) & TLanes.Less(u + ((V(2) * h) * pu), V(0)));
+            TLanes psi = Load<TLanes>(ref _y[KerrPhotonSystem.Chi]) - V(HalfPi), pChi = Load<TLanes>(ref _y[KerrPhotonSystem.PChi]);
+            TLanes escaping = TLanes.Greater(u, V(0)) & TLanes.Less(pu, V(0)) & TLanes.Less(u + ((V(AimWindow) * h) * pu), V(0));
+            TLanes crossing = Load<TLanes>(ref _notEquatorial) & TLanes.Greater(pChi, V(0)) & TLanes.Less(psi, V(0)) & TLanes.Greater(psi + ((V(AimWindow) * h) * pChi), V(0));
+            return TLanes.Bits(idle & (escaping | crossing));
         }
 
         /// <summary>
@@ -712,7 +721,7 @@ public static partial class RayTracer
             {
                 (EventCoordinate coordinate, double target, EventKind kind) = Candidate(BitOperations.TrailingZeroCount(lane.Candidates), lane.Flags);
                 lane.Candidates &= lane.Candidates - 1;
-                if (kind == EventKind.Escape && lane.Aimed && AimedEscape(l, bounds, tolerance, out double tAimed))
+                if (kind == lane.Aimed && AimedEvent(l, coordinate, target, bounds, tolerance, out double tAimed))
                 {
                     Consider(tAimed, true, kind, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
                     continue;
@@ -755,8 +764,8 @@ public static partial class RayTracer
             lane.Mode = LaneMode.Final;
         }
 
-        /// <summary>The scalar FirstEvent's <see cref="RayTracer.AimedEscape"/>, on the lane's numbers (its proposal the trial's end).</summary>
-        private bool AimedEscape(int l, in TraceBounds bounds, double tolerance, out double t)
+        /// <summary>The scalar FirstEvent's <see cref="RayTracer.AimedEvent"/>, on the lane's numbers (its proposal the trial's end).</summary>
+        private bool AimedEvent(int l, EventCoordinate coordinate, double target, in TraceBounds bounds, double tolerance, out double t)
         {
             ref LaneRay lane = ref _lanes[l];
             KerrState y0 = default, f0 = default, f = default;
@@ -768,9 +777,10 @@ public static partial class RayTracer
 
             new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(lane.Trial, ref f);
             lane.Evaluations++;
-            double delta = -lane.Trial[KerrPhotonSystem.U] / lane.Trial[KerrPhotonSystem.PU];
+            int x = coordinate.Coordinate, p = coordinate.Momentum;
+            double delta = -(lane.Trial[x] - target) / lane.Trial[p];
             t = lane.HTaken + delta;
-            if (!EulerFinish(y0, f0, lane.Trial, f, KerrPhotonSystem.PU, lane.HTaken, delta, tolerance, out KerrState located))
+            if (!EulerFinish(y0, f0, lane.Trial, f, p, lane.HTaken, delta, tolerance, out KerrState located))
             {
                 return false;
             }

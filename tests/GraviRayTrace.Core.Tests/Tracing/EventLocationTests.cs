@@ -75,6 +75,7 @@ public class EventLocationTests
         Assert.True(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-4 * t, 1e-5, out _));
         Assert.False(RayTracer.EulerFinish(integrator.State, integrator.Derivative, y, f, KerrPhotonSystem.PU, t, 1e-4 * t, 1e-12, out _));
     }
+
     [Fact]
     public void AnAimedEscapeCostsItsTrialAndOneEvaluation()
     {
@@ -137,5 +138,72 @@ public class EventLocationTests
         // Not aimed: a trial that ends before infinity, or a ray moving inward.
         Assert.Equal(double.PositiveInfinity, RayTracer.EscapeAim(u0, pu, dpu, c, hTry: 0.9 * exact));
         Assert.Equal(double.PositiveInfinity, RayTracer.EscapeAim(u0, -pu, dpu, c, hTry: 2 * exact));
+    }
+
+    [Theory]
+    [InlineData(0.0, 3.0, 27.0, 1.2)]
+    [InlineData(0.9, -6.0, 12.0, 1.45)]
+    [InlineData(0.998, 0.0, 20.0, 1.0)]
+    [InlineData(0.5, 8.0, 3.0, 1.5)]
+    public void ACrossingIsAimedJustPastTheTimeToTheEquator(double spin, double lambda, double eta, double chi0)
+    {
+        // A ray at chi0 moving toward the equator with Theta > 0 up to it reaches it after the Mino time t = the
+        // integral of dchi / sqrt(Theta(chi)) from chi0 to pi/2 (Simpson's rule here). The aim must lie past it, and no
+        // further than twice the root's allowed error.
+        var c = new PhotonConstants(spin, lambda, eta);
+        const int n = 20000;
+        double w = ((Math.PI / 2) - chi0) / n, sum = 0;
+        for (int k = 0; k <= n; k++)
+        {
+            double chi = chi0 + (k * w);
+            double theta = c.PolarPotential(Math.Cos(chi), 1 / (Math.Sin(chi) * Math.Sin(chi)));
+            Assert.True(theta > 0, "no turning point before the equator");
+            double weight = k == 0 || k == n ? 1 : k % 2 == 1 ? 4 : 2;
+            sum += weight / Math.Sqrt(theta);
+        }
+
+        double exact = sum * w / 3;
+        (double sin, double cos) = DetMath.SinCos(chi0);
+        double pChi = Math.Sqrt(c.PolarPotential(cos, 1 / (sin * sin))), dpChi = c.PolarForce(sin, cos, 1 / sin, 1 / (sin * sin));
+        double aim = RayTracer.CrossingAim(chi0, pChi, dpChi, c, hTry: 2 * exact);
+        Assert.True(aim > exact, $"aim {aim:R} before the equator at {exact:R}");
+        Assert.True(aim - exact <= 2e-3 * exact, $"aim {aim:R} past the equator at {exact:R} by more than twice the reach");
+
+        // Not aimed: a trial that ends before the equator, or a ray moving away from it.
+        Assert.Equal(double.PositiveInfinity, RayTracer.CrossingAim(chi0, pChi, dpChi, c, hTry: 0.9 * exact));
+        Assert.Equal(double.PositiveInfinity, RayTracer.CrossingAim(chi0, -pChi, dpChi, c, hTry: 2 * exact));
+    }
+
+    [Fact]
+    public void AnAimedCrossingCostsItsTrialAndOneEvaluation()
+    {
+        // Sky rays of a 2015-path frame that cross the equator off the disc before they escape: beyond accepted steps
+        // (six each, each event's trial among them), rejected trials (five), the start (two) and each crossing's refresh
+        // (one), an event located by the search costs its Cash-Karp step and an Euler step's evaluation (six), an aimed
+        // one the Euler step back from the trial's end alone (one).
+        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 4648, 25);
+        var camera = new Camera(scene, 1600, 1200);
+        TraceSettings settings = camera.Settings;
+        TraceBounds bounds = camera.Bounds(settings);
+        long locating = 0;
+        int events = 0;
+        for (int j = 0; j < 12; j++)
+        {
+            for (int i = 0; i < 16; i++)
+            {
+                RayResult result = RayTracer.Trace(camera.RayThrough(50 + (100 * i), 50 + (100 * j)).Start, bounds, settings);
+                if (result.Outcome != RayOutcome.Escaped || result.Crossings == 0)
+                {
+                    continue;
+                }
+
+                locating += result.RhsEvaluations - (6L * result.Steps) - (5L * result.RejectedSteps) - 2 - result.Crossings;
+                events += result.Crossings + 1;
+            }
+        }
+
+        Assert.True(events >= 60, $"only {events} events");
+        double perEvent = (double)locating / events;
+        Assert.True(perEvent <= 2, $"{perEvent:F2} evaluations per event");
     }
 }
