@@ -179,6 +179,15 @@ public ref struct CashKarpIntegrator<TSystem, TState>
         Evaluations++;
     }
 
+    /// <summary>f at a state the caller holds (such as a trial step's end kept aside). Costs one evaluation.</summary>
+    /// <param name="state">The state.</param>
+    /// <param name="derivative">Receives f there.</param>
+    public void EvaluateAt(in TState state, ref TState derivative)
+    {
+        _system.Evaluate(in state, ref derivative);
+        Evaluations++;
+    }
+
     /// <summary>Replaces <see cref="Proposed"/> (with a state found between steps, such as an event's).</summary>
     /// <param name="state">The state.</param>
     public void Propose(in TState state)

@@ -764,7 +764,7 @@ public static partial class RayTracer
             lane.Mode = LaneMode.Final;
         }
 
-        /// <summary>The scalar FirstEvent's <see cref="RayTracer.AimedEvent"/>, on the lane's numbers (its proposal the trial's end).</summary>
+        /// <summary>The scalar FirstEvent's <see cref="RayTracer.AimedEvent"/>, on the lane's numbers (f at the trial's end as Resolve kept it).</summary>
         private bool AimedEvent(int l, EventCoordinate coordinate, double target, in TraceBounds bounds, double tolerance, out double t)
         {
             ref LaneRay lane = ref _lanes[l];

@@ -624,7 +624,7 @@ public static partial class RayTracer
     /// / g' there, taken as one Euler step where <see cref="EulerFinish"/> finds it as close as the search asks; else
     /// false, and the search runs as for any event. Costs one evaluation.
     /// </summary>
-    /// <param name="integrator">The integrator, its proposal the trial's end.</param>
+    /// <param name="integrator">The integrator (its proposal may hold an earlier candidate's search step by now).</param>
     /// <param name="trial">The trial's end.</param>
     /// <param name="coordinate">The event's coordinate and momentum.</param>
     /// <param name="target">The coordinate's value at the event.</param>
@@ -634,8 +634,10 @@ public static partial class RayTracer
     /// <returns>Whether the proposal now holds the event's state.</returns>
     private static bool AimedEvent(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, in KerrState trial, EventCoordinate coordinate, double target, double hTaken, double tolerance, out double t)
     {
+        // f at the trial's end itself: a candidate before this one (the horizon's, say) may have searched, and left
+        // its own last step in the proposal.
         KerrState derivative = default;
-        integrator.EvaluateProposed(ref derivative);
+        integrator.EvaluateAt(trial, ref derivative);
         int x = coordinate.Coordinate, p = coordinate.Momentum;
         double delta = -(trial[x] - target) / trial[p];
         t = hTaken + delta;
