@@ -18,28 +18,9 @@ public class EventLocationTests
         // to locating events, counted here in Cash-Karp steps of five: the trial that found the event, and the search's
         // steps but the committed last. Started from the secant and run to full precision, then stepped to once more,
         // this was 4.7 steps per event; from the Hermite root and ended at a thousandth of the tolerance, 2.3; with
-        // Newton's last correction taken as an Euler step (one evaluation) where that is as close, 1.2.
-        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 4648, 25);
-        var camera = new Camera(scene, 1600, 1200);
-        TraceSettings settings = camera.Settings;
-        TraceBounds bounds = camera.Bounds(settings);
-        long locating = 0;
-        int events = 0;
-        for (int j = 0; j < 8; j++)
-        {
-            for (int i = 0; i < 8; i++)
-            {
-                RayResult result = RayTracer.Trace(camera.RayThrough(20 + (200 * i), 20 + (150 * j)).Start, bounds, settings);
-                if (result.Outcome != RayOutcome.Escaped)
-                {
-                    continue;
-                }
-
-                locating += result.RhsEvaluations - (6L * result.Steps) - (5L * result.RejectedSteps) - 2 - result.Crossings;
-                events += result.Crossings + 1;
-            }
-        }
-
+        // Newton's last correction taken as an Euler step (one evaluation) where that is as close, 1.2; with escapes and
+        // crossings aimed at (the tests below), 0.2.
+        (long locating, int events) = LocatingEvaluations(4648, 8, 8, 20, 200, 150, result => true);
         Assert.True(events >= 60, $"only {events} events");
         double stepsPerEvent = locating / 5.0 / events;
         Assert.True(stepsPerEvent <= 1.5, $"{stepsPerEvent:F2} Cash-Karp steps per event");
@@ -83,27 +64,7 @@ public class EventLocationTests
         // accepted steps (six each, the escape's trial among them), rejected trials (five) or the start (two) went to
         // locating the escape. Located by the search, that is its Cash-Karp step and an Euler step's evaluation (six);
         // aimed past infinity, the Euler step back from the trial's end alone (one).
-        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 0, 25);
-        var camera = new Camera(scene, 1600, 1200);
-        TraceSettings settings = camera.Settings;
-        TraceBounds bounds = camera.Bounds(settings);
-        long locating = 0;
-        int escapes = 0;
-        for (int j = 0; j < 12; j++)
-        {
-            for (int i = 0; i < 16; i++)
-            {
-                RayResult result = RayTracer.Trace(camera.RayThrough(50 + (100 * i), 50 + (100 * j)).Start, bounds, settings);
-                if (result.Outcome != RayOutcome.Escaped || result.Crossings != 0)
-                {
-                    continue;
-                }
-
-                locating += result.RhsEvaluations - (6L * result.Steps) - (5L * result.RejectedSteps) - 2;
-                escapes++;
-            }
-        }
-
+        (long locating, int escapes) = LocatingEvaluations(0, 16, 12, 50, 100, 100, result => result.Crossings == 0);
         Assert.True(escapes >= 40, $"only {escapes} escapes");
         double perEscape = (double)locating / escapes;
         Assert.True(perEscape <= 1.5, $"{perEscape:F2} evaluations per escape");
@@ -181,18 +142,30 @@ public class EventLocationTests
         // (six each, each event's trial among them), rejected trials (five), the start (two) and each crossing's refresh
         // (one), an event located by the search costs its Cash-Karp step and an Euler step's evaluation (six), an aimed
         // one the Euler step back from the trial's end alone (one).
-        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 4648, 25);
+        (long locating, int events) = LocatingEvaluations(4648, 16, 12, 50, 100, 100, result => result.Crossings > 0);
+        Assert.True(events >= 60, $"only {events} events");
+        double perEvent = (double)locating / events;
+        Assert.True(perEvent <= 2, $"{perEvent:F2} evaluations per event");
+    }
+
+    /// <summary>
+    /// The right-hand sides a path frame's sky rays spent on locating their events (all but those of accepted steps,
+    /// rejected trials, the start and each crossing's refresh), and how many events (crossings and the escape) they met.
+    /// </summary>
+    private static (long Locating, int Events) LocatingEvaluations(int frame, int columns, int rows, double first, double dx, double dy, Func<RayResult, bool> keep)
+    {
+        SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), frame, 25);
         var camera = new Camera(scene, 1600, 1200);
         TraceSettings settings = camera.Settings;
         TraceBounds bounds = camera.Bounds(settings);
         long locating = 0;
         int events = 0;
-        for (int j = 0; j < 12; j++)
+        for (int j = 0; j < rows; j++)
         {
-            for (int i = 0; i < 16; i++)
+            for (int i = 0; i < columns; i++)
             {
-                RayResult result = RayTracer.Trace(camera.RayThrough(50 + (100 * i), 50 + (100 * j)).Start, bounds, settings);
-                if (result.Outcome != RayOutcome.Escaped || result.Crossings == 0)
+                RayResult result = RayTracer.Trace(camera.RayThrough(first + (dx * i), first + (dy * j)).Start, bounds, settings);
+                if (result.Outcome != RayOutcome.Escaped || !keep(result))
                 {
                     continue;
                 }
@@ -202,8 +175,6 @@ public class EventLocationTests
             }
         }
 
-        Assert.True(events >= 60, $"only {events} events");
-        double perEvent = (double)locating / events;
-        Assert.True(perEvent <= 2, $"{perEvent:F2} evaluations per event");
+        return (locating, events);
     }
 }
