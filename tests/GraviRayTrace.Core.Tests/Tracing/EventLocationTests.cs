@@ -79,7 +79,7 @@ public class EventLocationTests
     {
         // An outgoing ray at u0 with U > 0 down to 0 reaches infinity after the Mino time t = the integral of
         // du / sqrt(U(u)) from 0 to u0 (Simpson's rule here, to rounding). The aim must lie past it, so that the trial
-        // ends beyond infinity, and no further than twice the root's allowed error (EscapeAim's reach, a thousandth).
+        // ends beyond infinity, and no further than twice the root's allowed error.
         var c = new PhotonConstants(spin, lambda, eta);
         Assert.True(c.RadialPotentialPositive(0, u0));
         const int n = 20000;
@@ -92,13 +92,7 @@ public class EventLocationTests
 
         double exact = sum * w / 3;
         double pu = -Math.Sqrt(c.RadialPotential(u0)), dpu = 0.5 * c.RadialPotentialDerivative(u0);
-        double aim = RayTracer.EscapeAim(u0, pu, dpu, c, hTry: 2 * exact);
-        Assert.True(aim > exact, $"aim {aim:R} before infinity at {exact:R}");
-        Assert.True(aim - exact <= 2e-3 * exact, $"aim {aim:R} past infinity at {exact:R} by more than twice the reach");
-
-        // Not aimed: a trial that ends before infinity, or a ray moving inward.
-        Assert.Equal(double.PositiveInfinity, RayTracer.EscapeAim(u0, pu, dpu, c, hTry: 0.9 * exact));
-        Assert.Equal(double.PositiveInfinity, RayTracer.EscapeAim(u0, -pu, dpu, c, hTry: 2 * exact));
+        AssertAimedJustPast((sign, hTry) => RayTracer.EscapeAim(u0, sign * pu, dpu, c, hTry), exact, "infinity");
     }
 
     [Theory]
@@ -126,13 +120,7 @@ public class EventLocationTests
         double exact = sum * w / 3;
         (double sin, double cos) = DetMath.SinCos(chi0);
         double pChi = Math.Sqrt(c.PolarPotential(cos, 1 / (sin * sin))), dpChi = c.PolarForce(sin, cos, 1 / sin, 1 / (sin * sin));
-        double aim = RayTracer.CrossingAim(chi0, pChi, dpChi, c, hTry: 2 * exact);
-        Assert.True(aim > exact, $"aim {aim:R} before the equator at {exact:R}");
-        Assert.True(aim - exact <= 2e-3 * exact, $"aim {aim:R} past the equator at {exact:R} by more than twice the reach");
-
-        // Not aimed: a trial that ends before the equator, or a ray moving away from it.
-        Assert.Equal(double.PositiveInfinity, RayTracer.CrossingAim(chi0, pChi, dpChi, c, hTry: 0.9 * exact));
-        Assert.Equal(double.PositiveInfinity, RayTracer.CrossingAim(chi0, -pChi, dpChi, c, hTry: 2 * exact));
+        AssertAimedJustPast((sign, hTry) => RayTracer.CrossingAim(chi0, sign * pChi, dpChi, c, hTry), exact, "the equator");
     }
 
     [Fact]
@@ -146,6 +134,19 @@ public class EventLocationTests
         Assert.True(events >= 60, $"only {events} events");
         double perEvent = (double)locating / events;
         Assert.True(perEvent <= 2, $"{perEvent:F2} evaluations per event");
+    }
+
+    /// <summary>
+    /// An aim (given the momentum's sign and the trial) past the event's exact time and no further than twice the root's
+    /// allowed error (the aim's reach, a thousandth); none for a trial that ends before the event, or a ray moving away.
+    /// </summary>
+    private static void AssertAimedJustPast(Func<double, double, double> aim, double exact, string what)
+    {
+        double aimed = aim(1, 2 * exact);
+        Assert.True(aimed > exact, $"aim {aimed:R} before {what} at {exact:R}");
+        Assert.True(aimed - exact <= 2e-3 * exact, $"aim {aimed:R} past {what} at {exact:R} by more than twice the reach");
+        Assert.Equal(double.PositiveInfinity, aim(1, 0.9 * exact));
+        Assert.Equal(double.PositiveInfinity, aim(-1, 2 * exact));
     }
 
     /// <summary>
