@@ -136,6 +136,33 @@ public class EventLocationTests
         Assert.True(perEvent <= 2, $"{perEvent:F2} evaluations per event");
     }
 
+    [Fact]
+    public void AnAimIsAStepInsideTheTrialOrNoneWhateverTheNumbers()
+    {
+        // Hostile numbers as well as ordinary ones (a seeded sweep): spins to +-1, negative eta, states at the poles and
+        // far past the equator, momenta of 1e150, zeros, NaN and infinities. An aim is either none (infinity) or a step
+        // inside the trial, never NaN, 0 or negative, so a trial capped by it is a trial the step control can take.
+        var random = new Random(11);
+        double[] specials = [0, -0.0, 1e-300, -1e-300, 1e150, -1e150, double.NaN, double.PositiveInfinity, double.NegativeInfinity];
+        double Pick(double scale) => random.Next(8) == 0 ? specials[random.Next(specials.Length)] : (random.NextDouble() - 0.5) * 2 * scale;
+        int aimed = 0;
+        for (int k = 0; k < 200000; k++)
+        {
+            double spin = random.Next(4) == 0 ? (random.Next(2) == 0 ? 1 : -1) * (1 - (random.NextDouble() * 1e-6)) : Pick(1);
+            var c = new PhotonConstants(double.IsFinite(spin) ? Math.Clamp(spin, -1, 1) : 0.5, Pick(20), Pick(60));
+            double hTry = random.Next(8) == 0 ? specials[random.Next(specials.Length)] : random.NextDouble();
+            double escape = RayTracer.EscapeAim(Pick(0.2), Pick(2), Pick(5), c, hTry);
+            double crossing = RayTracer.CrossingAim(Pick(Math.PI), Pick(10), Pick(50), c, hTry);
+            foreach (double aim in new[] { escape, crossing })
+            {
+                Assert.True(aim == double.PositiveInfinity || (aim > 0 && aim < hTry), $"aim {aim:R} for a trial of {hTry:R}");
+                aimed += aim < double.PositiveInfinity ? 1 : 0;
+            }
+        }
+
+        Assert.True(aimed > 1000, $"only {aimed} aims: the sweep should reach the aims' own work too");
+    }
+
     /// <summary>
     /// An aim (given the momentum's sign and the trial) past the event's exact time and no further than twice the root's
     /// allowed error (the aim's reach, a thousandth); none for a trial that ends before the event, or a ray moving away.
