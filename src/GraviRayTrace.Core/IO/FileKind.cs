@@ -207,6 +207,65 @@ public static class FileKinds
         }
     }
 
+    /// <summary>
+    /// The identity of the file a path leads to (through links): its device and inode on Unix, its volume serial
+    /// number and file index on Windows. Two paths with one identity are one file, whatever their names: a hard
+    /// link, <c>./x</c> against <c>../d/x</c>, or a case-only difference on a case-insensitive share.
+    /// </summary>
+    /// <param name="path">The path.</param>
+    /// <returns>The identity, or null when nothing is there (or it cannot be asked).</returns>
+    public static FileId? IdOf(string path)
+    {
+        ArgumentNullException.ThrowIfNull(path);
+        if (OperatingSystem.IsWindows())
+        {
+            return WindowsId(path);
+        }
+
+        if (s_noShim)
+        {
+            return null;
+        }
+
+        try
+        {
+            return Native.Stat(path, out Native.FileStatus status) == 0 ? new FileId((ulong)status.Dev, (ulong)status.Ino) : null;
+        }
+        catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
+        {
+            s_noShim = true;
+            return null;
+        }
+    }
+
+    /// <summary>What stat(2) says of a path's size and modification time, for the test that guards the shim's layout.</summary>
+    /// <param name="path">The path.</param>
+    /// <returns>Size, modification time in Unix seconds, mode and inode; null where there is no shim.</returns>
+    internal static (long Size, long MTime, int Mode, long Inode)? StatForLayoutCheck(string path)
+    {
+        if (OperatingSystem.IsWindows() || s_noShim)
+        {
+            return null;
+        }
+
+        return Native.Stat(path, out Native.FileStatus status) == 0 ? (status.Size, status.MTime, status.Mode, status.Ino) : null;
+    }
+
+    private static FileId? WindowsId(string path)
+    {
+        try
+        {
+            using Microsoft.Win32.SafeHandles.SafeFileHandle handle = File.OpenHandle(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete);
+            return WindowsNative.GetFileInformationByHandle(handle, out WindowsNative.ByHandleFileInformation info)
+                ? new FileId(info.VolumeSerialNumber, ((ulong)info.FileIndexHigh << 32) | info.FileIndexLow)
+                : null;
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException or EntryPointNotFoundException or DllNotFoundException)
+        {
+            return null;
+        }
+    }
+
     private static string Size(long bytes) => bytes >= 1 << 20 ? $"{bytes >> 20} MiB" : $"{bytes} bytes";
 
     /// <summary>CON, PRN, AUX, NUL, COM0-9, LPT0-9 (with any extension) and the \\.\ device namespace.</summary>
@@ -268,6 +327,33 @@ public static class FileKinds
         return info.Exists ? FileKind.Regular : FileKind.Directory;
     }
 
+    private static class WindowsNative
+    {
+        [DllImport("kernel32.dll", SetLastError = true)]
+        [return: MarshalAs(UnmanagedType.Bool)]
+        public static extern bool GetFileInformationByHandle(Microsoft.Win32.SafeHandles.SafeFileHandle file, out ByHandleFileInformation information);
+
+        /// <summary>BY_HANDLE_FILE_INFORMATION (fileapi.h).</summary>
+        [StructLayout(LayoutKind.Sequential)]
+        public struct ByHandleFileInformation
+        {
+            public uint FileAttributes;
+            // Three FILETIMEs, each two DWORDs: aligned to 4 bytes, so not longs (which would align to 8).
+            public uint CreationTimeLow;
+            public uint CreationTimeHigh;
+            public uint LastAccessTimeLow;
+            public uint LastAccessTimeHigh;
+            public uint LastWriteTimeLow;
+            public uint LastWriteTimeHigh;
+            public uint VolumeSerialNumber;
+            public uint FileSizeHigh;
+            public uint FileSizeLow;
+            public uint NumberOfLinks;
+            public uint FileIndexHigh;
+            public uint FileIndexLow;
+        }
+    }
+
     private static class Native
     {
         [DllImport("libSystem.Native", EntryPoint = "SystemNative_Stat", SetLastError = true)]
@@ -303,6 +389,11 @@ public static class FileKinds
         }
     }
 }
+
+/// <summary>The identity of a file: which volume, and which file on it (device and inode, or the Windows file id).</summary>
+/// <param name="Volume">The device or volume serial number.</param>
+/// <param name="File">The inode or file index.</param>
+public readonly record struct FileId(ulong Volume, ulong File);
 
 /// <summary>A path that is not what graviray may read or write: names the path and what it is.</summary>
 public sealed class FileProblemException : IOException
