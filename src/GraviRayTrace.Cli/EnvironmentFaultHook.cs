@@ -9,7 +9,8 @@ namespace GraviRayTrace.Cli;
 /// <summary>
 /// The test hook behind GRAVIRAY_FAULT, read here in the host and nowhere in the library: NAME kills the process
 /// the first time the protocol reaches step NAME, NAME:N the N-th time, and disk-full makes every file write fail
-/// with the I/O error of a full disk. Steps: locked, read, temp-written, written, claimed, rendered, png-written,
+/// with the I/O error of a full disk, and read-error:N makes the N-th read of a frame (by video) fail as a failing
+/// disk or share does. Steps: locked, read, temp-written, written, claimed, rendered, png-written,
 /// finished.
 /// </summary>
 internal sealed class EnvironmentFaultHook : IFaultHook
@@ -55,6 +56,14 @@ internal sealed class EnvironmentFaultHook : IFaultHook
         if (_point == "disk-full")
         {
             throw new IOException($"No space left on device : '{path}'");
+        }
+    }
+
+    public void BeforeRead(string path)
+    {
+        if (_point == "read-error" && Interlocked.Increment(ref _seen) == _count)
+        {
+            throw new IOException($"Input/output error : '{path}'");
         }
     }
 }

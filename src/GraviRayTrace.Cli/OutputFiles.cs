@@ -1,5 +1,7 @@
 using System.IO;
 using GraviRayTrace.IO;
+using GraviRayTrace.Jobs;
+using GraviRayTrace.Queue;
 
 namespace GraviRayTrace.Cli;
 
@@ -18,13 +20,16 @@ internal static class OutputFiles
     public static bool IsStandardOutput(FileSystemInfo file) => file.ToString() == StandardOutput;
 
     /// <summary>
-    /// Checks that <paramref name="file"/> may be written: its folder exists, and nothing is at the path or a regular
-    /// file is (a folder, a symbolic link, a FIFO or a device is never replaced).
+    /// Checks that <paramref name="file"/> may be written: its folder exists, nothing is at the path or a regular
+    /// file is (a folder, a symbolic link, a FIFO or a device is never replaced), and it is none of a film's own files:
+    /// the files of <paramref name="film"/> where the command reads one, and in any case no control file or lock of
+    /// one (whatever film it belongs to).
     /// </summary>
     /// <param name="option">The option, for the message ("--output").</param>
     /// <param name="file">The path.</param>
+    /// <param name="film">The files of the film the command reads, if it reads one.</param>
     /// <exception cref="UsageException">It may not.</exception>
-    public static void Check(string option, FileInfo file)
+    public static void Check(string option, FileInfo file, FilmFiles? film = null)
     {
         if (file.ToString() == StandardOutput)
         {
@@ -40,5 +45,51 @@ internal static class OutputFiles
         {
             throw new UsageException($"{option}: folder does not exist: {folder.FullName}");
         }
+
+        if (film?.Clash(file.FullName) is string clash)
+        {
+            throw new UsageException($"{option}: {file.FullName} {clash}; graviray never writes an output over a film's own files: name another file");
+        }
+
+        if (FarmFileProblem(file.FullName) is string farm)
+        {
+            throw new UsageException($"{option}: {file.FullName} {farm}; graviray never writes an output over a film's own files: name another file");
+        }
+    }
+
+    /// <summary>
+    /// Whether an existing file is a control file or the lock of one, of any film: a lock replaced by another file
+    /// splits the workers between two inodes, and a control file replaced loses its film.
+    /// </summary>
+    private static string? FarmFileProblem(string path)
+    {
+        if (FileKinds.Of(path, followLinks: false) != FileKind.Regular)
+        {
+            return null;
+        }
+
+        foreach (string suffix in new[] { ".lock", ".lock.owner", ".lock.fallback" })
+        {
+            if (path.EndsWith(suffix, System.StringComparison.OrdinalIgnoreCase) && File.Exists(path[..^suffix.Length]))
+            {
+                return $"is the lock of the control file {path[..^suffix.Length]}";
+            }
+        }
+
+        try
+        {
+            // Small files only: a control file is text of at most 64 MiB, and a PNG or an MP4 fails at its first line.
+            if (new FileInfo(path).Length <= ControlStore.MaxBytes)
+            {
+                ControlFile.Parse(new System.Text.UTF8Encoding(false).GetString(FileKinds.ReadBounded(path, ControlStore.MaxBytes)), path);
+                return "is a control file";
+            }
+        }
+        catch (System.Exception e) when (e is ControlFileException or IOException or System.UnauthorizedAccessException)
+        {
+            // Not a control file (or not readable, which the write itself will report).
+        }
+
+        return null;
     }
 }

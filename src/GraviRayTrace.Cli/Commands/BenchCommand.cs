@@ -77,22 +77,31 @@ public sealed class BenchCommand : Command
             throw new UsageException("--tolerance: " + toleranceProblem);
         }
 
-        FileInfo? report = parse.GetValue(FilmOutputOption);
-        if (report is not null)
-        {
-            OutputFiles.Check("--output", report);
-        }
-
         Jobs.RenderJob job;
+        Jobs.FilmFiles? films = null;
         try
         {
-            job = parse.GetValue(FilmControlOption) is FileInfo control
-                ? Jobs.RenderJob.Read(new Queue.ControlStore(control.FullName))
-                : Jobs.RenderJob.Compile(Queue.ControlFile.Parse("DefaultPath\nfilm-bench\n1600 1200\n25\nHigh\n", "film-bench.control"), Path.GetFullPath("film-bench.control"));
+            if (parse.GetValue(FilmControlOption) is FileInfo control)
+            {
+                var store = new Queue.ControlStore(control.FullName);
+                Queue.ControlFile file = store.Read();
+                job = Jobs.RenderJob.Compile(file, store.Path);
+                films = Jobs.FilmFiles.Of(job, file);
+            }
+            else
+            {
+                job = Jobs.RenderJob.Compile(Queue.ControlFile.Parse("DefaultPath\nfilm-bench\n1600 1200\n25\nHigh\n", "film-bench.control"), Path.GetFullPath("film-bench.control"));
+            }
         }
         catch (Queue.ControlFileException e)
         {
             throw new UsageException(e.Message, e);
+        }
+
+        FileInfo? report = parse.GetValue(FilmOutputOption);
+        if (report is not null)
+        {
+            OutputFiles.Check("--output", report, films);
         }
 
         int[] frames = FilmBench.Sample(Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames), count);

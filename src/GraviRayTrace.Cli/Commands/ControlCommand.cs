@@ -4,6 +4,7 @@ using System.CommandLine;
 using System.Globalization;
 using System.IO;
 using System.Linq;
+using GraviRayTrace.IO;
 using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Rendering;
@@ -213,11 +214,13 @@ public sealed class ControlCommand : Command
                 }
 
                 string? problem = null;
+                IReadOnlyList<BrokenFrame> broken = [];
                 try
                 {
                     // Counts are shown whatever the settings say (so a broken file can be seen and repaired), but a
                     // file no worker can render is not reported as fine.
-                    RenderJob.Compile(file, store.Path, allowOutside: true);
+                    RenderJob job = RenderJob.Compile(file, store.Path, allowOutside: true);
+                    broken = BrokenFrames(job, file);
                 }
                 catch (ControlFileException e)
                 {
@@ -229,7 +232,7 @@ public sealed class ControlCommand : Command
                     unreadable = 0;
                 }
 
-                StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem);
+                StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem, broken);
                 if (every is not null && GravirayCli.Interactive && !parse.GetValue(json))
                 {
                     output.Write("\u001b[H\u001b[2J"); // redraw in place on a terminal
@@ -268,6 +271,7 @@ public sealed class ControlCommand : Command
         int Finished,
         IReadOnlyList<(int Frame, FrameEntry Entry, bool Stale)> Processing,
         IReadOnlyList<(int Frame, FrameEntry Entry)> Failed,
+        IReadOnlyList<BrokenFrame> Broken,
         double? EtaSeconds,
         double? SecondsPerFrame,
         string EtaText,
@@ -276,20 +280,34 @@ public sealed class ControlCommand : Command
     {
         public int Left => Pending + Processing.Count;
 
-        public static StatusReport Of(ControlStore store, ControlFile file, DateTimeOffset now, string? problem)
+        public static StatusReport Of(ControlStore store, ControlFile file, DateTimeOffset now, string? problem, IReadOnlyList<BrokenFrame> broken)
         {
             int pending = file.Frames.Count(f => f.Value.Status == FrameStatus.Pending);
             int finished = file.Frames.Count(f => f.Value.Status == FrameStatus.Finished);
             var processing = file.Frames.Where(f => f.Value.Status == FrameStatus.Processing).Select(f => (f.Key, f.Value, f.Value.IsStale(now))).ToList();
             var failed = file.Frames.Where(f => f.Value.Status == FrameStatus.Failed).Select(f => (f.Key, f.Value)).ToList();
             (string text, double? eta, double? perFrame) = Eta(store, file, finished, pending + processing.Count);
-            return new StatusReport(store.Path, file.Frames.Count, pending, finished, processing, failed, eta, perFrame, text, problem, now);
+            return new StatusReport(store.Path, file.Frames.Count, pending, finished - broken.Count, processing, failed, broken, eta, perFrame, text, problem, now);
         }
 
         public string ToText()
         {
             var text = new System.Text.StringBuilder();
             text.Append(CultureInfo.InvariantCulture, $"{Path}: {Frames} frames: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
+            if (Broken.Count > 0)
+            {
+                text.Append(CultureInfo.InvariantCulture, $"  {VideoCommand.Plural(Broken.Count, "frame")} marked finished {(Broken.Count == 1 ? "has" : "have")} no whole PNG of the film's size (control reset --broken returns them to pending):").Append('\n');
+                foreach (BrokenFrame b in Broken.Take(20))
+                {
+                    text.Append(CultureInfo.InvariantCulture, $"  frame {b.Frame}: {b.Png} {b.Problem}").Append('\n');
+                }
+
+                if (Broken.Count > 20)
+                {
+                    text.Append(CultureInfo.InvariantCulture, $"  and {Broken.Count - 20} more").Append('\n');
+                }
+            }
+
             foreach ((int frame, FrameEntry entry) in Failed)
             {
                 text.Append(CultureInfo.InvariantCulture, $"  frame {frame}: failed on {entry.Holder} at {entry.At?.UtcDateTime:yyyy-MM-dd'T'HH:mm:ss'Z'}: {entry.Reason} (control reset --failed returns it)").Append('\n');
@@ -303,7 +321,7 @@ public sealed class ControlCommand : Command
                 text.Append(CultureInfo.InvariantCulture, $"  frame {frame}: {entry.Holder ?? "unknown worker"}, {lease}").Append('\n');
             }
 
-            return text.Append("ETA: ").Append(EtaText).ToString();
+            return text.Append("ETA: ").Append(Broken.Count > 0 && Left == 0 ? "not done: the broken frames above must be rendered again" : EtaText).ToString();
         }
 
         public string ToJson()
@@ -320,6 +338,7 @@ public sealed class ControlCommand : Command
                 json.WriteNumber("stale", Processing.Count(p => p.Stale));
                 json.WriteNumber("finished", Finished);
                 json.WriteNumber("failed", Failed.Count);
+                json.WriteNumber("broken", Broken.Count);
                 json.WriteStartArray("processingFrames");
                 foreach ((int frame, FrameEntry entry, bool stale) in Processing)
                 {
@@ -348,6 +367,17 @@ public sealed class ControlCommand : Command
                     WriteOrNull(json, "worker", entry.Holder);
                     json.WriteString("at", (entry.At ?? DateTimeOffset.UnixEpoch).UtcDateTime);
                     WriteOrNull(json, "reason", entry.Reason);
+                    json.WriteEndObject();
+                }
+
+                json.WriteEndArray();
+                json.WriteStartArray("brokenFrames");
+                foreach (BrokenFrame b in Broken)
+                {
+                    json.WriteStartObject();
+                    json.WriteNumber("frame", b.Frame);
+                    json.WriteString("png", b.Png);
+                    json.WriteString("problem", b.Problem);
                     json.WriteEndObject();
                 }
 
@@ -422,14 +452,15 @@ public sealed class ControlCommand : Command
         var frames = new Option<string?>("--frames") { Description = "Return these frames to pending (any state), e.g. 10-20.", HelpName = "LIST" };
         var stale = new Option<bool>("--stale") { Description = "Return every processing frame whose lease has lapsed to pending." };
         var failedOption = new Option<bool>("--failed") { Description = "Return every failed frame to pending (once its cause is fixed)." };
-        var command = new Command("reset", "Return chosen, stale or failed frames to pending.") { control, frames, stale, failedOption };
+        var brokenOption = new Option<bool>("--broken") { Description = "Return every finished frame whose PNG is missing or is not a whole PNG of the film's size (as control status lists them) to pending." };
+        var command = new Command("reset", "Return chosen, stale, failed or broken frames to pending.") { control, frames, stale, failedOption, brokenOption };
         command.SetAction(parse =>
         {
             string? list = parse.GetValue(frames);
-            bool staleOnly = parse.GetValue(stale), failedOnly = parse.GetValue(failedOption);
-            if ((list is not null ? 1 : 0) + (staleOnly ? 1 : 0) + (failedOnly ? 1 : 0) != 1)
+            bool staleOnly = parse.GetValue(stale), failedOnly = parse.GetValue(failedOption), brokenOnly = parse.GetValue(brokenOption);
+            if ((list is not null ? 1 : 0) + (staleOnly ? 1 : 0) + (failedOnly ? 1 : 0) + (brokenOnly ? 1 : 0) != 1)
             {
-                throw new UsageException("give one of --frames LIST, --stale or --failed");
+                throw new UsageException("give one of --frames LIST, --stale, --failed or --broken");
             }
 
             SortedSet<int>? chosen = null;
@@ -439,15 +470,32 @@ public sealed class ControlCommand : Command
             }
 
             var store = new ControlStore(parse.GetValue(control)!.FullName);
-            Read(store);
+            ControlFile read = Read(store);
+            RenderJob? job = null;
+            if (brokenOnly)
+            {
+                try
+                {
+                    job = RenderJob.Compile(read, store.Path, allowOutside: true);
+                }
+                catch (ControlFileException e)
+                {
+                    throw new UsageException($"--broken: the frames' size and folder come from the file's settings: {e.Message}", e);
+                }
+            }
+
             DateTimeOffset now = DateTimeOffset.UtcNow;
             int count = store.Update(file =>
             {
-                // One pass and one copy: linear in the frames, however many are reset.
+                // One pass and one copy: linear in the frames, however many are reset. Broken frames are judged
+                // under the lock, so a frame finished again meanwhile is not reset.
+                var broken = job is null ? null : BrokenFrames(job, file).Select(b => b.Frame).ToHashSet();
                 var changes = new List<KeyValuePair<int, FrameEntry>>();
                 foreach ((int frame, FrameEntry entry) in file.Frames)
                 {
-                    bool pick = chosen is not null ? chosen.Contains(frame) : failedOnly ? entry.Status == FrameStatus.Failed : entry.IsStale(now);
+                    bool pick = chosen is not null ? chosen.Contains(frame)
+                        : broken is not null ? broken.Contains(frame)
+                        : failedOnly ? entry.Status == FrameStatus.Failed : entry.IsStale(now);
                     if (pick && entry.Status != FrameStatus.Pending)
                     {
                         changes.Add(new(frame, FrameEntry.Pending));
@@ -456,11 +504,19 @@ public sealed class ControlCommand : Command
 
                 return (changes.Count > 0 ? file.WithFrames(changes) : null, changes.Count);
             });
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{count} frames returned to pending"));
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{VideoCommand.Plural(count, "frame")} returned to pending"));
             return GravirayCli.ExitOk;
         });
         return command;
     }
+
+    /// <summary>The finished frames whose PNG is missing or no whole PNG of the film's size (its two ends only).</summary>
+    private static List<BrokenFrame> BrokenFrames(RenderJob job, ControlFile file) =>
+        file.Frames.Where(f => f.Value.Status == FrameStatus.Finished)
+            .Select(f => (Frame: f.Key, Png: job.FramePath(f.Key)))
+            .Select(f => PngCheck.Problem(f.Png, job.Render.Width, job.Render.Height) is string problem ? new BrokenFrame(f.Frame, f.Png, problem) : null)
+            .OfType<BrokenFrame>()
+            .ToList();
 
     private static ControlFile Read(ControlStore store)
     {

@@ -86,10 +86,9 @@ public sealed class PathCommand : Command
         string stem = Path.ChangeExtension(input.FullName, null);
         FileInfo chart = parse.GetValue(ChartOption) ?? new FileInfo(stem + "-path.png");
         FileInfo sheet = parse.GetValue(SheetOption) ?? new FileInfo(stem + "-path-sheet.png");
-        OutputFiles.Check("--chart", chart);
-        OutputFiles.Check("--sheet", sheet);
-
-        (Func<int, (SceneDescription Scene, RenderSettings Render)> frameOf, int first, int last, double rate, string title) = Open(input, fps, parse.GetValue(AllowOutsideOption));
+        (Func<int, (SceneDescription Scene, RenderSettings Render)> frameOf, int first, int last, double rate, string title, FilmFiles files) = Open(input, fps, parse.GetValue(AllowOutsideOption));
+        OutputFiles.Check("--chart", chart, files);
+        OutputFiles.Check("--sheet", sheet, files);
         int points = Math.Min(last - first + 1, 2000);
         var samples = new List<PathSample>(points);
         for (int i = 0; i < points; i++)
@@ -151,7 +150,7 @@ public sealed class PathCommand : Command
         return GravirayCli.ExitOk;
     }
 
-    private static (Func<int, (SceneDescription, RenderSettings)> FrameOf, int First, int Last, double Fps, string Title) Open(FileInfo input, double fps, bool allowOutside)
+    private static (Func<int, (SceneDescription, RenderSettings)> FrameOf, int First, int Last, double Fps, string Title, FilmFiles Files) Open(FileInfo input, double fps, bool allowOutside)
     {
         try
         {
@@ -169,7 +168,7 @@ public sealed class PathCommand : Command
                         : (scene, render);
                 }
 
-                return (FrameOf, 0, count - 1, fps, $"{input.Name}: {generator.File.Description ?? "keyframes"}");
+                return (FrameOf, 0, count - 1, fps, $"{input.Name}: {generator.File.Description ?? "keyframes"}", FilmFiles.OfInputs((input.FullName, "the scene file charted")));
             }
 
             var store = new ControlStore(input.FullName);
@@ -181,7 +180,7 @@ public sealed class PathCommand : Command
             }
 
             job.ValidateFrames([file.Frames.Keys.Min(), file.Frames.Keys.Max()]);
-            return (frame => job.Frame(frame), file.Frames.Keys.Min(), file.Frames.Keys.Max(), job.Fps, $"{input.Name}: {job.Generator.Name}");
+            return (frame => job.Frame(frame), file.Frames.Keys.Min(), file.Frames.Keys.Max(), job.Fps, $"{input.Name}: {job.Generator.Name}", FilmFiles.Of(job, file));
         }
         catch (ControlFileException e)
         {

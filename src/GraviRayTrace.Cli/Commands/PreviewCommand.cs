@@ -3,6 +3,7 @@ using System.Collections.Generic;
 using System.CommandLine;
 using System.Globalization;
 using System.IO;
+using System.Linq;
 using GraviRayTrace.IO;
 using GraviRayTrace.Jobs;
 using SixLabors.ImageSharp;
@@ -30,6 +31,7 @@ public sealed class PreviewCommand : Command
         Options.Add(ColumnsOption);
         Options.Add(ThumbWidthOption);
         Options.Add(AllowOutsideOption);
+        Options.Add(FpsOption);
         SetAction(Execute);
     }
 
@@ -57,6 +59,9 @@ public sealed class PreviewCommand : Command
     /// <summary>Gets --thumb-width.</summary>
     public Option<int> ThumbWidthOption { get; } = new("--thumb-width") { Description = "A thumbnail's width in pixels.", DefaultValueFactory = _ => 240 };
 
+    /// <summary>Gets --fps.</summary>
+    public Option<double?> FpsOption { get; } = new("--fps") { Description = "Frames per second the GIF plays the film at (default: the control file's rate).", HelpName = "NUMBER" };
+
     /// <summary>Gets --allow-outside.</summary>
     public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "Trust the control file to name an output folder outside its own folder." };
 
@@ -73,12 +78,21 @@ public sealed class PreviewCommand : Command
         }
     }
 
-    private static Image<Rgb24> Load(string png, int width)
+    /// <summary>A frame decoded and scaled to <paramref name="width"/>, or null (and a note) when it cannot be decoded.</summary>
+    private static Image<Rgb24>? Load(int frame, string png, int width, List<string> skipped)
     {
-        // Frames sit on a share others can write: decoded as textures are, PNG and JPEG only, within a memory bound.
-        Image<Rgb24> image = Image.Load<Rgb24>(Rendering.Texture.Decoding, FileKinds.ReadBounded(png, 1L << 30));
-        image.Mutate(x => x.Resize(width, Math.Max(1, (int)Math.Round(image.Height * (double)width / image.Width))));
-        return image;
+        try
+        {
+            // Frames sit on a share others can write: decoded as textures are, PNG and JPEG only, within a memory bound.
+            Image<Rgb24> image = Image.Load<Rgb24>(Rendering.Texture.Decoding, FileKinds.ReadBounded(png, PngCheck.MaxBytes));
+            image.Mutate(x => x.Resize(width, Math.Max(1, (int)Math.Round(image.Height * (double)width / image.Width))));
+            return image;
+        }
+        catch (Exception e) when (e is ImageFormatException or NotSupportedException or IOException or UnauthorizedAccessException)
+        {
+            skipped.Add(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {png} cannot be decoded ({e.Message})"));
+            return null;
+        }
     }
 
     /// <summary>A contact sheet: thumbnails left to right, then down, all at the first one's size, on dark grey.</summary>
@@ -117,37 +131,86 @@ public sealed class PreviewCommand : Command
         Check("--thumb-width", thumbWidth, 16, 1920);
         FileInfo gif = parse.GetValue(GifOption) ?? new FileInfo(Path.ChangeExtension(control.FullName, null) + "-preview.gif");
         FileInfo sheet = parse.GetValue(SheetOption) ?? new FileInfo(Path.ChangeExtension(control.FullName, null) + "-sheet.png");
-        OutputFiles.Check("--gif", gif);
-        OutputFiles.Check("--sheet", sheet);
-        (RenderJob job, FilmFrames frames) = VideoCommand.Frames(control, allowGaps: true, parse.GetValue(AllowOutsideOption));
+        (RenderJob job, FilmFiles files, FilmFrames frames) = VideoCommand.Film(control, parse.GetValue(AllowOutsideOption));
+        OutputFiles.Check("--gif", gif, files);
+        OutputFiles.Check("--sheet", sheet, files);
+        if (Path.GetFullPath(gif.FullName).Equals(Path.GetFullPath(sheet.FullName), StringComparison.OrdinalIgnoreCase))
+        {
+            throw new UsageException($"--gif, --sheet: both name {gif.FullName}; name two files");
+        }
 
+        // A preview is a quick look: frames not finished or broken are left out, and said.
+        VideoCommand.CheckFrames(job, frames, allowGaps: true);
+        double fps = parse.GetValue(FpsOption) ?? job.Fps;
+        if (!(fps > 0 && fps <= 1000))
+        {
+            throw new UsageException("--fps: must be a number of frames per second above 0 and at most 1000");
+        }
+
+        var skipped = new List<string>(frames.Broken.Select(b => string.Create(CultureInfo.InvariantCulture, $"frame {b.Frame}: {b.Png} {b.Problem}")));
         IReadOnlyList<(int Frame, string Png)> shown = frames.Spread(gifFrames);
 
         // Each GIF frame stands for the film's frames up to the next one shown, so the GIF lasts as long as the film.
-        int delay = (int)Math.Clamp(Math.Round(100.0 * frames.Present.Count / shown.Count / job.Fps), 2, 65535);
-        using (Image<Rgb24> first = Load(shown[0].Png, gifWidth))
-        using (var animation = new Image<Rgb24>(first.Width, first.Height))
+        int delay = (int)Math.Clamp(Math.Round(100.0 * frames.Present.Count / shown.Count / fps), 2, 65535);
+        var animation = new Image<Rgb24>(1, 1);
+        int inGif = 0;
+        try
         {
             animation.Metadata.GetGifMetadata().RepeatCount = 0;
-            foreach ((int _, string png) in shown)
+            foreach ((int frame, string png) in shown)
             {
-                using Image<Rgb24> frame = Load(png, gifWidth);
-                frame.Mutate(x => x.Resize(first.Width, first.Height));
-                ImageFrame<Rgb24> added = animation.Frames.AddFrame(frame.Frames.RootFrame);
-                added.Metadata.GetGifMetadata().FrameDelay = delay;
+                using Image<Rgb24>? image = Load(frame, png, gifWidth, skipped);
+                if (image is null)
+                {
+                    continue;
+                }
+
+                if (inGif == 0)
+                {
+                    // The first frame decoded sets the GIF's size; the 1 x 1 frame it was made with goes.
+                    animation.Dispose();
+                    animation = new Image<Rgb24>(image.Width, image.Height);
+                    animation.Metadata.GetGifMetadata().RepeatCount = 0;
+                    animation.Frames.AddFrame(image.Frames.RootFrame).Metadata.GetGifMetadata().FrameDelay = delay;
+                    animation.Frames.RemoveFrame(0);
+                    inGif++;
+                    continue;
+                }
+
+                image.Mutate(x => x.Resize(animation.Width, animation.Height));
+                animation.Frames.AddFrame(image.Frames.RootFrame).Metadata.GetGifMetadata().FrameDelay = delay;
+                inGif++;
             }
 
-            animation.Frames.RemoveFrame(0); // the blank frame the image was made with
+            if (inGif == 0 && animation.Height == 1)
+            {
+                throw new UsageException($"{job.Path}: none of the frames could be decoded: {string.Join("; ", skipped.Take(5))}");
+            }
+
             AtomicFile.Write(gif.FullName, s => animation.SaveAsGif(s));
+        }
+        finally
+        {
+            animation.Dispose();
         }
 
         IReadOnlyList<(int Frame, string Png)> sampled = frames.Spread(thumbs);
         var images = new List<Image<Rgb24>>();
+        var onSheet = new List<int>();
         try
         {
-            foreach ((int _, string png) in sampled)
+            foreach ((int frame, string png) in sampled)
             {
-                images.Add(Load(png, thumbWidth));
+                if (Load(frame, png, thumbWidth, skipped) is Image<Rgb24> image)
+                {
+                    images.Add(image);
+                    onSheet.Add(frame);
+                }
+            }
+
+            if (images.Count == 0)
+            {
+                throw new UsageException($"{job.Path}: none of the frames for the sheet could be decoded: {string.Join("; ", skipped.Take(5))}");
             }
 
             using Image<Rgb24> contact = Sheet(images, columns);
@@ -161,8 +224,9 @@ public sealed class PreviewCommand : Command
             }
         }
 
+        string[] notes = skipped.Distinct().ToArray();
         parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture,
-            $"{gif.FullName}: {shown.Count} frames at {delay / 100.0:F2} s each; {sheet.FullName}: frames {string.Join(", ", System.Linq.Enumerable.Select(sampled, s => s.Frame))}{(frames.Missing.Count > 0 ? $" ({frames.Missing.Count} frames not finished were left out)" : string.Empty)}"));
+            $"{gif.FullName}: {VideoCommand.Plural(inGif, "frame")} at {delay / 100.0:F2} s each; {sheet.FullName}: frames {string.Join(", ", onSheet)}{(frames.Missing.Count > 0 ? $" ({VideoCommand.Plural(frames.Missing.Count, "frame")} not finished left out)" : string.Empty)}{(notes.Length > 0 ? $"; left out {VideoCommand.Plural(notes.Length, "broken frame")}: {string.Join("; ", notes.Take(5))}" : string.Empty)}"));
         return GravirayCli.ExitOk;
     }
 }

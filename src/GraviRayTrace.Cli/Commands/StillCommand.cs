@@ -101,7 +101,7 @@ public sealed class StillCommand : Command
     }
 
     /// <summary>The scene and settings of one frame of a control file, exactly as a worker renders it.</summary>
-    private (SceneDescription Scene, RenderSettings Settings) FromControl(ParseResult parse, FileInfo control)
+    private (SceneDescription Scene, RenderSettings Settings, Jobs.FilmFiles Film) FromControl(ParseResult parse, FileInfo control)
     {
         string[] given = SceneOptions.All.Append(SceneOption).Append(FpsOption)
             .Where(o => o.Name != Rendering.Parameters.Threads.Flag && parse.GetResult(o) is { Implicit: false })
@@ -125,8 +125,11 @@ public sealed class StillCommand : Command
 
         try
         {
-            Jobs.RenderJob job = Jobs.RenderJob.Read(new Queue.ControlStore(control.FullName), parse.GetValue(AllowOutsideOption));
-            return job.Frame(frame, threads);
+            var store = new Queue.ControlStore(control.FullName);
+            Queue.ControlFile file = store.Read();
+            Jobs.RenderJob job = Jobs.RenderJob.Compile(file, store.Path, parse.GetValue(AllowOutsideOption));
+            (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
+            return (scene, settings, Jobs.FilmFiles.Of(job, file));
         }
         catch (Queue.ControlFileException e)
         {
@@ -139,9 +142,10 @@ public sealed class StillCommand : Command
         TextWriter output = parse.InvocationConfiguration.Output;
         SceneDescription scene;
         RenderSettings settings;
+        Jobs.FilmFiles? film = null;
         if (parse.GetValue(ControlOption) is FileInfo control)
         {
-            (scene, settings) = FromControl(parse, control);
+            (scene, settings, film) = FromControl(parse, control);
         }
         else
         {
@@ -153,7 +157,7 @@ public sealed class StillCommand : Command
         bool toStandardOutput = OutputFiles.IsStandardOutput(target);
         if (!toStandardOutput)
         {
-            OutputFiles.Check("--output", target);
+            OutputFiles.Check("--output", target, film);
         }
 
         if (settings.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)

@@ -15,6 +15,10 @@ public interface IFaultHook
     /// <summary>A file is about to be written (may throw the IOException a full disk gives).</summary>
     /// <param name="path">The file.</param>
     void BeforeWrite(string path);
+
+    /// <summary>A file is about to be read (may throw the IOException a failing disk or share gives).</summary>
+    /// <param name="path">The file.</param>
+    void BeforeRead(string path);
 }
 
 /// <summary>The hook that does nothing: production.</summary>
@@ -30,6 +34,11 @@ public sealed class NoFaults : IFaultHook
 
     /// <inheritdoc />
     public void BeforeWrite(string path)
+    {
+    }
+
+    /// <inheritdoc />
+    public void BeforeRead(string path)
     {
     }
 }

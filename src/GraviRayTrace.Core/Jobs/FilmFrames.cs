@@ -8,14 +8,19 @@ using GraviRayTrace.Queue;
 namespace GraviRayTrace.Jobs;
 
 /// <summary>
-/// The frames of a control file in film order, each finished with its PNG in place or missing: what a video or a
-/// preview is assembled from, whatever the frame numbers are (0, 57, 114, ... included).
+/// The frames of a control file in film order, each finished with its PNG in place, finished with a PNG that is
+/// not a whole PNG of the film's size (broken), or missing: what a video or a preview is assembled from, whatever
+/// the frame numbers are (0, 57, 114, ... included).
 /// </summary>
-/// <param name="Present">Finished frames whose PNG is a regular file, in order, with their paths.</param>
+/// <param name="Present">Finished frames whose PNG passes <see cref="PngCheck"/>, in order, with their paths.</param>
 /// <param name="Missing">Frames not finished, or whose PNG is not there, in order.</param>
-public sealed record FilmFrames(IReadOnlyList<(int Frame, string Png)> Present, IReadOnlyList<int> Missing)
+/// <param name="Broken">Finished frames whose file is there but is no PNG of the film's size (or a link), in order.</param>
+public sealed record FilmFrames(IReadOnlyList<(int Frame, string Png)> Present, IReadOnlyList<int> Missing, IReadOnlyList<BrokenFrame> Broken)
 {
-    /// <summary>Collects the frames of a job's control file.</summary>
+    /// <summary>Gets how many frames the control file marks finished, whatever their PNGs are.</summary>
+    public int Finished { get; init; }
+
+    /// <summary>Collects the frames of a job's control file, checking each finished frame's PNG (its two ends only).</summary>
     /// <param name="job">The compiled control file.</param>
     /// <param name="file">Its frame lines.</param>
     /// <returns>The frames.</returns>
@@ -25,21 +30,37 @@ public sealed record FilmFrames(IReadOnlyList<(int Frame, string Png)> Present, 
         ArgumentNullException.ThrowIfNull(file);
         var present = new List<(int, string)>();
         var missing = new List<int>();
+        var broken = new List<BrokenFrame>();
         foreach ((int frame, FrameEntry entry) in file.Frames)
         {
             string png = job.FramePath(frame);
-            if (entry.Status == FrameStatus.Finished && FileKinds.Of(png, followLinks: true) == FileKind.Regular)
-            {
-                present.Add((frame, png));
-            }
-            else
+            if (entry.Status != FrameStatus.Finished)
             {
                 missing.Add(frame);
             }
+            else if (PngCheck.Problem(png, job.Render.Width, job.Render.Height) is not string problem)
+            {
+                present.Add((frame, png));
+            }
+            else if (FileKinds.Of(png, followLinks: false) == FileKind.Missing)
+            {
+                missing.Add(frame);
+            }
+            else
+            {
+                broken.Add(new BrokenFrame(frame, png, problem));
+            }
         }
 
-        return new FilmFrames(present, missing);
+        return new FilmFrames(present, missing, broken) { Finished = file.Frames.Count(f => f.Value.Status == FrameStatus.Finished) };
     }
+
+    /// <summary>The broken frames as a message: "frame 3: frames/frame00003.png is empty; ..." (at most a few).</summary>
+    /// <param name="most">The most frames to name; the rest are counted.</param>
+    /// <returns>The text.</returns>
+    public string BrokenList(int most = 5) =>
+        string.Join("; ", Broken.Take(most).Select(b => string.Create(CultureInfo.InvariantCulture, $"frame {b.Frame}: {b.Png} {b.Problem}")))
+        + (Broken.Count > most ? string.Create(CultureInfo.InvariantCulture, $"; and {Broken.Count - most} more") : string.Empty);
 
     /// <summary>
     /// The missing frames as ranges of the film: "3-7, 12, 456-969" where a range holds every frame the control
@@ -51,7 +72,7 @@ public sealed record FilmFrames(IReadOnlyList<(int Frame, string Png)> Present, 
     {
         var order = new Dictionary<int, int>();
         int at = 0;
-        foreach (int frame in Present.Select(p => p.Frame).Concat(Missing).Order())
+        foreach (int frame in Present.Select(p => p.Frame).Concat(Missing).Concat(Broken.Select(b => b.Frame)).Order())
         {
             order[frame] = at++;
         }
@@ -89,3 +110,9 @@ public sealed record FilmFrames(IReadOnlyList<(int Frame, string Png)> Present, 
         return Enumerable.Range(0, count).Select(i => Present[count == 1 ? 0 : (int)Math.Round(i * (Present.Count - 1) / (double)(count - 1))]).ToList();
     }
 }
+
+/// <summary>A finished frame whose file is no whole PNG of the film's size.</summary>
+/// <param name="Frame">The frame.</param>
+/// <param name="Png">Its path.</param>
+/// <param name="Problem">What it is instead, phrased to follow the path.</param>
+public sealed record BrokenFrame(int Frame, string Png, string Problem);

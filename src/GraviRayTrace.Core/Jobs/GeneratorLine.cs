@@ -72,6 +72,27 @@ public static class GeneratorLine
             $"unknown scene generator '{text}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))}; or 'Keyframes FILE.json'; or 'Namespace.Type, Assembly' for a generator in Assembly.dll beside the control file)");
     }
 
+    /// <summary>The file line 1 names, if it names one: the scene file of <c>Keyframes FILE</c>, or the assembly.</summary>
+    /// <param name="line">The line (already resolved, so well formed).</param>
+    /// <param name="folder">The control file's folder.</param>
+    /// <returns>The full path, or null for a built-in generator.</returns>
+    public static string? InputFile(ControlLine line, string folder)
+    {
+        string text = line.Text.Trim();
+        if (SceneGenerators.Find(text) is not null)
+        {
+            return null;
+        }
+
+        if (text.StartsWith(KeyframesKeyword, StringComparison.OrdinalIgnoreCase))
+        {
+            return Path.GetFullPath(Path.Combine(folder, text[KeyframesKeyword.Length..].Trim()));
+        }
+
+        int comma = text.IndexOf(',', StringComparison.Ordinal);
+        return comma > 0 ? Path.GetFullPath(Path.Combine(folder, text[(comma + 1)..].Trim() + ".dll")) : null;
+    }
+
     [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]
     [UnconditionalSuppressMessage("Trimming", "IL2072", Justification = "As above: the type comes from an assembly loaded at run time, never trimmed.")]
     [UnconditionalSuppressMessage("Trimming", "IL2075", Justification = "As above.")]

@@ -50,6 +50,9 @@ public sealed class RenderJob
     /// <summary>Gets the line of the control file that gives the frame size (for messages).</summary>
     public int SizeLine { get; private init; }
 
+    /// <summary>Gets the scene file or generator assembly line 1 names (full path), or null for a built-in path.</summary>
+    public string? GeneratorFile { get; private init; }
+
     /// <summary>Gets how the frames' PNGs are named.</summary>
     public FrameNaming FrameNames { get; private init; }
 
@@ -166,10 +169,18 @@ public sealed class RenderJob
             }
         }
 
-        return new RenderJob(path, generator, output, fps, values) { SizeLine = sizeLine.Line, FrameNames = values.FrameNames };
+        return new RenderJob(path, generator, output, fps, values)
+        {
+            SizeLine = sizeLine.Line,
+            FrameNames = values.FrameNames,
+            GeneratorFile = GeneratorLine.InputFile(generatorLine, folder),
+        };
     }
 
-    /// <summary>Whether a path a control file names lies outside the control file's folder, or is a symbolic link.</summary>
+    /// <summary>
+    /// Whether a path a control file names lies outside the control file's folder (through a link anywhere on the
+    /// way, compared as real paths), or is itself a symbolic link.
+    /// </summary>
     /// <param name="folder">The control file's folder.</param>
     /// <param name="target">The full path named.</param>
     /// <param name="isFolder">True for the output folder, false for a texture file.</param>
@@ -178,8 +189,17 @@ public sealed class RenderJob
     {
         ArgumentNullException.ThrowIfNull(folder);
         ArgumentNullException.ThrowIfNull(target);
-        string relative = System.IO.Path.GetRelativePath(folder, target);
-        bool outside = relative == ".." || relative.StartsWith(".." + System.IO.Path.DirectorySeparatorChar, StringComparison.Ordinal) || System.IO.Path.IsPathRooted(relative);
+        // Judged on real paths, every link resolved: a folder inside that is a link to one outside is outside.
+        bool outside;
+        try
+        {
+            outside = !RealPath.IsInside(folder, target);
+        }
+        catch (FileProblemException)
+        {
+            outside = true; // links that loop lead nowhere inside
+        }
+
         FileSystemInfo info = isFolder ? new DirectoryInfo(target) : new FileInfo(target);
         return outside || (info.Exists && info.LinkTarget is not null)
             ? "must be inside the control file's folder and not a symbolic link (--allow-outside lets a trusted control file name others)"
@@ -312,6 +332,12 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         catch (FileProblemException e)
         {
             throw new FrameFailedException(e.Message, e);
+        }
+
+        // What was renamed into place must be a whole PNG of the film's size before the frame is marked finished.
+        if (PngCheck.Problem(path, settings.Width, settings.Height) is string written)
+        {
+            throw new FrameFailedException($"{path} {written} just after it was written");
         }
 
         faults.Reached("png-written");

@@ -211,7 +211,7 @@ public sealed class HostileInputTests : IDisposable
 
         // Once the cause is gone, reset --failed returns it and the next worker finishes the film.
         Directory.Delete(Path.Combine(_folder, "frames", "frame00057.png"));
-        Assert.Contains("1 frames returned", CliRunner.Run("control", "reset", Path0, "--failed").Output);
+        Assert.Contains("1 frame returned", CliRunner.Run("control", "reset", Path0, "--failed").Output);
         Assert.Equal(0, CliRunner.Run("render", Path0).ExitCode);
         Assert.Contains("2 finished, 0 failed", CliRunner.Run("control", "status", Path0).Output);
     }
@@ -244,7 +244,10 @@ public sealed class HostileInputTests : IDisposable
             Assert.Equal(4, root.GetProperty("frames").GetInt32());
             Assert.Equal(1, root.GetProperty("pending").GetInt32());
             Assert.Equal(1, root.GetProperty("stale").GetInt32());
-            Assert.Equal(1, root.GetProperty("finished").GetInt32());
+            // Frame 0 is marked finished, but its PNG is not there: broken, not finished.
+            Assert.Equal(0, root.GetProperty("finished").GetInt32());
+            Assert.Equal(1, root.GetProperty("broken").GetInt32());
+            Assert.Equal("not found", root.GetProperty("brokenFrames")[0].GetProperty("problem").GetString());
             Assert.Equal("pc-1:7", root.GetProperty("processingFrames")[0].GetProperty("worker").GetString());
             Assert.True(root.GetProperty("processingFrames")[0].GetProperty("stale").GetBoolean());
             Assert.Equal("a folder is where the PNG goes", root.GetProperty("failedFrames")[0].GetProperty("reason").GetString());
@@ -285,8 +288,11 @@ public sealed class HostileInputTests : IDisposable
         CliRun watched = await watching;
         Assert.Equal(0, watched.ExitCode);
         Assert.Contains("1 pending, 1 processing (1 stale)", watched.Output);
-        Assert.Contains("0 pending, 0 processing (0 stale), 3 finished, 1 failed", watched.Output);
-        Assert.EndsWith("ETA: done\n", watched.Output.Replace("\r", string.Empty, StringComparison.Ordinal));
+        // No worker has work left, so the watch ends; the three frames marked finished have no PNG here, so they are
+        // reported broken rather than finished, and the film is not called done.
+        Assert.Contains("0 pending, 0 processing (0 stale), 0 finished, 1 failed", watched.Output);
+        Assert.Contains("3 frames marked finished have no whole PNG of the film's size", watched.Output);
+        Assert.EndsWith("ETA: not done: the broken frames above must be rendered again\n", watched.Output.Replace("\r", string.Empty, StringComparison.Ordinal));
     }
 
     [Fact]

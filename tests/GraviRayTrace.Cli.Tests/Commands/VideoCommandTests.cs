@@ -1,10 +1,30 @@
 using System;
 using System.Diagnostics;
 using System.IO;
+using System.Linq;
 using SixLabors.ImageSharp;
 using Xunit;
 
 namespace GraviRayTrace.Cli.Tests.Commands;
+
+/// <summary>
+/// Runs only where ffmpeg and ffprobe are on PATH (.ci/run installs Debian's ffmpeg); elsewhere the test is reported as
+/// skipped with what to install, so the README's test command passes on a machine with only the .NET SDK.
+/// </summary>
+public sealed class FfmpegFactAttribute : FactAttribute
+{
+    public FfmpegFactAttribute()
+    {
+        if (!OnPath("ffmpeg") || !OnPath("ffprobe"))
+        {
+            Skip = "needs ffmpeg and ffprobe on PATH (Debian/Ubuntu: apt-get install ffmpeg; Windows: winget install Gyan.FFmpeg; macOS: brew install ffmpeg); .ci/run installs them";
+        }
+    }
+
+    public static bool OnPath(string tool) =>
+        (Environment.GetEnvironmentVariable("PATH") ?? string.Empty).Split(Path.PathSeparator)
+            .Any(d => d.Length > 0 && (File.Exists(Path.Combine(d, tool)) || File.Exists(Path.Combine(d, tool + ".exe"))));
+}
 
 /// <summary>The film assembled: through ffmpeg (which .ci/run installs from Debian) and, without it, as a GIF and a contact sheet.</summary>
 [Collection("worker processes")]
@@ -24,7 +44,7 @@ public sealed class VideoCommandTests : IDisposable
         Assert.True(render.ExitCode == 0, render.Error);
     }
 
-    private static string Probe(string video)
+    internal static string Probe(string video)
     {
         var start = new ProcessStartInfo("ffprobe") { RedirectStandardOutput = true, UseShellExecute = false };
         foreach (string arg in new[] { "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries", "stream=codec_name,width,height,pix_fmt,avg_frame_rate,nb_read_frames", "-of", "default=nw=1", video })
@@ -39,7 +59,7 @@ public sealed class VideoCommandTests : IDisposable
         return text.Replace("\r", string.Empty, StringComparison.Ordinal);
     }
 
-    [Fact]
+    [FfmpegFact]
     public void TheFinishedFramesBecomeAnH264VideoAtTheControlFilesRate()
     {
         RenderFilm();
@@ -55,7 +75,7 @@ public sealed class VideoCommandTests : IDisposable
         Assert.Empty(Directory.GetFiles(_folder, "*.tmp", new EnumerationOptions { AttributesToSkip = 0 }));
     }
 
-    [Fact]
+    [FfmpegFact]
     public void MissingFramesAreListedUnlessGapsAreAllowed()
     {
         RenderFilm("0,57,228");
@@ -101,7 +121,7 @@ public sealed class VideoCommandTests : IDisposable
         Assert.Contains("frames 0, 114, 228", run.Output);
     }
 
-    [Fact]
+    [FfmpegFact]
     public void TheDemoDoesTheSameEveryTimeAndNeverChangesItsTemplate()
     {
         string template = Path.Combine(_folder, "template.control");

@@ -267,7 +267,7 @@ public sealed partial class WorkerProcessTests : IDisposable
         Assert.Contains("frame 2: ghost, lease lapsed", status);
         (int resetCode, string reset) = Worker.Run(null, "control", "reset", Control, "--stale");
         Assert.Equal(0, resetCode);
-        Assert.Contains("1 frames returned to pending", reset);
+        Assert.Contains("1 frame returned to pending", reset);
         Assert.Equal(FrameEntry.Pending, Read().Frames[2]);
     }
 }
