@@ -14,6 +14,11 @@ namespace GraviRayTrace.Cli;
 /// <summary>The report's charts and the ray diagrams, drawn by ScottPlot 5 and written atomically.</summary>
 internal static class Charts
 {
+    /// <summary>Does nothing: this build draws charts (the worker build's stand-in refuses before any work).</summary>
+    public static void EnsureAvailable()
+    {
+    }
+
     private static readonly Color[] s_palette = [Colors.C0, Colors.C1, Colors.C2, Colors.C3, Colors.C4, Colors.C5];
 
     /// <summary>Error against time, log-log, one curve per ray class.</summary>

@@ -2,6 +2,7 @@ using System;
 using System.Collections.Generic;
 using System.CommandLine;
 using System.IO;
+using System.Linq;
 using GraviRayTrace.Cli.Commands;
 
 namespace GraviRayTrace.Cli;
@@ -51,7 +52,54 @@ public static class GravirayCli
         root.Subcommands.Add(new PreviewCommand());
         root.Subcommands.Add(new PathCommand());
         root.Subcommands.Add(new DemoCommand());
+        Placeholders(root);
         return root;
+    }
+
+    /// <summary>
+    /// One placeholder style in every command's help: an option without a name of its own gets one from its type
+    /// (NUMBER, N, TEXT, FILE, FOLDER), never System.CommandLine's lower-case option name.
+    /// </summary>
+    private static void Placeholders(Command command)
+    {
+        foreach (Option option in command.Options)
+        {
+            if (option.HelpName is null && option.ValueType != typeof(bool))
+            {
+                Type type = Nullable.GetUnderlyingType(option.ValueType) ?? option.ValueType;
+                option.HelpName = type == typeof(int) || type == typeof(long) ? "N"
+                    : type == typeof(double) ? "NUMBER"
+                    : type == typeof(FileInfo) ? "FILE"
+                    : type == typeof(DirectoryInfo) ? "FOLDER"
+                    : "TEXT";
+            }
+        }
+
+        foreach (Command sub in command.Subcommands)
+        {
+            Placeholders(sub);
+        }
+    }
+
+    /// <summary>"unknown option '--spn' (did you mean --spin?)": a parse error, with the nearest name the command knows.</summary>
+    private static string Explain(ParseResult parse, System.CommandLine.Parsing.ParseError e)
+    {
+        Command command = parse.CommandResult.Command;
+        foreach (string token in parse.UnmatchedTokens)
+        {
+            if (e.Message.Contains($"'{token}'", StringComparison.Ordinal))
+            {
+                IEnumerable<string> names = token.StartsWith('-')
+                    ? command.Options.SelectMany(o => o.Aliases.Prepend(o.Name))
+                    : command.Subcommands.Select(c => c.Name);
+                string what = token.StartsWith('-') ? "option" : command.Subcommands.Count > 0 ? "command" : "argument";
+                return Rendering.Parameters.DidYouMean(token, names) is string near
+                    ? $"unknown {what} '{token}' (did you mean {near}?)"
+                    : e.Message;
+            }
+        }
+
+        return e.Message;
     }
 
     /// <summary>Parses and runs <paramref name="args"/>.</summary>
@@ -69,10 +117,10 @@ public static class GravirayCli
         {
             foreach (System.CommandLine.Parsing.ParseError e in parse.Errors)
             {
-                error.WriteLine("error: " + e.Message);
+                error.WriteLine("error: " + Explain(parse, e));
             }
 
-            error.WriteLine("Run 'graviray --help' for usage.");
+            error.WriteLine($"Run 'graviray {(parse.CommandResult.Command is RootCommand ? string.Empty : parse.CommandResult.Command.Name + " ")}--help' for usage.");
             return ExitBadInput;
         }
 

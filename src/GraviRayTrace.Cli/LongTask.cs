@@ -40,6 +40,20 @@ internal static class LongTask
         return work(lines.Report);
     }
 
+    /// <summary>
+    /// The one way graviray writes a time left: h:mm:ss, with whole days in front when there are any ("2 d 03:04:05"),
+    /// so that a film's ETA of 30 hours does not read as 06:00:00.
+    /// </summary>
+    /// <param name="left">The time left.</param>
+    /// <returns>The text.</returns>
+    public static string Eta(TimeSpan left)
+    {
+        TimeSpan t = left < TimeSpan.Zero ? TimeSpan.Zero : TimeSpan.FromSeconds(Math.Round(left.TotalSeconds));
+        return t.Days > 0
+            ? string.Create(CultureInfo.InvariantCulture, $"{t.Days} d {t.Hours:D2}:{t.Minutes:D2}:{t.Seconds:D2}")
+            : string.Create(CultureInfo.InvariantCulture, $"{t.Hours}:{t.Minutes:D2}:{t.Seconds:D2}");
+    }
+
     /// <summary>Plain progress lines with an ETA from the rate so far.</summary>
     private sealed class PlainLines(TextWriter log, string description)
     {
@@ -64,7 +78,7 @@ internal static class LongTask
 
                 _lastLine = seconds;
                 TimeSpan eta = TimeSpan.FromSeconds(seconds * (1 - fraction) / fraction);
-                log.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{description}: {fraction * 100:F0} % after {seconds:F0} s, about {eta:hh\\:mm\\:ss} left"));
+                log.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{description}: {fraction * 100:F0} % after {seconds:F0} s, about {Eta(eta)} left"));
                 log.Flush();
             }
         }

@@ -11,6 +11,9 @@ internal static class Charts
 {
     private const string Message = "this is graviray's worker build, without the chart library; draw charts with the full build (graviray-<version>-<platform>, not -worker)";
 
+    /// <summary>Refuses a command that draws charts before it starts its work, not after.</summary>
+    public static void EnsureAvailable() => throw new UsageException(Message);
+
     public static void RayErrorAgainstTime(AccuracyReport report, string path) => throw new UsageException(Message);
 
     public static void FrameErrorAgainstTime(AccuracyReport report, string path) => throw new UsageException(Message);

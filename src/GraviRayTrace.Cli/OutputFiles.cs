@@ -1,4 +1,5 @@
 using System.IO;
+using System.Linq;
 using GraviRayTrace.IO;
 using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
@@ -81,11 +82,19 @@ internal static class OutputFiles
             // Small files only: a control file is text of at most 64 MiB, and a PNG or an MP4 fails at its first line.
             if (new FileInfo(path).Length <= ControlStore.MaxBytes)
             {
-                ControlFile.Parse(new System.Text.UTF8Encoding(false).GetString(FileKinds.ReadBounded(path, ControlStore.MaxBytes)), path);
-                return "is a control file";
+                // Parsed as the queue parses it, and with a header as a film's: a size, a rate and a quality (a PNG
+                // or a short text can parse as a film with no frames).
+                ControlFile file = ControlFile.Parse(new System.Text.UTF8Encoding(false, throwOnInvalidBytes: true).GetString(FileKinds.ReadBounded(path, ControlStore.MaxBytes)), path);
+                string[] size = file.Header[2].Text.Split(' ', System.StringSplitOptions.RemoveEmptyEntries);
+                if (size.Length == 2 && size.All(s => s.All(char.IsAsciiDigit))
+                    && double.TryParse(file.Header[3].Text, System.Globalization.NumberStyles.Float, System.Globalization.CultureInfo.InvariantCulture, out _)
+                    && System.Enum.TryParse(file.Header[4].Text.Trim(), ignoreCase: true, out Rendering.QualityMode _))
+                {
+                    return "is a control file";
+                }
             }
         }
-        catch (System.Exception e) when (e is ControlFileException or IOException or System.UnauthorizedAccessException)
+        catch (System.Exception e) when (e is ControlFileException or IOException or System.UnauthorizedAccessException or System.Text.DecoderFallbackException)
         {
             // Not a control file (or not readable, which the write itself will report).
         }

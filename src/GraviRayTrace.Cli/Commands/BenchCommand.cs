@@ -38,7 +38,7 @@ public sealed class BenchCommand : Command
     public Option<FileInfo?> FilmControlOption { get; } = new("--control") { Description = "The film to sample (default: the 2015 camera path, DefaultPath, at 1600 x 1200 High, 25 fps, with the default scene).", HelpName = "CONTROL_FILE" };
 
     /// <summary>Gets bench film's --frames.</summary>
-    public Option<int> FilmFramesOption { get; } = new("--frames") { Description = "Frames to render, spread evenly from the film's first frame to its last.", DefaultValueFactory = _ => 12 };
+    public Option<int> FilmFramesOption { get; } = new("--count") { Description = "How many frames to render, spread evenly from the film's first frame to its last.", DefaultValueFactory = _ => 12, HelpName = "N" };
 
     /// <summary>Gets bench film's --tolerance.</summary>
     public Option<double?> FilmToleranceOption { get; } = new("--tolerance") { Description = "Trace every frame at this tolerance instead of the film's (to compare).", HelpName = "NUMBER" };
@@ -50,10 +50,10 @@ public sealed class BenchCommand : Command
     public Option<string> FilmPacketsOption { get; } = PacketChoice.Create();
 
     /// <summary>Gets bench film's --output.</summary>
-    public Option<FileInfo?> FilmOutputOption { get; } = new("--output") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
+    public Option<FileInfo?> FilmOutputOption { get; } = new("--output", "-o") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
 
     /// <summary>Gets --output.</summary>
-    public Option<DirectoryInfo> OutputOption { get; } = new("--output") { Description = "Folder for accuracy.md, accuracy.csv and the charts (created if missing).", DefaultValueFactory = _ => new DirectoryInfo("bench"), HelpName = "FOLDER" };
+    public Option<DirectoryInfo> OutputOption { get; } = new("--output", "-o") { Description = "Folder for accuracy.md, accuracy.csv and the charts (created if missing).", DefaultValueFactory = _ => new DirectoryInfo("bench"), HelpName = "FOLDER" };
 
     /// <summary>Gets --quick.</summary>
     public Option<bool> QuickOption { get; } = new("--quick") { Description = "Fewer tolerances and smaller frames: under a minute on 2 cores." };
@@ -65,7 +65,7 @@ public sealed class BenchCommand : Command
     {
         TextWriter output = parse.InvocationConfiguration.Output;
         int count = parse.GetValue(FilmFramesOption), threads = parse.GetValue(FilmThreadsOption);
-        PreviewCommand.Check("--frames", count, 1, 1000);
+        PreviewCommand.Check("--count", count, 1, 1000);
         if (RenderSettings.CheckThreads(threads) is string threadProblem)
         {
             throw new UsageException("--threads: " + threadProblem);
@@ -148,6 +148,7 @@ public sealed class BenchCommand : Command
 
     private int Execute(ParseResult parse)
     {
+        Charts.EnsureAvailable();
         TextWriter output = parse.InvocationConfiguration.Output;
         int runs = parse.GetValue(RunsOption);
         if (runs < 1 || runs > 50)

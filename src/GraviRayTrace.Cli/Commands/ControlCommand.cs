@@ -168,7 +168,7 @@ public sealed class ControlCommand : Command
             OutputFiles.Check("CONTROL_FILE", file);
 
             new ControlStore(file.FullName).Create(content);
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {list.Count} frames of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {VideoCommand.Plural(list.Count, "frame")} of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
             return GravirayCli.ExitOk;
         });
         return command;
@@ -293,7 +293,7 @@ public sealed class ControlCommand : Command
         public string ToText()
         {
             var text = new System.Text.StringBuilder();
-            text.Append(CultureInfo.InvariantCulture, $"{Path}: {Frames} frames: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
+            text.Append(CultureInfo.InvariantCulture, $"{Path}: {VideoCommand.Plural(Frames, "frame")}: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
             if (Broken.Count > 0)
             {
                 text.Append(CultureInfo.InvariantCulture, $"  {VideoCommand.Plural(Broken.Count, "frame")} marked finished {(Broken.Count == 1 ? "has" : "have")} no whole PNG of the film's size (control reset --broken returns them to pending):").Append('\n');
@@ -443,7 +443,7 @@ public sealed class ControlCommand : Command
 
         double perFrame = (times[^1] - times[0]).TotalSeconds / (times.Length - 1);
         TimeSpan eta = TimeSpan.FromSeconds(perFrame * left);
-        return (string.Create(CultureInfo.InvariantCulture, $"{eta:d\\.hh\\:mm\\:ss} at the recent rate of one frame every {perFrame:F1} s"), eta.TotalSeconds, perFrame);
+        return (string.Create(CultureInfo.InvariantCulture, $"{LongTask.Eta(eta)} at the recent rate of one frame every {perFrame:F1} s"), eta.TotalSeconds, perFrame);
     }
 
     private static Command Reset()

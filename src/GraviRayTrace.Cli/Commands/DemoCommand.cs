@@ -26,7 +26,7 @@ public sealed class DemoCommand : Command
     }
 
     /// <summary>Gets --output.</summary>
-    public Option<DirectoryInfo> OutputOption { get; } = new("--output") { Description = "The folder for the copy, its frames and the results (git ignores the default).", DefaultValueFactory = _ => new DirectoryInfo("demo"), HelpName = "FOLDER" };
+    public Option<DirectoryInfo> OutputOption { get; } = new("--output", "-o") { Description = "The folder for the copy, its frames and the results (git ignores the default).", DefaultValueFactory = _ => new DirectoryInfo("demo"), HelpName = "FOLDER" };
 
     /// <summary>Gets --template.</summary>
     public Option<FileInfo?> TemplateOption { get; } = new("--template") { Description = "The control file to copy (default: controls/demo.control of the working tree). It is never changed.", HelpName = "CONTROL_FILE" };

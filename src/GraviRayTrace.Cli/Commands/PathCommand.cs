@@ -41,7 +41,7 @@ public sealed class PathCommand : Command
     public Argument<FileInfo> InputArgument { get; } = new("CONTROL_FILE|SCENE.json") { Description = "A control file (its camera path, settings and frames) or a scene file (its keyframes over the default scene)." };
 
     /// <summary>Gets --chart.</summary>
-    public Option<FileInfo?> ChartOption { get; } = new("--chart") { Description = "The chart to write (default: the input's name with -path.png).", HelpName = "FILE.png" };
+    public Option<FileInfo?> ChartOption { get; } = new("--output", "-o", "--chart") { Description = "The chart to write (default: the input's name with -path.png).", HelpName = "FILE.png" };
 
     /// <summary>Gets --sheet.</summary>
     public Option<FileInfo?> SheetOption { get; } = new("--sheet") { Description = "The contact sheet to write (default: the input's name with -path-sheet.png).", HelpName = "FILE.png" };
@@ -72,6 +72,7 @@ public sealed class PathCommand : Command
 
     private int Execute(ParseResult parse)
     {
+        Charts.EnsureAvailable();
         FileInfo input = parse.GetValue(InputArgument)!;
         int thumbs = parse.GetValue(ThumbsOption), columns = parse.GetValue(ColumnsOption), thumbWidth = parse.GetValue(ThumbWidthOption);
         double fps = parse.GetValue(FpsOption);
@@ -87,7 +88,7 @@ public sealed class PathCommand : Command
         FileInfo chart = parse.GetValue(ChartOption) ?? new FileInfo(stem + "-path.png");
         FileInfo sheet = parse.GetValue(SheetOption) ?? new FileInfo(stem + "-path-sheet.png");
         (Func<int, (SceneDescription Scene, RenderSettings Render)> frameOf, int first, int last, double rate, string title, FilmFiles files) = Open(input, fps, parse.GetValue(AllowOutsideOption));
-        OutputFiles.Check("--chart", chart, files);
+        OutputFiles.Check("--output", chart, files);
         OutputFiles.Check("--sheet", sheet, files);
         int points = Math.Min(last - first + 1, 2000);
         var samples = new List<PathSample>(points);

@@ -55,10 +55,11 @@ public sealed class PlotRaysCommand : Command
     public Option<double> ExtentOption { get; } = new("--extent") { Description = "Half-width of the plotted region, M (default: 1.2 times the distance, at most 60).", DefaultValueFactory = _ => 0.0 };
 
     /// <summary>Gets --output.</summary>
-    public Option<FileInfo> OutputOption { get; } = new("--output") { Description = "PNG to write; the CSV of the points goes beside it. Only regular files are replaced (never a folder, link, FIFO or device).", DefaultValueFactory = _ => new FileInfo("rays.png"), HelpName = "FILE.png" };
+    public Option<FileInfo> OutputOption { get; } = new("--output", "-o") { Description = "PNG to write; the CSV of the points goes beside it. Only regular files are replaced (never a folder, link, FIFO or device).", DefaultValueFactory = _ => new FileInfo("rays.png"), HelpName = "FILE.png" };
 
     private int Execute(ParseResult parse)
     {
+        Charts.EnsureAvailable();
         var settings = new RayFanSettings(
             parse.GetValue(SpinOption),
             parse.GetValue(DistanceOption),

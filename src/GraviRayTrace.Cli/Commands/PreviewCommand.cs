@@ -39,7 +39,7 @@ public sealed class PreviewCommand : Command
     public Argument<FileInfo> ControlArgument { get; } = new("CONTROL_FILE") { Description = "The control file whose finished frames to show (missing frames are left out)." };
 
     /// <summary>Gets --gif.</summary>
-    public Option<FileInfo?> GifOption { get; } = new("--gif") { Description = "The animated GIF to write (default: the control file's name with -preview.gif).", HelpName = "FILE.gif" };
+    public Option<FileInfo?> GifOption { get; } = new("--output", "-o", "--gif") { Description = "The animated GIF to write (default: the control file's name with -preview.gif); the contact sheet goes to --sheet.", HelpName = "FILE.gif" };
 
     /// <summary>Gets --sheet.</summary>
     public Option<FileInfo?> SheetOption { get; } = new("--sheet") { Description = "The contact sheet to write (default: the control file's name with -sheet.png).", HelpName = "FILE.png" };
@@ -132,11 +132,11 @@ public sealed class PreviewCommand : Command
         FileInfo gif = parse.GetValue(GifOption) ?? new FileInfo(Path.ChangeExtension(control.FullName, null) + "-preview.gif");
         FileInfo sheet = parse.GetValue(SheetOption) ?? new FileInfo(Path.ChangeExtension(control.FullName, null) + "-sheet.png");
         (RenderJob job, FilmFiles files, FilmFrames frames) = VideoCommand.Film(control, parse.GetValue(AllowOutsideOption));
-        OutputFiles.Check("--gif", gif, files);
+        OutputFiles.Check("--output", gif, files);
         OutputFiles.Check("--sheet", sheet, files);
         if (Path.GetFullPath(gif.FullName).Equals(Path.GetFullPath(sheet.FullName), StringComparison.OrdinalIgnoreCase))
         {
-            throw new UsageException($"--gif, --sheet: both name {gif.FullName}; name two files");
+            throw new UsageException($"--output, --sheet: both name {gif.FullName}; name two files");
         }
 
         // A preview is a quick look: frames not finished or broken are left out, and said.

@@ -42,7 +42,7 @@ public sealed class RenderCommand : Command
     public Argument<FileInfo> ControlArgument { get; } = new("CONTROL_FILE") { Description = "The control file (on a shared folder for a LAN)." };
 
     /// <summary>Gets --worker.</summary>
-    public Option<string> WorkerOption { get; } = new("--worker") { Description = "This worker's name in processing lines (default host:pid).", DefaultValueFactory = _ => WorkerOptions.DefaultName() };
+    public Option<string> WorkerOption { get; } = new("--worker") { Description = "This worker's name in processing lines (default: HOST:PID, this machine's name and the process id).", HelpName = "NAME" };
 
     /// <summary>Gets --lease.</summary>
     public Option<double> LeaseOption { get; } = new("--lease") { Description = "Seconds a claim lasts unless renewed; renewed every third of it while rendering. A crashed worker's frame returns to the pool when it lapses.", DefaultValueFactory = _ => WorkerOptions.DefaultLease.TotalSeconds };
@@ -78,7 +78,7 @@ public sealed class RenderCommand : Command
     {
         TextWriter output = parse.InvocationConfiguration.Output;
         FileInfo control = parse.GetValue(ControlArgument)!;
-        string worker = parse.GetValue(WorkerOption)!;
+        string worker = parse.GetValue(WorkerOption) ?? WorkerOptions.DefaultName();
         double lease = parse.GetValue(LeaseOption);
         if (WorkerOptions.CheckLease(lease) is string leaseError)
         {
@@ -190,14 +190,14 @@ public sealed class RenderCommand : Command
                         runner = new FrameWorker(store, options, log);
                         done = runner.Run(processor, cancel.Token);
                     });
-                AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {done.Count} frames"));
+                AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {VideoCommand.Plural(done.Count, "frame")}"));
             }
             else
             {
                 var log = new LineLog(output, worker);
                 runner = new FrameWorker(store, options, log);
                 IReadOnlyList<int> done = runner.Run(processor, cancel.Token);
-                log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {done.Count} frames"));
+                log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {VideoCommand.Plural(done.Count, "frame")}"));
             }
 
             // The film is not whole while frames are marked failed: say so to a scheduler too.
@@ -254,7 +254,7 @@ public sealed class RenderCommand : Command
     {
 
         public void Claimed(int frame, int remaining, int total) =>
-            Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: claimed ({remaining} of {total} frames left)"));
+            Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: claimed ({remaining} of {VideoCommand.Plural(total, "frame")} left)"));
 
         public void Finished(int frame, string summary)
         {

@@ -30,6 +30,7 @@ public sealed class StillCommand : Command
         Options.Add(FrameOption);
         Options.Add(FpsOption);
         Options.Add(ControlOption);
+        Options.Add(FromPngOption);
         Options.Add(AllowOutsideOption);
         SetAction(Execute);
     }
@@ -48,6 +49,9 @@ public sealed class StillCommand : Command
 
     /// <summary>Gets --control.</summary>
     public Option<FileInfo?> ControlOption { get; } = new("--control") { Description = "Render frame --frame of this control file with all its settings, bit-identical to the PNG a worker writes for it (scene options may not be given with it; --threads may).", HelpName = "CONTROL_FILE" };
+
+    /// <summary>Gets --from-png.</summary>
+    public Option<FileInfo?> FromPngOption { get; } = new("--from-png") { Description = "Render again the frame a graviray PNG records in its text chunks (every scene and render setting; relative textures from beside its control file, else the working folder). Scene options may not be given with it; --threads may.", HelpName = "FRAME.png" };
 
     /// <summary>Gets --allow-outside.</summary>
     public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "With --control: trust it to name textures outside its own folder." };
@@ -100,6 +104,71 @@ public sealed class StillCommand : Command
         return values;
     }
 
+    /// <summary>The scene and settings a graviray PNG records, and the record to write again.</summary>
+    private (SceneDescription Scene, RenderSettings Settings, FrameRecord Record) FromPng(ParseResult parse, FileInfo png)
+    {
+        string[] given = SceneOptions.All.Append(SceneOption).Append(FpsOption).Append(FrameOption)
+            .Where(o => o.Name != Rendering.Parameters.Threads.Flag && parse.GetResult(o) is { Implicit: false })
+            .Select(o => o.Name)
+            .ToArray();
+        if (given.Length > 0)
+        {
+            throw new UsageException($"--from-png: the PNG gives the scene; do not give {string.Join(", ", given)} with it");
+        }
+
+        if (IO.FileKinds.InputProblem(png.FullName) is string missing)
+        {
+            throw new UsageException($"--from-png: {png.FullName} {missing}");
+        }
+
+        FrameRecord? record;
+        try
+        {
+            record = FrameRecord.Read(png.FullName);
+        }
+        catch (Exception e) when (e is SixLabors.ImageSharp.ImageFormatException or IOException)
+        {
+            throw new UsageException($"--from-png: {png.FullName} is not a PNG ({e.Message})", e);
+        }
+
+        if (record is null)
+        {
+            throw new UsageException($"--from-png: {png.FullName} records no settings (it was not written by graviray, or by a version before frames carried them)");
+        }
+
+        // Relative textures start from the control file's folder: the nearest folder above the PNG that holds a file
+        // of the control file's name (frames/ sits beside it), else the working folder.
+        string textureBase = Directory.GetCurrentDirectory();
+        if (record[FrameRecord.ControlKeyword] is string name)
+        {
+            for (DirectoryInfo? d = png.Directory; d is not null; d = d.Parent)
+            {
+                if (File.Exists(Path.Combine(d.FullName, name)))
+                {
+                    textureBase = d.FullName;
+                    break;
+                }
+            }
+        }
+
+        (ParameterValues? values, string? problem) = record.ToValues(textureBase);
+        if (values is null)
+        {
+            throw new UsageException($"--from-png: {png.FullName}: {problem}");
+        }
+
+        int threads = SceneOptions.Read(parse).Render.Threads;
+        if (RenderSettings.CheckThreads(threads) is string threadProblem)
+        {
+            throw new UsageException("--threads: " + threadProblem);
+        }
+
+        RenderSettings settings = values.Render with { Threads = threads };
+        int? frame = int.TryParse(record[FrameRecord.FrameKeyword], NumberStyles.None, CultureInfo.InvariantCulture, out int n) ? n : null;
+        string? control = record[FrameRecord.ControlKeyword] is string c ? Path.Combine(textureBase, c) : null;
+        return (values.Scene, settings, FrameRecord.Of(values.Scene, settings, frame, control));
+    }
+
     /// <summary>The scene and settings of one frame of a control file, exactly as a worker renders it.</summary>
     private (SceneDescription Scene, RenderSettings Settings, Jobs.FilmFiles Film) FromControl(ParseResult parse, FileInfo control)
     {
@@ -143,14 +212,27 @@ public sealed class StillCommand : Command
         SceneDescription scene;
         RenderSettings settings;
         Jobs.FilmFiles? film = null;
+        FrameRecord record;
         if (parse.GetValue(ControlOption) is FileInfo control)
         {
+            if (parse.GetValue(FromPngOption) is not null)
+            {
+                throw new UsageException("--from-png: give it or --control, not both");
+            }
+
             (scene, settings, film) = FromControl(parse, control);
+            record = FrameRecord.Of(scene, settings, parse.GetValue(FrameOption), control.FullName);
+        }
+        else if (parse.GetValue(FromPngOption) is FileInfo png)
+        {
+            (scene, settings, record) = FromPng(parse, png);
+            film = Jobs.FilmFiles.OfInputs((png.FullName, "the PNG it re-renders"));
         }
         else
         {
             ParameterValues values = ValuesFrom(parse);
             (scene, settings) = (values.Scene, values.Render);
+            record = FrameRecord.Of(scene, settings, parse.GetValue(SceneOption) is null ? null : parse.GetValue(FrameOption));
         }
 
         FileInfo target = parse.GetValue(OutputOption)!;
@@ -174,13 +256,13 @@ public sealed class StillCommand : Command
         {
             // The PNG is standard output, so the report goes to standard error.
             output.Flush();
-            FrameImage.WritePng(frame, GravirayCli.BinaryOutput(output));
+            FrameImage.WritePng(frame, GravirayCli.BinaryOutput(output), record);
             output = parse.InvocationConfiguration.Error;
             written = "standard output";
         }
         else
         {
-            FrameImage.SavePng(frame, target.FullName);
+            FrameImage.SavePng(frame, target.FullName, record: record);
             written = target.FullName;
         }
 

@@ -82,7 +82,7 @@ public sealed class TextureCommand : Command
     public Option<int> SkyWidthOption { get; } = new("--width") { Description = "Sky width in pixels (height is half).", DefaultValueFactory = _ => 4096 };
 
     /// <summary>Gets the sky's --output.</summary>
-    public Option<FileInfo> SkyOutputOption { get; } = new("--output") { Description = "PNG to write (only a regular file is replaced: never a folder, link, FIFO or device).", DefaultValueFactory = _ => new FileInfo(Path.Combine("textures", "sky.png")) };
+    public Option<FileInfo> SkyOutputOption { get; } = new("--output", "-o") { Description = "PNG to write (only a regular file is replaced: never a folder, link, FIFO or device).", DefaultValueFactory = _ => new FileInfo(Path.Combine("textures", "sky.png")), HelpName = "FILE.png" };
 
     /// <summary>Gets the disc's --width.</summary>
     public Option<int> DiscWidthOption { get; } = new("--width") { Description = "Disc texture width (azimuth) in pixels.", DefaultValueFactory = _ => 1024 };
@@ -91,5 +91,5 @@ public sealed class TextureCommand : Command
     public Option<int> DiscHeightOption { get; } = new("--height") { Description = "Disc texture height (radius) in pixels.", DefaultValueFactory = _ => 256 };
 
     /// <summary>Gets the disc's --output.</summary>
-    public Option<FileInfo> DiscOutputOption { get; } = new("--output") { Description = "PNG to write (only a regular file is replaced: never a folder, link, FIFO or device).", DefaultValueFactory = _ => new FileInfo(Path.Combine("textures", "disc.png")) };
+    public Option<FileInfo> DiscOutputOption { get; } = new("--output", "-o") { Description = "PNG to write (only a regular file is replaced: never a folder, link, FIFO or device).", DefaultValueFactory = _ => new FileInfo(Path.Combine("textures", "disc.png")), HelpName = "FILE.png" };
 }

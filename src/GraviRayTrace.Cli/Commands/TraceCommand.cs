@@ -4,6 +4,7 @@ using System.CommandLine;
 using System.Globalization;
 using System.IO;
 using GraviRayTrace.IO;
+using GraviRayTrace.Jobs;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
 using GraviRayTrace.Tracing;
@@ -34,6 +35,7 @@ public sealed class TraceCommand : Command
         Options.Add(PathOption);
         Options.Add(ThreadsOption);
         Options.Add(PacketsOption);
+        Options.Add(OutputOption);
         SetAction(Execute);
     }
 
@@ -134,9 +136,29 @@ public sealed class TraceCommand : Command
         _ => "--" + field,
     };
 
+    /// <summary>Gets --output.</summary>
+    public Option<FileInfo?> OutputOption { get; } = new("--output", "-o") { Description = "Write the results (one JSON object a ray, as on standard output) to this file instead: written whole to a temporary file, then renamed into place.", HelpName = "FILE.jsonl" };
+
     private int Execute(ParseResult parse)
     {
-        TextWriter output = parse.InvocationConfiguration.Output;
+        FileInfo? resultsFile = parse.GetValue(OutputOption);
+        if (resultsFile is not null)
+        {
+            OutputFiles.Check("--output", resultsFile, parse.GetValue(InputOption) is FileInfo given ? FilmFiles.OfInputs((given.FullName, "the --input batch")) : null);
+        }
+
+        TextWriter output = resultsFile is null ? parse.InvocationConfiguration.Output : new StringWriter(CultureInfo.InvariantCulture) { NewLine = "\n" };
+        int code = Trace(parse, output);
+        if (resultsFile is not null)
+        {
+            AtomicFile.WriteAllText(resultsFile.FullName, output.ToString()!);
+        }
+
+        return code;
+    }
+
+    private int Trace(ParseResult parse, TextWriter output)
+    {
         TextWriter error = parse.InvocationConfiguration.Error;
         FileInfo? input = parse.GetValue(InputOption);
         bool sample = parse.GetValue(SampleOption);

@@ -220,7 +220,9 @@ public sealed class RenderJob
     public static string UnknownKey(string key) =>
         Parameters.ByKey(key) is { } p && (p.Use & ParameterUse.Path) != 0
             ? $"'{key}' is set for each frame by the camera path, not by a setting (settings: {string.Join(", ", Parameters.ControlFileKeys())})"
-            : $"unknown setting '{key}' (known: {string.Join(", ", Parameters.ControlFileKeys())})";
+            : Parameters.DidYouMean(key, Parameters.ControlFileKeys()) is string near
+                ? $"unknown setting '{key}' (did you mean '{near}'? known: {string.Join(", ", Parameters.ControlFileKeys())})"
+                : $"unknown setting '{key}' (known: {string.Join(", ", Parameters.ControlFileKeys())})";
 
     /// <summary>The PNG of a frame.</summary>
     /// <param name="frame">The frame.</param>
@@ -327,7 +329,7 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         faults.Reached("rendered");
         try
         {
-            FrameImage.SavePng(image, path, faults);
+            FrameImage.SavePng(image, path, faults, FrameRecord.Of(scene, settings, frame, job.Path));
         }
         catch (FileProblemException e)
         {

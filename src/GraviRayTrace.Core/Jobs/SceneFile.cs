@@ -312,7 +312,7 @@ public sealed class SceneFile
                         keyframes = value;
                         break;
                     default:
-                        throw Error(at, jsonPath, $"unknown key '{name}' (known: description, angles, keyframes)");
+                        throw Error(at, jsonPath, $"unknown key '{name}' ({Near(name, ["description", "angles", "keyframes"])}known: description, angles, keyframes)");
                 }
             }
 
@@ -383,7 +383,7 @@ public sealed class SceneFile
                     }
 
                     Parameter parameter = s_keys.FirstOrDefault(p => p.Key == name)
-                        ?? throw Error(offset, jsonPath, $"unknown key '{name}' (known: time, frame, {string.Join(", ", s_keys.Select(p => p.Key))})");
+                        ?? throw Error(offset, jsonPath, $"unknown key '{name}' ({Near(name, s_keys.Select(p => p.Key).Prepend("frame").Prepend("time"))}known: time, frame, {string.Join(", ", s_keys.Select(p => p.Key))})");
                     string? text = value.Kind switch
                     {
                         JsonTokenType.Number or JsonTokenType.String or JsonTokenType.True or JsonTokenType.False => value.Text,
@@ -475,6 +475,10 @@ public sealed class SceneFile
         private ControlFileException Error(long offset, string jsonPath, string message) =>
             ControlFileException.At(_path, LineOf(_utf8, offset), $"{jsonPath}: {message}");
     }
+
+    /// <summary>"did you mean 'distance'? " where a known key is near the one given, else nothing.</summary>
+    private static string Near(string name, IEnumerable<string> known) =>
+        Parameters.DidYouMean(name, known) is string near ? $"did you mean '{near}'? " : string.Empty;
 }
 
 /// <summary>The camera path of a scene file, as a control file's line 1 <c>Keyframes FILE</c> names it.</summary>

@@ -415,9 +415,11 @@ public sealed record ControlFile
             return false;
         }
 
+        // '-' and '_' too, so that a misspelt key such as disc-outer is reported as an unknown setting (with the key
+        // meant), not as a bad frame line; a frame line starts with a digit and never reads as one.
         foreach (char c in key)
         {
-            if (!char.IsAsciiLetterOrDigit(c))
+            if (!char.IsAsciiLetterOrDigit(c) && c is not '-' and not '_')
             {
                 return false;
             }

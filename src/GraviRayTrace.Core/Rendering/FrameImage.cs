@@ -35,18 +35,22 @@ public static class FrameImage
     /// <param name="frame">The frame.</param>
     /// <param name="path">The target.</param>
     /// <param name="faults">A test's fault hook (null: none).</param>
-    public static void SavePng(Frame frame, string path, IFaultHook? faults = null)
+    /// <param name="record">How the frame was made, written into the PNG's text chunks (null: none).</param>
+    public static void SavePng(Frame frame, string path, IFaultHook? faults = null, FrameRecord? record = null)
     {
         using Image<Rgb24> image = ToImage(frame);
+        record?.WriteTo(image);
         AtomicFile.Write(path, stream => image.SaveAsPng(stream), faults);
     }
 
     /// <summary>Writes the frame as PNG to a stream (standard output, say).</summary>
     /// <param name="frame">The frame.</param>
     /// <param name="stream">Where to write.</param>
-    public static void WritePng(Frame frame, Stream stream)
+    /// <param name="record">How the frame was made, written into the PNG's text chunks (null: none).</param>
+    public static void WritePng(Frame frame, Stream stream, FrameRecord? record = null)
     {
         using Image<Rgb24> image = ToImage(frame);
+        record?.WriteTo(image);
         image.SaveAsPng(stream);
         stream.Flush();
     }

@@ -374,6 +374,61 @@ public static class Parameters
     /// <returns>The parameter, or null.</returns>
     public static Parameter? ByKey(string key) => All.FirstOrDefault(p => p.Key == key);
 
+    /// <summary>
+    /// The known name nearest a misspelt one, for "did you mean": by Damerau-Levenshtein distance ignoring case (a
+    /// swapped pair of letters counts once), at most a third of the name's length and at most 3 edits away.
+    /// </summary>
+    /// <param name="name">The name given.</param>
+    /// <param name="known">The names that would have been understood.</param>
+    /// <returns>The nearest, or null when none is near.</returns>
+    public static string? DidYouMean(string name, IEnumerable<string> known)
+    {
+        ArgumentNullException.ThrowIfNull(name);
+        ArgumentNullException.ThrowIfNull(known);
+        string? best = null;
+        int bestDistance = Math.Min(3, Math.Max(1, name.TrimStart('-').Length / 3)) + 1;
+        foreach (string candidate in known)
+        {
+            int d = EditDistance(name.ToUpperInvariant(), candidate.ToUpperInvariant());
+            if (d < bestDistance)
+            {
+                (best, bestDistance) = (candidate, d);
+            }
+        }
+
+        return best;
+    }
+
+    /// <summary>Optimal string alignment distance: insertions, deletions, substitutions and adjacent swaps.</summary>
+    private static int EditDistance(string a, string b)
+    {
+        int[,] d = new int[a.Length + 1, b.Length + 1];
+        for (int i = 0; i <= a.Length; i++)
+        {
+            d[i, 0] = i;
+        }
+
+        for (int j = 0; j <= b.Length; j++)
+        {
+            d[0, j] = j;
+        }
+
+        for (int i = 1; i <= a.Length; i++)
+        {
+            for (int j = 1; j <= b.Length; j++)
+            {
+                int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+                d[i, j] = Math.Min(Math.Min(d[i - 1, j] + 1, d[i, j - 1] + 1), d[i - 1, j - 1] + cost);
+                if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+                {
+                    d[i, j] = Math.Min(d[i, j], d[i - 2, j - 2] + 1);
+                }
+            }
+        }
+
+        return d[a.Length, b.Length];
+    }
+
     /// <summary>The keys a control file may set.</summary>
     /// <returns>The keys, in table order.</returns>
     public static IEnumerable<string> ControlFileKeys() => All.Where(p => (p.Use & ParameterUse.ControlFile) != 0).Select(p => p.Key);

@@ -59,7 +59,7 @@ public sealed class BenchAndPlotCommandTests : IDisposable
         string control = Path.Combine(_folder, "tiny.control");
         File.WriteAllText(control, "DefaultPath\nframes\n32 24\n25\nLow\n0 1\n");
         string report = Path.Combine(_folder, "film.md");
-        CliRun run = CliRunner.Run("bench", "film", "--control", control, "--frames", "3", "--threads", "1", "--output", report);
+        CliRun run = CliRunner.Run("bench", "film", "--control", control, "--count", "3", "--threads", "1", "--output", report);
         Assert.True(run.ExitCode == 0, run.Error);
 
         // 5,682 frames at 25 fps: frames 0, 2840 and 5681, the first and last of the path and its middle.
@@ -84,7 +84,7 @@ public sealed class BenchAndPlotCommandTests : IDisposable
         File.WriteAllText(control, "DefaultPath\nframes\n32 24\n25\nHigh\n0 1\n");
         string Rays(string packets)
         {
-            CliRun run = CliRunner.Run("bench", "film", "--control", control, "--frames", "2", "--threads", "1", "--packets", packets);
+            CliRun run = CliRunner.Run("bench", "film", "--control", control, "--count", "2", "--threads", "1", "--packets", packets);
             Assert.True(run.ExitCode == 0, run.Error);
             Assert.Contains(packets == "off" ? "Packets: off" : "Packets: 16 lanes in", run.Output, StringComparison.Ordinal);
             return string.Join(' ', System.Text.RegularExpressions.Regex.Matches(run.Output, @"\d+ rays").Select(m => m.Value));

@@ -36,7 +36,19 @@ public sealed partial class WorkerProcessTests : IDisposable
         string path = Path.Combine(_folder, $"still{frame}.png");
         (int code, string output) = Worker.Run(null, "still", "--scene", "DefaultPath", "--frame", frame.ToString(System.Globalization.CultureInfo.InvariantCulture), "--fps", "25", "--width", wh[0], "--height", wh[1], "--quality", quality, "--output", path);
         Assert.True(code == 0, output);
-        return File.ReadAllBytes(path);
+        return Pixels(path);
+    }
+
+    /// <summary>
+    /// A PNG's pixels: a still of the path records the path's frame, a worker's frame its control file as well, so the
+    /// two files differ in their text chunks only. (<c>still --control</c> gives a worker's bytes exactly: tested below.)
+    /// </summary>
+    private static byte[] Pixels(string png)
+    {
+        using Image<SixLabors.ImageSharp.PixelFormats.Rgb24> image = Image.Load<SixLabors.ImageSharp.PixelFormats.Rgb24>(png);
+        byte[] pixels = new byte[image.Width * image.Height * 3];
+        image.CopyPixelDataTo(pixels);
+        return pixels;
     }
 
     [GeneratedRegex(@"frame (\d+): done")]
@@ -59,7 +71,7 @@ public sealed partial class WorkerProcessTests : IDisposable
         Assert.All(Read().Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
         foreach (int frame in new[] { frames[0], frames[5], frames[^1] })
         {
-            Assert.Equal(Still(frame, "96x72", "Medium"), File.ReadAllBytes(FramePng(frame)));
+            Assert.Equal(Still(frame, "96x72", "Medium"), Pixels(FramePng(frame)));
         }
     }
 
@@ -133,7 +145,7 @@ public sealed partial class WorkerProcessTests : IDisposable
         Assert.True(code == 0, output);
         Assert.Contains("frame 5000: done", output);
         Assert.Equal(FrameStatus.Finished, Read().Frames[5000].Status);
-        Assert.Equal(Still(5000, "128x96", "UltraHigh"), File.ReadAllBytes(FramePng(5000)));
+        Assert.Equal(Still(5000, "128x96", "UltraHigh"), Pixels(FramePng(5000)));
     }
 
     [Fact]
@@ -189,7 +201,7 @@ public sealed partial class WorkerProcessTests : IDisposable
         Assert.True(last == 0, lastOutput);
         ControlFile done = Read();
         Assert.All(done.Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
-        Assert.Equal(Still(4000, "48x36", "Low"), File.ReadAllBytes(FramePng(4000)));
+        Assert.Equal(Still(4000, "48x36", "Low"), Pixels(FramePng(4000)));
 
         // The dead workers' temporary files (killed at temp-written) were removed by the workers after them.
         string[] left = Directory.GetFiles(_folder, "*.tmp", SearchOption.AllDirectories);
