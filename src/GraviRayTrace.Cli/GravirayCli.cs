@@ -52,6 +52,7 @@ public static class GravirayCli
         root.Subcommands.Add(new PreviewCommand());
         root.Subcommands.Add(new PathCommand());
         root.Subcommands.Add(new DemoCommand());
+        root.Subcommands.Add(new SceneCommand());
         Placeholders(root);
         return root;
     }

@@ -311,8 +311,11 @@ public sealed class SceneFile
                     case "keyframes":
                         keyframes = value;
                         break;
+                    case "$schema":
+                        // For editors (graviray scene schema writes the file); the program reads nothing from it.
+                        break;
                     default:
-                        throw Error(at, jsonPath, $"unknown key '{name}' ({Near(name, ["description", "angles", "keyframes"])}known: description, angles, keyframes)");
+                        throw Error(at, jsonPath, $"unknown key '{name}' ({Near(name, ["description", "angles", "keyframes", "$schema"])}known: description, angles, keyframes, $schema)");
                 }
             }
 

@@ -107,6 +107,9 @@ public abstract class Parameter
     /// <summary>Gets a value indicating whether the flag takes no value (a switch; in a file: true or false).</summary>
     public abstract bool IsSwitch { get; }
 
+    /// <summary>Gets the type of the value (a nullable type where a word such as ISCO or auto stands for the default).</summary>
+    public abstract Type ValueType { get; }
+
     /// <summary>Gets the placeholder of the value in help (NUMBER, FILE, LIST, ...).</summary>
     public abstract string ValueName { get; }
 
@@ -167,6 +170,9 @@ public sealed class Parameter<T> : Parameter
 
     /// <inheritdoc />
     public override bool IsSwitch => typeof(T) == typeof(bool);
+
+    /// <inheritdoc />
+    public override Type ValueType => typeof(T);
 
     /// <inheritdoc />
     public override string ValueName { get; }
@@ -385,6 +391,11 @@ public static class Parameters
     {
         ArgumentNullException.ThrowIfNull(name);
         ArgumentNullException.ThrowIfNull(known);
+        if (name.TrimStart('-').Length < 3)
+        {
+            return null; // one or two letters are near everything
+        }
+
         string? best = null;
         int bestDistance = Math.Min(3, Math.Max(1, name.TrimStart('-').Length / 3)) + 1;
         foreach (string candidate in known)

@@ -58,6 +58,7 @@ public sealed partial class HelpTests
     [InlineData("texture sky")]
     [InlineData("texture disc")]
     [InlineData("demo")]
+    [InlineData("scene schema")]
     public void EveryCommandThatWritesAFileTakesDashO(string command)
     {
         CliRun run = CliRunner.Run([.. command.Split(' '), "--help"]);
