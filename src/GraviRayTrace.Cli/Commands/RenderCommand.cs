@@ -30,7 +30,7 @@ public sealed class RenderCommand : Command
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
         Arguments.Add(ControlArgument);
-        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, MaxFailuresOption, FramesOption, FrameIndexEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, MaxFailuresOption, FramesOption, FrameIndexEnvOption, FrameNumberEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
         {
             Options.Add(option);
         }
@@ -60,7 +60,10 @@ public sealed class RenderCommand : Command
     public Option<string?> FramesOption { get; } = new("--frames") { Description = "Render only these frames, e.g. 1-100:2,150 (through the same claim protocol).", HelpName = "LIST" };
 
     /// <summary>Gets --frame-index-env.</summary>
-    public Option<string?> FrameIndexEnvOption { get; } = new("--frame-index-env") { Description = "Render the one frame named by this environment variable (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX, ...).", HelpName = "NAME" };
+    public Option<string?> FrameIndexEnvOption { get; } = new("--frame-index-env") { Description = "Render one frame: the N-th of the control file's frames (0 is its first, whatever its number), N from this environment variable (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX, $(Process) in HTCondor), so an array 0..count-1 renders any film.", HelpName = "NAME" };
+
+    /// <summary>Gets --frame-number-env.</summary>
+    public Option<string?> FrameNumberEnvOption { get; } = new("--frame-number-env") { Description = "Render the one frame whose number is in this environment variable (for schedulers that hand out frame numbers).", HelpName = "NAME" };
 
     /// <summary>Gets --threads.</summary>
     public Option<int> ThreadsOption { get; } = new(Parameters.Threads.Flag) { Description = Parameters.Threads.Help, DefaultValueFactory = _ => 0 };
@@ -102,7 +105,7 @@ public sealed class RenderCommand : Command
             throw new UsageException("--threads: " + threadsError);
         }
 
-        SortedSet<int>? frames = Frames(parse);
+        (SortedSet<int>? frames, int? index) = Frames(parse);
         IFaultHook faults = EnvironmentFaultHook.FromEnvironment();
         TextWriter warnings = parse.InvocationConfiguration.Error;
         var store = new ControlStore(control.FullName)
@@ -121,14 +124,13 @@ public sealed class RenderCommand : Command
             throw new UsageException("--wait and --exit-when-idle: give one of them");
         }
 
-        bool wait = parse.GetValue(WaitOption) || (!exitWhenIdle && frames is null);
+        bool wait = parse.GetValue(WaitOption) || (!exitWhenIdle && frames is null && index is null);
         int maxFailures = parse.GetValue(MaxFailuresOption);
         if (maxFailures is < 1 or > 100)
         {
             throw new UsageException("--max-failures: must be from 1 to 100");
         }
 
-        var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), wait, frames, MaxFailures: maxFailures);
 
         using var cancel = new CancellationTokenSource();
         using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);
@@ -161,6 +163,16 @@ public sealed class RenderCommand : Command
             }
 
             ControlFile file = store.Read();
+            if (index is int n)
+            {
+                // The scheduler's index counts the file's frames in order, so frames 4400-4450:10 are indexes 0 to 5.
+                int[] listed = [.. file.Frames.Keys.Order()];
+                frames = n < listed.Length
+                    ? [listed[n]]
+                    : throw new UsageException(string.Create(CultureInfo.InvariantCulture, $"--frame-index-env: index {n} ({parse.GetValue(FrameIndexEnvOption)}) is past the last of the {listed.Length} frames {store.Path} lists (indexes 0 to {listed.Length - 1})"));
+            }
+
+            var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), wait, frames, MaxFailures: maxFailures);
             if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)
             {
                 throw new UsageException($"--frames: not in {store.Path}: {string.Join(", ", missing.Take(20))}{(missing.Length > 20 ? $" and {missing.Length - 20} more" : string.Empty)}");
@@ -221,32 +233,37 @@ public sealed class RenderCommand : Command
         }
     }
 
-    private SortedSet<int>? Frames(ParseResult parse)
+    /// <summary>The frames this worker may take: a list, a frame number, or an index into the file's frames (resolved once it is read).</summary>
+    private (SortedSet<int>? Frames, int? Index) Frames(ParseResult parse)
     {
         string? list = parse.GetValue(FramesOption);
-        string? variable = parse.GetValue(FrameIndexEnvOption);
-        if (list is not null && variable is not null)
+        string? indexVariable = parse.GetValue(FrameIndexEnvOption);
+        string? numberVariable = parse.GetValue(FrameNumberEnvOption);
+        if ((list is null ? 0 : 1) + (indexVariable is null ? 0 : 1) + (numberVariable is null ? 0 : 1) > 1)
         {
-            throw new UsageException("--frames and --frame-index-env: give one of them");
+            throw new UsageException("--frames, --frame-index-env and --frame-number-env: give one of them");
         }
 
-        if (variable is not null)
+        if ((indexVariable ?? numberVariable) is string variable)
         {
+            string option = indexVariable is not null ? "--frame-index-env" : "--frame-number-env";
             string? value = Environment.GetEnvironmentVariable(variable);
-            if (!int.TryParse(value, NumberStyles.None, CultureInfo.InvariantCulture, out int frame))
+            if (!int.TryParse(value?.Trim(), NumberStyles.None, CultureInfo.InvariantCulture, out int n))
             {
-                throw new UsageException($"--frame-index-env: environment variable {variable} holds '{value}', not a frame number");
+                throw new UsageException(value is null
+                    ? $"{option}: environment variable {variable} is not set"
+                    : $"{option}: environment variable {variable} holds '{value}', not {(indexVariable is not null ? "an index (0, 1, 2, ...)" : "a frame number")}");
             }
 
-            return new SortedSet<int> { frame };
+            return indexVariable is not null ? (null, n) : ([n], null);
         }
 
         if (list is null)
         {
-            return null;
+            return (null, null);
         }
 
-        return FrameList.TryParse(list, out SortedSet<int> frames, out string? error) ? frames : throw new UsageException("--frames: " + error);
+        return FrameList.TryParse(list, out SortedSet<int> frames, out string? error) ? (frames, null) : throw new UsageException("--frames: " + error);
     }
 
     /// <summary>Plain, timestamped lines: for logs and redirected output.</summary>

@@ -315,7 +315,20 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
     /// <inheritdoc />
     public string Process(int frame, CancellationToken cancel)
     {
-        (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
+        SceneDescription scene;
+        RenderSettings settings;
+        try
+        {
+            (scene, settings) = job.Frame(frame, threads);
+        }
+        catch (ControlFileException e)
+        {
+            // Every frame's scene was valid when the worker started, so a generator that fails now (an I/O error of
+            // its own, a scene that turns invalid only now) fails this frame, not the farm: the worker counts it
+            // against --max-failures and goes on.
+            throw new FrameRenderException(e.Message, e);
+        }
+
         string path = job.FramePath(frame);
 
         // Checked before the render, so no time is spent on a frame that cannot be written, and again by the write.
@@ -346,6 +359,33 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         RenderReport r = image.Report;
         return string.Create(CultureInfo.InvariantCulture,
             $"done in {r.Elapsed.TotalSeconds:F2} s, {r.Rays} rays ({r.Rays / Math.Max(r.Elapsed.TotalSeconds, 1e-9):F0} rays/s), {r.Undetermined} undetermined -> {path}");
+    }
+}
+
+/// <summary>
+/// A frame's scene could not be made when it was rendered (its generator threw, or gave an invalid scene): the
+/// frame's failure, counted against <c>--max-failures</c>, never a reason to stop the farm.
+/// </summary>
+public sealed class FrameRenderException : Exception
+{
+    /// <summary>Creates the exception.</summary>
+    public FrameRenderException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    public FrameRenderException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public FrameRenderException(string message, Exception innerException)
+        : base(message, innerException)
+    {
     }
 }
 

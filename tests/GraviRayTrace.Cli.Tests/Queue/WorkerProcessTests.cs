@@ -221,6 +221,23 @@ public sealed partial class WorkerProcessTests : IDisposable
     }
 
     [Fact]
+    public void AnIndexedJobRendersAFilmWhoseFramesDoNotStartAtZero()
+    {
+        // A Kubernetes Indexed Job or a Slurm array counts 0..count-1; the film lists 4400, 4410, ... 4450.
+        Init("16x12", "Low", "4400-4450:10");
+        (int code, string output) = Worker.Run(new Dictionary<string, string> { ["JOB_COMPLETION_INDEX"] = "2" }, "render", Control, "--frame-index-env", "JOB_COMPLETION_INDEX");
+        Assert.True(code == 0, output);
+        (int numberCode, string numberOutput) = Worker.Run(new Dictionary<string, string> { ["FRAME"] = "4450" }, "render", Control, "--frame-number-env", "FRAME");
+        Assert.True(numberCode == 0, numberOutput);
+        Assert.Equal(new[] { 4420, 4450 }, Read().Frames.Where(f => f.Value.Status == FrameStatus.Finished).Select(f => f.Key).ToArray());
+
+        (int past, string pastOutput) = Worker.Run(new Dictionary<string, string> { ["JOB_COMPLETION_INDEX"] = "6" }, "render", Control, "--frame-index-env", "JOB_COMPLETION_INDEX");
+        Assert.Equal(2, past);
+        Assert.Contains("--frame-index-env: index 6 (JOB_COMPLETION_INDEX) is past the last of the 6 frames", pastOutput);
+        Assert.DoesNotContain("--frames", pastOutput);
+    }
+
+    [Fact]
     public void BadControlFilesAreNamedByLineAndNeverModified()
     {
         string text = "DefaultPath\nframes\n160 120\n25\nLow\n0 1\n1 7\n";

@@ -1,5 +1,6 @@
 using System;
 using System.IO;
+using GraviRayTrace.IO;
 using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Scenes;
@@ -83,10 +84,63 @@ public sealed class GeneratorLineTests : IDisposable
         Assert.Contains("gave no scene for frame 4", none.Message, StringComparison.Ordinal);
     }
 
+    [Fact]
+    public void AGeneratorThatFailsOnlyAtRenderTimeFailsTheFrameNotTheFarm()
+    {
+        // Valid when the worker checked every frame, failing when the frame is rendered (a file of its own gone, say).
+        string name = "Flaky" + Guid.NewGuid().ToString("N");
+        var flaky = new FlakyGenerator(name);
+        SceneGenerators.Register(flaky);
+        string path = Path.Combine(_folder, "c.control");
+        File.WriteAllText(path, name + "\nout\n8 6\n25\nLow\n0 1\n1 1\n");
+        RenderJob job = RenderJob.Read(new ControlStore(path));
+        job.ValidateFrames([0, 1]);
+        flaky.Broken = true;
+        var processor = new FrameRenderProcessor(job, 1, _ => (null, null), NoFaults.Instance);
+        var e = Assert.Throws<FrameRenderException>(() => processor.Process(1, System.Threading.CancellationToken.None));
+        Assert.Contains("IOException: the path file went away", e.Message, StringComparison.Ordinal);
+
+        // The worker counts it against the frame and goes on with the others: no exception leaves Run.
+        var worker = new FrameWorker(new ControlStore(path), new WorkerOptions("w", TimeSpan.FromMinutes(1), MaxFailures: 1), new SilentLog());
+        Assert.Empty(worker.Run(processor, System.Threading.CancellationToken.None));
+        ControlFile after = ControlFile.Parse(File.ReadAllText(path), path);
+        Assert.All(after.Frames.Values, f => Assert.Equal(FrameStatus.Failed, f.Status));
+        Assert.Contains("the path file went away", after.Frames[1].Reason, StringComparison.Ordinal);
+    }
+
     private RenderJob Compile(string text)
     {
         string path = Path.Combine(_folder, "c.control");
         return RenderJob.Compile(ControlFile.Parse(text, path), path);
+    }
+
+    private sealed class SilentLog : IWorkerLog
+    {
+        public void Claimed(int frame, int remaining, int total)
+        {
+        }
+
+        public void Finished(int frame, string summary)
+        {
+        }
+
+        public void Info(string message)
+        {
+        }
+    }
+
+    private sealed class FlakyGenerator(string name) : ISceneGenerator
+    {
+        public bool Broken { get; set; }
+
+        public string Name => name;
+
+        public System.Collections.Generic.IReadOnlyList<string> Aliases => [];
+
+        public int FrameCount(double fps) => 10;
+
+        public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) =>
+            Broken ? throw new IOException("the path file went away") : baseScene;
     }
 
     private sealed class ThrowingGenerator(string name) : ISceneGenerator
