@@ -36,7 +36,9 @@ public enum FrameStatus
 /// <param name="At">When it was finished or failed (null in a 2015 file).</param>
 /// <param name="Reason">Why it failed (failed only): one line of text.</param>
 /// <param name="Took">How long its processing took (finished only; null in a 2015 file).</param>
-/// <param name="Failures">How many times its render threw (pending only): <c>{frame} 1 {worker} {time} {n}x {reason}</c>.</param>
+/// <param name="Failures">How many tries the frame has had that did not finish: renders that threw, and (on a claim)
+/// holders that vanished with their lease: <c>{frame} 1 {worker} {time} {n}x {reason}</c> when pending,
+/// <c>{frame} 2 {worker} {lease expiry} {n}x</c> while claimed again.</param>
 public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? At = null, string? Reason = null, TimeSpan? Took = null, int Failures = 0)
 {
     /// <summary>A pending frame whose render threw, with the count so far and the last error (made one line).</summary>
@@ -297,6 +299,11 @@ public sealed record ControlFile
             if (entry.LeaseExpiry is DateTimeOffset expiry)
             {
                 text.Append(' ').Append(Time(expiry));
+                if (entry.Failures > 0)
+                {
+                    // Tries before this claim (renders that threw, holders that vanished): `{frame} 2 {worker} {lease} {n}x`.
+                    text.Append(' ').Append(entry.Failures.ToString(CultureInfo.InvariantCulture)).Append('x');
+                }
             }
         }
         else if (entry.Status == FrameStatus.Finished && entry.Holder is not null && entry.At is DateTimeOffset at && entry.Took is TimeSpan took)
@@ -453,6 +460,13 @@ public sealed record ControlFile
         if (parts.Length == 5 && parts[1] == "3")
         {
             return ParseFinished(parts, line, path, number);
+        }
+
+        if (parts.Length == 5 && parts[1] == "2" && parts[4].Length > 1 && parts[4][^1] == 'x'
+            && int.TryParse(parts[4].AsSpan(0, parts[4].Length - 1), NumberStyles.None, CultureInfo.InvariantCulture, out int tries) && tries > 0)
+        {
+            (int claimed, FrameEntry processing) = ParseFrame(string.Join(' ', parts[..4]), path, number);
+            return (claimed, processing with { Failures = tries });
         }
 
         if (parts.Length is not (2 or 4) || !int.TryParse(parts[0], NumberStyles.None, CultureInfo.InvariantCulture, out int frame)

@@ -244,34 +244,52 @@ public sealed class FrameWorker
             int total = 0, remaining = 0;
             bool othersBusy = false;
             int? pick = null;
-            int failed = 0;
+            int failed = 0, tries = 0;
+            var givenUp = new List<KeyValuePair<int, FrameEntry>>();
             foreach ((int frame, FrameEntry entry) in mine)
             {
                 total++;
+                bool free = entry.Status == FrameStatus.Pending || entry.IsStale(now);
+
+                // A lapsed claim is a try that did not finish: its holder vanished (killed, crashed, out of memory, or
+                // a frame that ends the process). Counted on the line, so a frame that kills every worker that takes
+                // it is marked failed after --max-failures tries instead of going round the farm for ever.
+                int before = entry.Failures + (entry.IsStale(now) ? 1 : 0);
+                if (entry.IsStale(now) && before >= _options.MaxFailures)
+                {
+                    FrameEntry line = FrameEntry.Failure(_options.Name, now, string.Create(CultureInfo.InvariantCulture,
+                        $"claimed {before} times and never finished: each holder vanished with its lease (the last, {entry.Holder}), as when a frame kills or hangs the worker"));
+                    givenUp.Add(new(frame, line));
+                    _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {line.Reason}; marked failed"));
+                    failed++;
+                    continue;
+                }
+
                 failed += entry.Status == FrameStatus.Failed ? 1 : 0;
                 remaining += entry.Status is FrameStatus.Finished or FrameStatus.Failed ? 0 : 1;
-                bool free = entry.Status == FrameStatus.Pending || entry.IsStale(now);
                 othersBusy |= entry.Status == FrameStatus.Processing && !entry.IsStale(now);
                 if (free && pick is null)
                 {
                     pick = frame;
+                    tries = before;
                 }
             }
 
             FailedCount = failed;
+            ControlFile? changed = givenUp.Count > 0 ? file.WithFrames(givenUp) : null;
             if (pick is not int n)
             {
-                return ((ControlFile?)null, ((int?)null, othersBusy, remaining, total));
+                return (changed, ((int?)null, othersBusy, remaining, total));
             }
 
             DateTimeOffset expiry = Expiry(now);
             lock (_held)
             {
                 _held[n] = expiry;
-                _failures[n] = file.Frames[n].Status == FrameStatus.Pending ? file.Frames[n].Failures : 0;
+                _failures[n] = tries;
             }
 
-            return (file.With(n, new FrameEntry(FrameStatus.Processing, _options.Name, expiry)), ((int?)n, othersBusy, remaining, total));
+            return ((changed ?? file).With(n, new FrameEntry(FrameStatus.Processing, _options.Name, expiry, Failures: tries)), ((int?)n, othersBusy, remaining, total));
         });
     }
 

@@ -174,8 +174,9 @@ public sealed partial class WorkerProcessTests : IDisposable
         {
             foreach (int k in new[] { 1, 2, 3 })
             {
-                // --wait: the previous victim's frame is held until its 1 s lease lapses; take it over then.
-                (int code, string output) = Worker.Run(new Dictionary<string, string> { ["GRAVIRAY_FAULT"] = $"{step}:{k}" }, "render", Control, "--lease", "1", "--wait");
+                // --wait: the previous victim's frame is held until its 1 s lease lapses; take it over then. One frame
+                // outlives many victims here, so --max-failures is raised (a third vanished holder would fail it).
+                (int code, string output) = Worker.Run(new Dictionary<string, string> { ["GRAVIRAY_FAULT"] = $"{step}:{k}" }, "render", Control, "--lease", "1", "--wait", "--max-failures", "100");
                 deaths += code != 0 ? 1 : 0;
                 ControlFile file = Read();
                 int[] finished = file.Frames.Where(f => f.Value.Status == FrameStatus.Finished).Select(f => f.Key).ToArray();
@@ -197,7 +198,7 @@ public sealed partial class WorkerProcessTests : IDisposable
         }
 
         Assert.True(deaths >= 20, $"only {deaths} of 24 workers died: the fault points were not reached");
-        (int last, string lastOutput) = Worker.Run(null, "render", Control, "--lease", "1", "--wait");
+        (int last, string lastOutput) = Worker.Run(null, "render", Control, "--lease", "1", "--wait", "--max-failures", "100");
         Assert.True(last == 0, lastOutput);
         ControlFile done = Read();
         Assert.All(done.Frames.Values, e => Assert.Equal(FrameStatus.Finished, e.Status));
@@ -218,6 +219,26 @@ public sealed partial class WorkerProcessTests : IDisposable
         Assert.True(envCode == 0, envOutput);
         int[] finished = Read().Frames.Where(f => f.Value.Status == FrameStatus.Finished).Select(f => f.Key).ToArray();
         Assert.Equal(new[] { 1, 5, 7, 9, 10 }, finished);
+    }
+
+    [Fact]
+    public void AFrameThatKillsEveryWorkerIsMarkedFailedAfterMaxFailuresAndTheRestIsRendered()
+    {
+        // As a frame that ends the process (a generator's Environment.Exit, a stack overflow, out of memory): each
+        // worker that renders frame 0 dies there. The fourth finds it claimed three times, gives it up, goes on.
+        Init("16x12", "Low", "0,57");
+        for (int victim = 0; victim < 3; victim++)
+        {
+            (int code, string output) = Worker.Run(new Dictionary<string, string> { ["GRAVIRAY_FAULT"] = "rendered:1" }, "render", Control, "--lease", "1", "--wait", "--frames", "0");
+            Assert.True(code != 0, output);
+        }
+
+        (int last, string lastOutput) = Worker.Run(null, "render", Control, "--lease", "1", "--wait");
+        Assert.True(last == 3, lastOutput); // finished what it could; frames it may render are failed
+        ControlFile file = Read();
+        Assert.Equal(FrameStatus.Failed, file.Frames[0].Status);
+        Assert.Contains("claimed 3 times and never finished", file.Frames[0].Reason, StringComparison.Ordinal);
+        Assert.Equal(FrameStatus.Finished, file.Frames[57].Status);
     }
 
     [Fact]

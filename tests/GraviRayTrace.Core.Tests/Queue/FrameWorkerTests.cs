@@ -226,4 +226,32 @@ public sealed class FrameWorkerTests : IDisposable
 
         public void Info(string message) => Lines.Add(message);
     }
+
+    [Fact]
+    public void AFrameWhoseHoldersKeepVanishingIsMarkedFailedNotClaimedForEver()
+    {
+        // Frame 0 was claimed twice before and its holder vanished each time; the third lapse ends it (--max-failures 3).
+        string path = Path.Combine(Path.GetTempPath(), "graviray-vanish-" + Guid.NewGuid().ToString("N") + ".control");
+        try
+        {
+            File.WriteAllText(path, "DefaultPath\nframes\n16 12\n25\nLow\n0 2 ghost 2020-01-01T00:00:00.000Z 2x\n1 2 ghost 2020-01-01T00:00:00.000Z\n2 1\n");
+            var worker = new FrameWorker(new ControlStore(path), new WorkerOptions("w", TimeSpan.FromMinutes(1), MaxFailures: 3), new Log());
+            Assert.Equal(1, worker.Claim().Frame); // frame 0 is given up, frame 1 taken over
+            ControlFile file = ControlFile.Parse(File.ReadAllText(path), path);
+            Assert.Equal(FrameStatus.Failed, file.Frames[0].Status);
+            Assert.Contains("claimed 3 times and never finished", file.Frames[0].Reason, StringComparison.Ordinal);
+            Assert.Contains("the last, ghost", file.Frames[0].Reason, StringComparison.Ordinal);
+
+            // Frame 1's takeover is its first try that did not finish: the count rides on the claim, and reads back.
+            Assert.Equal(1, file.Frames[1].Failures);
+            Assert.Matches(@"\n1 2 w \S+Z 1x\n", File.ReadAllText(path));
+            Assert.Equal(FrameStatus.Pending, file.Frames[2].Status);
+        }
+        finally
+        {
+            File.Delete(path);
+            File.Delete(path + ".lock");
+        }
+    }
+
 }
