@@ -53,7 +53,7 @@ public static class GeneratorLine
                 throw ControlFileException.At(controlPath, line.Line, "Keyframes needs a scene file, for example 'Keyframes scenes/orbit.json'");
             }
 
-            string full = Path.GetFullPath(Path.Combine(folder, file));
+            string full = Path.GetFullPath(Path.Combine(folder, RenderJob.Portable(file)));
             if (!allowOutside && RenderJob.OutsideProblem(folder, full, isFolder: false) is string outside)
             {
                 throw ControlFileException.At(controlPath, line.Line, $"the scene file {outside}");
@@ -86,7 +86,7 @@ public static class GeneratorLine
 
         if (text.StartsWith(KeyframesKeyword, StringComparison.OrdinalIgnoreCase))
         {
-            return Path.GetFullPath(Path.Combine(folder, text[KeyframesKeyword.Length..].Trim()));
+            return Path.GetFullPath(Path.Combine(folder, RenderJob.Portable(text[KeyframesKeyword.Length..].Trim())));
         }
 
         int comma = text.IndexOf(',', StringComparison.Ordinal);

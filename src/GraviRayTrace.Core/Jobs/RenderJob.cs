@@ -153,10 +153,10 @@ public sealed class RenderJob
         // Textures are named relative to the control file, so every machine of a farm finds the same files.
         values.Scene = values.Scene with
         {
-            SkyTexture = values.Scene.SkyTexture is string sky ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, sky)) : null,
-            DiscTexture = values.Scene.DiscTexture is string disc ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, disc)) : null,
+            SkyTexture = values.Scene.SkyTexture is string sky ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, Portable(sky))) : null,
+            DiscTexture = values.Scene.DiscTexture is string disc ? System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, Portable(disc))) : null,
         };
-        string output = System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, outputLine.Text));
+        string output = System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, Portable(outputLine.Text)));
         if (!allowOutside)
         {
             Confine(path, folder, output, outputLine.Line, "the output folder", isFolder: true);
@@ -164,7 +164,7 @@ public sealed class RenderJob
             {
                 if (lines.TryGetValue(texture, out ControlSetting at))
                 {
-                    Confine(path, folder, System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, at.Value)), at.Line, texture.Key, isFolder: false);
+                    Confine(path, folder, System.IO.Path.GetFullPath(System.IO.Path.Combine(folder, Portable(at.Value))), at.Line, texture.Key, isFolder: false);
                 }
             }
         }
@@ -212,6 +212,19 @@ public sealed class RenderJob
         {
             throw ControlFileException.At(controlPath, line, $"{what} {problem}");
         }
+    }
+
+    /// <summary>
+    /// A path a control file names, as this machine reads it: '\' is a folder separator on every machine, so a line
+    /// written on a Windows PC (<c>out\draft</c>, <c>Keyframes scenes\orbit.json</c>) names the same folder on a Linux
+    /// worker instead of a folder literally called <c>out\draft</c>, which would split the film in two.
+    /// </summary>
+    /// <param name="path">The path as written.</param>
+    /// <returns>The path with this machine's separators.</returns>
+    public static string Portable(string path)
+    {
+        ArgumentNullException.ThrowIfNull(path);
+        return OperatingSystem.IsWindows() ? path : path.Replace('\\', '/');
     }
 
     /// <summary>The message for a key no control file may set.</summary>

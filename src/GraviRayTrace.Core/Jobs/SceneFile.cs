@@ -101,6 +101,15 @@ public sealed class SceneFile
             throw new ControlFileException($"{full}: cannot be read: {e.Message}", e);
         }
 
+        try
+        {
+            bytes = TextFiles.ToUtf8(bytes, full, "scene file");
+        }
+        catch (FileProblemException e)
+        {
+            throw new ControlFileException(e.Message, e);
+        }
+
         return Parse(bytes, full);
     }
 
@@ -131,6 +140,12 @@ public sealed class SceneFile
         {
             // The reader counts lines from 0.
             throw new ControlFileException(string.Create(CultureInfo.InvariantCulture, $"{path}:{(e.LineNumber ?? 0) + 1}: not valid JSON: {FirstSentence(e.Message)}"), e);
+        }
+        catch (InvalidOperationException e)
+        {
+            // A string the reader cannot give as text: a lone surrogate escape such as "\ud800", or bytes that are not
+            // UTF-8 inside a string.
+            throw new ControlFileException($"{path}: a string holds an escape or bytes that are no text (a lone \\uD800-\\uDFFF surrogate?): {FirstSentence(e.Message)}", e);
         }
 
         return new Builder(utf8, path).Build(root);

@@ -133,10 +133,19 @@ public sealed class ControlStore
     /// Reads at most <see cref="MaxBytes"/> of a regular file (a control file that is a FIFO must not hang a worker,
     /// one linked to /dev/zero must not take all memory).
     /// </summary>
-    private static string ReadBounded(string path) =>
+    private static string ReadBounded(string path)
+    {
+        byte[] bytes = FileKinds.ReadBounded(path, MaxBytes);
+
+        // UTF-16 (PowerShell 5.1's >) would read as header lines full of NULs: refused whole, before any line counts.
+        if (TextFiles.Utf16Problem(bytes) is string utf16)
+        {
+            throw new ControlFileException($"{path}: {utf16}");
+        }
 
         // Decoded without stripping a byte-order mark: it stays U+FEFF, which the parser notes and a rewrite keeps.
-        new UTF8Encoding(false).GetString(FileKinds.ReadBounded(path, MaxBytes));
+        return new UTF8Encoding(false).GetString(bytes);
+    }
 
     /// <summary>
     /// Changes the control file under the lock. <paramref name="change"/> gets the current file and returns the new
