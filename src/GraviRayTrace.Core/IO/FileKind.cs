@@ -238,6 +238,42 @@ public static class FileKinds
         }
     }
 
+    /// <summary>The identity of the file an open handle holds (fstat(2), or the Windows file id).</summary>
+    /// <param name="handle">The handle.</param>
+    /// <returns>The identity, or null when it cannot be asked.</returns>
+    public static FileId? IdOf(Microsoft.Win32.SafeHandles.SafeFileHandle handle)
+    {
+        ArgumentNullException.ThrowIfNull(handle);
+        if (OperatingSystem.IsWindows())
+        {
+            try
+            {
+                return WindowsNative.GetFileInformationByHandle(handle, out WindowsNative.ByHandleFileInformation info)
+                    ? new FileId(info.VolumeSerialNumber, ((ulong)info.FileIndexHigh << 32) | info.FileIndexLow)
+                    : null;
+            }
+            catch (Exception e) when (e is EntryPointNotFoundException or DllNotFoundException)
+            {
+                return null;
+            }
+        }
+
+        if (s_noShim)
+        {
+            return null;
+        }
+
+        try
+        {
+            return Native.FStat(handle, out Native.FileStatus status) == 0 ? new FileId((ulong)status.Dev, (ulong)status.Ino) : null;
+        }
+        catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
+        {
+            s_noShim = true;
+            return null;
+        }
+    }
+
     /// <summary>What stat(2) says of a path's size and modification time, for the test that guards the shim's layout.</summary>
     /// <param name="path">The path.</param>
     /// <returns>Size, modification time in Unix seconds, mode and inode; null where there is no shim.</returns>
@@ -358,6 +394,9 @@ public static class FileKinds
     {
         [DllImport("libSystem.Native", EntryPoint = "SystemNative_Stat", SetLastError = true)]
         public static extern int Stat([MarshalAs(UnmanagedType.LPUTF8Str)] string path, out FileStatus status);
+
+        [DllImport("libSystem.Native", EntryPoint = "SystemNative_FStat", SetLastError = true)]
+        public static extern int FStat(Microsoft.Win32.SafeHandles.SafeFileHandle file, out FileStatus status);
 
         [DllImport("libSystem.Native", EntryPoint = "SystemNative_LStat", SetLastError = true)]
         public static extern int LStat([MarshalAs(UnmanagedType.LPUTF8Str)] string path, out FileStatus status);

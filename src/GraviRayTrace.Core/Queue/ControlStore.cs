@@ -157,18 +157,30 @@ public sealed class ControlStore
     public T Update<T>(Func<ControlFile, (ControlFile? NewFile, T Result)> change)
     {
         ArgumentNullException.ThrowIfNull(change);
-        using IDisposable lockHandle = AcquireLock();
-        Faults.Reached("locked");
-        ControlFile current = Read();
-        Faults.Reached("read");
-        (ControlFile? next, T result) = change(current);
-        if (next is not null)
+        while (true)
         {
-            AtomicFile.WriteAllText(Path, next.Format(), Faults);
-            Faults.Reached("written");
-        }
+            using Held lockHandle = AcquireLock();
+            Faults.Reached("locked");
+            ControlFile current = Read();
+            Faults.Reached("read");
+            (ControlFile? next, T result) = change(current);
+            if (next is not null)
+            {
+                // The lock file may have been deleted (a clean-up job, an output written over it) while it was held:
+                // then another worker may hold a lock on a new file at the path, and writing now would lose its
+                // update. Taken again from the start instead.
+                if (!lockHandle.IsAtPath(_lockPath))
+                {
+                    Warning($"{_lockPath} was deleted or replaced while this worker held it; taking the lock again");
+                    continue;
+                }
 
-        return result;
+                AtomicFile.WriteAllText(Path, next.Format(), Faults);
+                Faults.Reached("written");
+            }
+
+            return result;
+        }
     }
 
     /// <summary>Writes a new control file (for <c>control init</c>); fails if one exists.</summary>
@@ -201,6 +213,17 @@ public sealed class ControlStore
             try
             {
                 flock ??= new FileStream(_lockPath, FileMode.OpenOrCreate, FileAccess.ReadWrite, FileShare.None);
+
+                // The file locked must still be the file at the path: one deleted between the open and the lock (or
+                // replaced, by an output written over it) locks nothing other workers see. Opened again then. (Windows
+                // refuses to delete a file open without FileShare.Delete, and refuses this process a second open.)
+                if (!OperatingSystem.IsWindows() && FileKinds.IdOf(flock.SafeFileHandle) is FileId held && FileKinds.IdOf(_lockPath) != held
+                    && watch.Elapsed < LockTimeout)
+                {
+                    flock.Dispose();
+                    flock = null;
+                    continue;
+                }
             }
             catch (IOException) when (watch.Elapsed < LockTimeout)
             {
@@ -297,6 +320,10 @@ public sealed class ControlStore
     /// <summary>The flock handle and, where needed, the owner-file lock; released in reverse order.</summary>
     private sealed class Held(FileStream flock, OwnerFileLock? owner) : IDisposable
     {
+        /// <summary>Whether the locked file is still the one at the path (unknown identities count as yes).</summary>
+        public bool IsAtPath(string path) =>
+            OperatingSystem.IsWindows() || FileKinds.IdOf(flock.SafeFileHandle) is not FileId held || FileKinds.IdOf(path) == held;
+
         public void Dispose()
         {
             owner?.Dispose();
