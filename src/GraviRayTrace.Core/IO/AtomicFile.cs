@@ -77,7 +77,9 @@ public static class AtomicFile
     /// <param name="faults">A test's fault hook (null: none).</param>
     /// <exception cref="FileProblemException">Something other than a regular file is at the path (a folder, a symbolic
     /// link, a FIFO, a device): it is never replaced.</exception>
-    public static void Write(string path, Action<Stream> write, IFaultHook? faults = null)
+    /// <param name="commit">Runs the final rename, or refuses it (returns false): the temporary file is then removed
+    /// and <see cref="CommitRefusedException"/> thrown. Null: the rename just runs.</param>
+    public static void Write(string path, Action<Stream> write, IFaultHook? faults = null, Func<Action, bool>? commit = null)
     {
         ArgumentNullException.ThrowIfNull(write);
         faults ??= NoFaults.Instance;
@@ -90,7 +92,8 @@ public static class AtomicFile
                 write(stream);
                 stream.Flush(flushToDisk: true);
             },
-            faults);
+            faults,
+            commit);
     }
 
     /// <summary>
@@ -103,7 +106,8 @@ public static class AtomicFile
     /// <param name="writeTemp">Writes the temporary file, flushed to disk, before it returns.</param>
     /// <param name="faults">A test's fault hook (null: none).</param>
     /// <exception cref="FileProblemException">Something other than a regular file is at the path.</exception>
-    public static void WriteVia(string path, Action<string> writeTemp, IFaultHook? faults = null)
+    /// <param name="commit">Runs the final rename, or refuses it (see <see cref="Write"/>).</param>
+    public static void WriteVia(string path, Action<string> writeTemp, IFaultHook? faults = null, Func<Action, bool>? commit = null)
     {
         ArgumentNullException.ThrowIfNull(writeTemp);
         faults ??= NoFaults.Instance;
@@ -120,7 +124,14 @@ public static class AtomicFile
             writeTemp(temp);
             faults.Reached("temp-written");
             KeepMode(full, temp);
-            Replace(temp, full);
+            if (commit is null)
+            {
+                Replace(temp, full);
+            }
+            else if (!commit(() => Replace(temp, full)))
+            {
+                throw new CommitRefusedException($"{full} was left as it is: the write was not committed");
+            }
         }
         catch
         {
@@ -236,5 +247,29 @@ public static class AtomicFile
         catch (UnauthorizedAccessException)
         {
         }
+    }
+}
+
+/// <summary>An atomic write whose final rename its caller refused: the target was left as it was.</summary>
+public sealed class CommitRefusedException : IOException
+{
+    /// <summary>Creates the exception.</summary>
+    public CommitRefusedException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    public CommitRefusedException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public CommitRefusedException(string message, Exception innerException)
+        : base(message, innerException)
+    {
     }
 }

@@ -326,8 +326,9 @@ public sealed class RenderJob
 public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, IFaultHook faults) : IFrameProcessor
 {
     /// <inheritdoc />
-    public string Process(int frame, CancellationToken cancel)
+    public string Process(int frame, IFrameClaim claim, CancellationToken cancel)
     {
+        ArgumentNullException.ThrowIfNull(claim);
         SceneDescription scene;
         RenderSettings settings;
         try
@@ -355,7 +356,12 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         faults.Reached("rendered");
         try
         {
-            FrameImage.SavePng(image, path, faults, FrameRecord.Of(scene, settings, frame, job.Path));
+            // Renamed into place only while this worker still holds the frame.
+            FrameImage.SavePng(image, path, faults, FrameRecord.Of(scene, settings, frame, job.Path), claim.CommitWhileHeld);
+        }
+        catch (CommitRefusedException e)
+        {
+            throw new FrameClaimLostException(e.Message, e);
         }
         catch (FileProblemException e)
         {

@@ -107,18 +107,58 @@ public sealed class FrameFailedException : Exception
     }
 }
 
+/// <summary>The claim a processor puts its result in place under.</summary>
+public interface IFrameClaim
+{
+    /// <summary>
+    /// Runs <paramref name="commit"/> (the rename that puts the result in place) under the control file's lock, and
+    /// only while the frame is still this worker's claim: a worker paused past its lease, whose frame another worker
+    /// took over and finished, must not rename its own result over that one.
+    /// </summary>
+    /// <param name="commit">Puts the result in place.</param>
+    /// <returns>False when the claim was lost (commit was not run).</returns>
+    bool CommitWhileHeld(Action commit);
+}
+
+/// <summary>A processor's result was not put in place because the frame's claim was lost meanwhile.</summary>
+public sealed class FrameClaimLostException : Exception
+{
+    /// <summary>Creates the exception.</summary>
+    public FrameClaimLostException()
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    public FrameClaimLostException(string message)
+        : base(message)
+    {
+    }
+
+    /// <summary>Creates the exception.</summary>
+    /// <param name="message">The message.</param>
+    /// <param name="innerException">The cause.</param>
+    public FrameClaimLostException(string message, Exception innerException)
+        : base(message, innerException)
+    {
+    }
+}
+
 /// <summary>Does the work of one claimed frame; the queue knows nothing of what that is.</summary>
 public interface IFrameProcessor
 {
     /// <summary>
     /// Processes a claimed frame, leaving its result in place before returning (the frame is marked finished only
-    /// after). Throws <see cref="FrameFailedException"/> when the frame cannot be done, to mark it failed and go on;
-    /// anything else hands the frame back and stops the worker; OperationCanceledException when cancelled.
+    /// after), through <see cref="IFrameClaim.CommitWhileHeld"/>. Throws <see cref="FrameFailedException"/> when the
+    /// frame cannot be done, to mark it failed and go on; <see cref="FrameClaimLostException"/> when the claim was lost
+    /// before the result was put in place; anything else hands the frame back; OperationCanceledException when
+    /// cancelled.
     /// </summary>
     /// <param name="frame">The frame.</param>
+    /// <param name="claim">The claim to put the result in place under.</param>
     /// <param name="cancel">Cancels the work.</param>
     /// <returns>A one-line summary for the log.</returns>
-    string Process(int frame, CancellationToken cancel);
+    string Process(int frame, IFrameClaim claim, CancellationToken cancel);
 }
 
 /// <summary>
@@ -192,12 +232,18 @@ public sealed class FrameWorker
             try
             {
                 using var renewal = new Timer(_ => Renew(n), null, _options.Lease / 3, _options.Lease / 3);
-                summary = processor.Process(n, cancel);
+                summary = processor.Process(n, new Claimed(this, n), cancel);
                 renewal.Change(Timeout.Infinite, Timeout.Infinite);
             }
             catch (FrameFailedException e)
             {
                 Fail(n, e.Message);
+                continue;
+            }
+            catch (FrameClaimLostException)
+            {
+                Forget(n);
+                _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {n}: rendered, but another worker took it over meanwhile (this one was paused past its lease?); its result was not put in place, the other's stands"));
                 continue;
             }
             catch (OperationCanceledException)
@@ -424,6 +470,25 @@ public sealed class FrameWorker
         }
     }
 
+    /// <summary>Runs <paramref name="commit"/> under the lock while <paramref name="frame"/> is still this worker's claim.</summary>
+    /// <param name="frame">The frame.</param>
+    /// <param name="commit">What puts its result in place.</param>
+    /// <returns>False when the claim was lost (nothing was run).</returns>
+    public bool CommitWhileHeld(int frame, Action commit)
+    {
+        ArgumentNullException.ThrowIfNull(commit);
+        return _store.Update(f =>
+        {
+            if (!Holds(f, frame))
+            {
+                return ((ControlFile?)null, false);
+            }
+
+            commit();
+            return ((ControlFile?)null, true);
+        });
+    }
+
     /// <summary>Drops what this worker remembers of a claim it no longer holds.</summary>
     private void Forget(int frame)
     {
@@ -454,5 +519,11 @@ public sealed class FrameWorker
     {
         DateTimeOffset expiry = now + _options.Lease;
         return new DateTimeOffset(expiry.Ticks - (expiry.Ticks % TimeSpan.TicksPerMillisecond), TimeSpan.Zero);
+    }
+
+    /// <summary>A claim of this worker, as a processor sees it.</summary>
+    private sealed class Claimed(FrameWorker worker, int frame) : IFrameClaim
+    {
+        public bool CommitWhileHeld(Action commit) => worker.CommitWhileHeld(frame, commit);
     }
 }

@@ -36,11 +36,12 @@ public static class FrameImage
     /// <param name="path">The target.</param>
     /// <param name="faults">A test's fault hook (null: none).</param>
     /// <param name="record">How the frame was made, written into the PNG's text chunks (null: none).</param>
-    public static void SavePng(Frame frame, string path, IFaultHook? faults = null, FrameRecord? record = null)
+    /// <param name="commit">Runs the final rename, or refuses it (see <see cref="AtomicFile.Write"/>).</param>
+    public static void SavePng(Frame frame, string path, IFaultHook? faults = null, FrameRecord? record = null, Func<Action, bool>? commit = null)
     {
         using Image<Rgb24> image = ToImage(frame);
         record?.WriteTo(image);
-        AtomicFile.Write(path, stream => image.SaveAsPng(stream), faults);
+        AtomicFile.Write(path, stream => image.SaveAsPng(stream), faults, commit);
     }
 
     /// <summary>Writes the frame as PNG to a stream (standard output, say).</summary>

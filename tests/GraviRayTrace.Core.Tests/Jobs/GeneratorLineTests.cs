@@ -97,7 +97,7 @@ public sealed class GeneratorLineTests : IDisposable
         job.ValidateFrames([0, 1]);
         flaky.Broken = true;
         var processor = new FrameRenderProcessor(job, 1, _ => (null, null), NoFaults.Instance);
-        var e = Assert.Throws<FrameRenderException>(() => processor.Process(1, System.Threading.CancellationToken.None));
+        var e = Assert.Throws<FrameRenderException>(() => processor.Process(1, new AlwaysHeld(), System.Threading.CancellationToken.None));
         Assert.Contains("IOException: the path file went away", e.Message, StringComparison.Ordinal);
 
         // The worker counts it against the frame and goes on with the others: no exception leaves Run.
@@ -112,6 +112,15 @@ public sealed class GeneratorLineTests : IDisposable
     {
         string path = Path.Combine(_folder, "c.control");
         return RenderJob.Compile(ControlFile.Parse(text, path), path);
+    }
+
+    private sealed class AlwaysHeld : IFrameClaim
+    {
+        public bool CommitWhileHeld(Action commit)
+        {
+            commit();
+            return true;
+        }
     }
 
     private sealed class SilentLog : IWorkerLog

@@ -50,6 +50,54 @@ public sealed class FrameWorkerTests : IDisposable
     }
 
     [Fact]
+    public void APausedWorkerWhoseFrameWasTakenOverAndFinishedNeverPutsItsResultOverTheOthers()
+    {
+        // The worker "renders" frame 0, pauses past its lease; another worker takes the frame over, writes its PNG and
+        // finishes it; then the first resumes and would rename its own PNG over the other's.
+        ControlStore store = Store("0 1\n");
+        string png = Path.Combine(_folder, "frame0.png");
+        bool? committed = null;
+        var processor = new ClaimCallback((frame, claim) =>
+        {
+            File.WriteAllText(png, "the other worker's frame");
+            store.Update(f => (f.With(0, FrameEntry.Done("other", DateTimeOffset.UtcNow, TimeSpan.FromSeconds(1))), true));
+            committed = claim.CommitWhileHeld(() => File.WriteAllText(png, "the paused worker's frame"));
+            if (committed == false)
+            {
+                throw new FrameClaimLostException("lost");
+            }
+        });
+        var log = new Log();
+        IReadOnlyList<int> done = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(60)), log).Run(processor, CancellationToken.None);
+        Assert.False(committed);
+        Assert.Empty(done);
+        Assert.Equal("the other worker's frame", File.ReadAllText(png));
+        Assert.Equal("other", store.Read().Frames[0].Holder);
+        Assert.Contains(log.Lines, l => l.Contains("another worker took it over meanwhile", StringComparison.Ordinal));
+    }
+
+    [Fact]
+    public void WhileTheClaimIsHeldTheResultIsPutInPlaceUnderTheLock()
+    {
+        ControlStore store = Store("0 1\n");
+        bool lockHeld = false;
+        var processor = new ClaimCallback((frame, claim) => Assert.True(claim.CommitWhileHeld(() =>
+        {
+            // A second open of the lock file fails while the commit runs: it runs under the control file's lock.
+            try
+            {
+                using var second = new FileStream(store.Path + ".lock", FileMode.Open, FileAccess.ReadWrite, FileShare.None);
+            }
+            catch (IOException)
+            {
+                lockHeld = true;
+            }
+        })));
+        Assert.Equal([0], new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromSeconds(60)), new Log()).Run(processor, CancellationToken.None));
+        Assert.True(lockHeld);
+    }
+
+    [Fact]
     public async Task TheLeaseStartsWhenTheLockIsTakenNotBeforeTheWait()
     {
         ControlStore store = Store("0 1\n");
@@ -209,9 +257,18 @@ public sealed class FrameWorkerTests : IDisposable
 
     private sealed class Callback(Action<int> work) : IFrameProcessor
     {
-        public string Process(int frame, CancellationToken cancel)
+        public string Process(int frame, IFrameClaim claim, CancellationToken cancel)
         {
             work(frame);
+            return "ok";
+        }
+    }
+
+    private sealed class ClaimCallback(Action<int, IFrameClaim> work) : IFrameProcessor
+    {
+        public string Process(int frame, IFrameClaim claim, CancellationToken cancel)
+        {
+            work(frame, claim);
             return "ok";
         }
     }
