@@ -22,6 +22,78 @@ public sealed class ControlCommand : Command
         Subcommands.Add(Init());
         Subcommands.Add(Status());
         Subcommands.Add(Reset());
+        Subcommands.Add(Set());
+    }
+
+    private static Command Set()
+    {
+        Argument<FileInfo> control = ControlArgument();
+        var pairs = new Argument<string[]>("KEY=VALUE") { Description = "Settings to give or change (" + string.Join(", ", Parameters.ControlFileKeys()) + "); KEY= with nothing after removes one (back to its default). None: accept the file's settings as they stand (after an edit by hand).", Arity = ArgumentArity.ZeroOrMore };
+        var requeue = new Option<bool>("--requeue") { Description = "Also return to pending every finished frame made with other settings." };
+        var command = new Command("set", "Change a film's settings, running or not: checked as a whole under the lock, with the finished frames they make outdated listed; workers take the change up at their next claim.") { control, pairs, requeue };
+        command.SetAction(parse =>
+        {
+            var store = new ControlStore(parse.GetValue(control)!.FullName);
+            ControlFile read = Read(store);
+            var changes = new List<KeyValuePair<string, string?>>();
+            foreach (string pair in parse.GetValue(pairs) ?? [])
+            {
+                int equals = pair.IndexOf('=', StringComparison.Ordinal);
+                string key = equals > 0 ? pair[..equals].Trim() : pair.Trim();
+                if (equals <= 0)
+                {
+                    throw new UsageException($"{pair}: expected key=value");
+                }
+
+                string value = pair[(equals + 1)..].Trim();
+                if (Parameters.ByKey(key) is not { } parameter || (parameter.Use & ParameterUse.ControlFile) == 0)
+                {
+                    throw new UsageException($"{key}: {RenderJob.UnknownKey(key)}");
+                }
+
+                if (!ControlFile.IsLineText(value))
+                {
+                    throw new UsageException($"{key}: a value cannot hold a line break or control character");
+                }
+
+                changes.Add(new(key, value.Length == 0 ? null : value));
+            }
+
+            bool again = parse.GetValue(requeue);
+            (string before, string after, int outdated, int requeued) = store.Update(file =>
+            {
+                ControlFile next = file.WithSettings(changes, store.Path);
+                RenderJob job;
+                try
+                {
+                    // The whole scene of every frame is checked before anything is written.
+                    job = RenderJob.Compile(next, store.Path, allowOutside: true);
+                    job.ValidateFrames(next.Frames.Keys);
+                }
+                catch (ControlFileException e)
+                {
+                    throw new UsageException(e.Message, e);
+                }
+
+                next = next.WithSettings([new(RenderJob.FingerprintKey, job.Fingerprint)], store.Path);
+                var stale = next.Frames.Where(f => f.Value.Status == FrameStatus.Finished && f.Value.Version != job.Fingerprint).Select(f => f.Key).ToList();
+                if (again && stale.Count > 0)
+                {
+                    next = next.WithFrames(stale.Select(f => new KeyValuePair<int, FrameEntry>(f, FrameEntry.Pending)));
+                }
+
+                return (next, (RenderJob.DeclaredFingerprint(file) ?? RenderJob.FingerprintOf(file, store.Path), job.Fingerprint, stale.Count, again ? stale.Count : 0));
+            });
+            TextWriter output = parse.InvocationConfiguration.Output;
+            output.WriteLine(changes.Count == 0
+                ? $"{store.Path}: its settings as they stand are the film's now (fingerprint {before} -> {after})"
+                : $"{store.Path}: {string.Join(", ", changes.Select(c => c.Value is null ? c.Key + " removed" : c.Key + "=" + c.Value))} (fingerprint {before} -> {after}); running workers take it up at their next claim");
+            output.WriteLine(outdated == 0 ? "no finished frame was made with other settings"
+                : requeued > 0 ? $"{VideoCommand.Plural(requeued, "finished frame")} made with other settings returned to pending"
+                : $"{VideoCommand.Plural(outdated, "finished frame")} {(outdated == 1 ? "was" : "were")} made with other settings (control status lists them; control reset --outdated, or control set --requeue, renders them again)");
+            return GravirayCli.ExitOk;
+        });
+        return command;
     }
 
     private static Argument<FileInfo> ControlArgument() => new("CONTROL_FILE") { Description = "The control file." };
@@ -145,10 +217,12 @@ public sealed class ControlCommand : Command
                 }
             }
 
-            ControlFile content = ControlFile.Create(
-                [name, folderName, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), values.Render.Quality.ToString()],
-                settings,
-                list);
+            string[] header = [name, folderName, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), values.Render.Quality.ToString()];
+
+            // The settings' fingerprint goes in as a setting of its own: a worker that finds the settings no longer
+            // match it knows they were edited by hand, not through control set.
+            string fingerprint = RenderJob.FingerprintOf(ControlFile.Create(header, settings, list), file.FullName);
+            ControlFile content = ControlFile.Create(header, settings.Append(new(RenderJob.FingerprintKey, fingerprint)), list);
             try
             {
                 // The file must read back as written and every frame must be one the workers can render.
@@ -215,12 +289,16 @@ public sealed class ControlCommand : Command
 
                 string? problem = null;
                 IReadOnlyList<BrokenFrame> broken = [];
+                List<int> outdated = [];
+                bool edited = false;
                 try
                 {
                     // Counts are shown whatever the settings say (so a broken file can be seen and repaired), but a
                     // file no worker can render is not reported as fine.
                     RenderJob job = RenderJob.Compile(file, store.Path, allowOutside: true);
                     broken = BrokenFrames(job, file);
+                    outdated = file.Frames.Where(f => Outdated(f.Value, job.Fingerprint)).Select(f => f.Key).ToList();
+                    edited = RenderJob.DeclaredFingerprint(file) is string declared && declared != job.Fingerprint;
                 }
                 catch (ControlFileException e)
                 {
@@ -232,7 +310,7 @@ public sealed class ControlCommand : Command
                     unreadable = 0;
                 }
 
-                StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem, broken);
+                StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem, broken) with { Outdated = outdated, EditedByHand = edited };
                 if (every is not null && GravirayCli.Interactive && !parse.GetValue(json))
                 {
                     output.Write("\u001b[H\u001b[2J"); // redraw in place on a terminal
@@ -280,6 +358,10 @@ public sealed class ControlCommand : Command
     {
         public int Left => Pending + Processing.Count;
 
+        public List<int> Outdated { get; init; } = [];
+
+        public bool EditedByHand { get; init; }
+
         public static StatusReport Of(ControlStore store, ControlFile file, DateTimeOffset now, string? problem, IReadOnlyList<BrokenFrame> broken)
         {
             int pending = file.Frames.Count(f => f.Value.Status == FrameStatus.Pending);
@@ -294,6 +376,16 @@ public sealed class ControlCommand : Command
         {
             var text = new System.Text.StringBuilder();
             text.Append(CultureInfo.InvariantCulture, $"{Path}: {VideoCommand.Plural(Frames, "frame")}: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
+            if (EditedByHand)
+            {
+                text.Append("  its settings or scene file were edited by hand since control set wrote them: control set FILE accepts them (running workers stop at their next claim until then)").Append('\n');
+            }
+
+            if (Outdated.Count > 0)
+            {
+                text.Append(CultureInfo.InvariantCulture, $"  {VideoCommand.Plural(Outdated.Count, "finished frame")} made with other settings than the file's (control reset --outdated renders them again): {string.Join(", ", Outdated.Take(20))}{(Outdated.Count > 20 ? " ..." : string.Empty)}").Append('\n');
+            }
+
             if (Broken.Count > 0)
             {
                 text.Append(CultureInfo.InvariantCulture, $"  {VideoCommand.Plural(Broken.Count, "frame")} marked finished {(Broken.Count == 1 ? "has" : "have")} no whole PNG of the film's size (control reset --broken returns them to pending):").Append('\n');
@@ -339,6 +431,8 @@ public sealed class ControlCommand : Command
                 json.WriteNumber("finished", Finished);
                 json.WriteNumber("failed", Failed.Count);
                 json.WriteNumber("broken", Broken.Count);
+                json.WriteNumber("outdated", Outdated.Count);
+                json.WriteBoolean("editedByHand", EditedByHand);
                 json.WriteStartArray("processingFrames");
                 foreach ((int frame, FrameEntry entry, bool stale) in Processing)
                 {
@@ -453,14 +547,15 @@ public sealed class ControlCommand : Command
         var stale = new Option<bool>("--stale") { Description = "Return every processing frame whose lease has lapsed to pending." };
         var failedOption = new Option<bool>("--failed") { Description = "Return every failed frame to pending (once its cause is fixed)." };
         var brokenOption = new Option<bool>("--broken") { Description = "Return every finished frame whose PNG is missing or is not a whole PNG of the film's size (as control status lists them) to pending." };
-        var command = new Command("reset", "Return chosen, stale, failed or broken frames to pending.") { control, frames, stale, failedOption, brokenOption };
+        var outdatedOption = new Option<bool>("--outdated") { Description = "Return every finished frame made with other settings than the file's (as control status lists them) to pending." };
+        var command = new Command("reset", "Return chosen, stale, failed, broken or outdated frames to pending.") { control, frames, stale, failedOption, brokenOption, outdatedOption };
         command.SetAction(parse =>
         {
             string? list = parse.GetValue(frames);
-            bool staleOnly = parse.GetValue(stale), failedOnly = parse.GetValue(failedOption), brokenOnly = parse.GetValue(brokenOption);
-            if ((list is not null ? 1 : 0) + (staleOnly ? 1 : 0) + (failedOnly ? 1 : 0) + (brokenOnly ? 1 : 0) != 1)
+            bool staleOnly = parse.GetValue(stale), failedOnly = parse.GetValue(failedOption), brokenOnly = parse.GetValue(brokenOption), outdatedOnly = parse.GetValue(outdatedOption);
+            if ((list is not null ? 1 : 0) + (staleOnly ? 1 : 0) + (failedOnly ? 1 : 0) + (brokenOnly ? 1 : 0) + (outdatedOnly ? 1 : 0) != 1)
             {
-                throw new UsageException("give one of --frames LIST, --stale, --failed or --broken");
+                throw new UsageException("give one of --frames LIST, --stale, --failed, --broken or --outdated");
             }
 
             SortedSet<int>? chosen = null;
@@ -472,7 +567,7 @@ public sealed class ControlCommand : Command
             var store = new ControlStore(parse.GetValue(control)!.FullName);
             ControlFile read = Read(store);
             RenderJob? job = null;
-            if (brokenOnly)
+            if (brokenOnly || outdatedOnly)
             {
                 try
                 {
@@ -489,7 +584,9 @@ public sealed class ControlCommand : Command
             {
                 // One pass and one copy: linear in the frames, however many are reset. Broken frames are judged
                 // under the lock, so a frame finished again meanwhile is not reset.
-                var broken = job is null ? null : BrokenFrames(job, file).Select(b => b.Frame).ToHashSet();
+                var broken = job is null ? null
+                    : outdatedOnly ? file.Frames.Where(f => Outdated(f.Value, RenderJob.FingerprintOf(file, store.Path))).Select(f => f.Key).ToHashSet()
+                    : BrokenFrames(job, file).Select(b => b.Frame).ToHashSet();
                 var changes = new List<KeyValuePair<int, FrameEntry>>();
                 foreach ((int frame, FrameEntry entry) in file.Frames)
                 {
@@ -509,6 +606,10 @@ public sealed class ControlCommand : Command
         });
         return command;
     }
+
+    /// <summary>Whether a finished frame was made with other settings than <paramref name="fingerprint"/> (unknown: no).</summary>
+    private static bool Outdated(FrameEntry entry, string fingerprint) =>
+        entry.Status == FrameStatus.Finished && entry.Version is string version && version != fingerprint;
 
     /// <summary>The finished frames whose PNG is missing or no whole PNG of the film's size (its two ends only).</summary>
     private static List<BrokenFrame> BrokenFrames(RenderJob job, ControlFile file) =>

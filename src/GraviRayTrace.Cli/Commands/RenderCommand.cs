@@ -150,7 +150,16 @@ public sealed class RenderCommand : Command
             }
 
             // The control file is compiled once; every frame this worker may render is checked before it claims any.
-            RenderJob job = RenderJob.Read(store, parse.GetValue(AllowOutsideOption));
+            ControlFile atStart = store.Read();
+            RenderJob job = RenderJob.Compile(atStart, store.Path, parse.GetValue(AllowOutsideOption));
+
+            // Settings edited by hand since control init or control set wrote them are taken as they stand while no
+            // finished frame was made with others; otherwise the film would be a mix, and the worker says what to do.
+            if (RenderJob.DeclaredFingerprint(atStart) is string declared && declared != job.Fingerprint
+                && atStart.Frames.Values.Count(f => f.Status == FrameStatus.Finished && f.Version is string v && v != job.Fingerprint) is int made and > 0)
+            {
+                throw new UsageException($"{store.Path}: its settings or scene file were edited by hand since control set wrote them (fingerprint {declared}, now {job.Fingerprint}), and {VideoCommand.Plural(made, "finished frame")} {(made == 1 ? "was" : "were")} made with other settings: run graviray control set {store.Path} to accept the edit (and control reset --outdated to render those frames again), then start the workers");
+            }
             if (job.Render.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
             {
                 throw new UsageException($"{store.Path}:{job.SizeLine}: {memory}");

@@ -53,6 +53,73 @@ public sealed class RenderJob
     /// <summary>Gets the scene file or generator assembly line 1 names (full path), or null for a built-in path.</summary>
     public string? GeneratorFile { get; private init; }
 
+    /// <summary>The setting that records the fingerprint <c>control init</c> and <c>control set</c> wrote.</summary>
+    public const string FingerprintKey = "fingerprint";
+
+    /// <summary>
+    /// Gets the fingerprint of what makes the film's frames: the header lines, the settings and the bytes of the scene
+    /// file or generator assembly (not the frame lines, not the textures' bytes). Twelve hex digits of SHA-256: the same
+    /// on every machine of a farm, whatever path it reaches the share by.
+    /// </summary>
+    public string Fingerprint { get; private init; } = string.Empty;
+
+    /// <summary>Gets a value indicating whether the job was compiled trusting paths outside the control file's folder.</summary>
+    public bool AllowOutside { get; private init; }
+
+    /// <summary>
+    /// The fingerprint of a control file as it stands (see <see cref="Fingerprint"/>), computed without compiling it.
+    /// </summary>
+    /// <param name="file">The file.</param>
+    /// <param name="path">Its full path.</param>
+    /// <returns>The fingerprint.</returns>
+    public static string FingerprintOf(ControlFile file, string path)
+    {
+        ArgumentNullException.ThrowIfNull(file);
+        ArgumentNullException.ThrowIfNull(path);
+        string folder = System.IO.Path.GetDirectoryName(System.IO.Path.GetFullPath(path)) ?? ".";
+        return Hash(file, GeneratorLine.InputFile(file.Header[0], folder));
+    }
+
+    /// <summary>The fingerprint the file declares (its <c>fingerprint=</c> line), or null.</summary>
+    /// <param name="file">The file.</param>
+    /// <returns>The declared fingerprint.</returns>
+    public static string? DeclaredFingerprint(ControlFile file)
+    {
+        ArgumentNullException.ThrowIfNull(file);
+        return file.Settings.Where(s => s.Key == FingerprintKey).Select(s => s.Value).FirstOrDefault();
+    }
+
+    private static string Hash(ControlFile file, string? generatorFile)
+    {
+        using var hash = System.Security.Cryptography.IncrementalHash.CreateHash(System.Security.Cryptography.HashAlgorithmName.SHA256);
+        var text = new System.Text.StringBuilder();
+        foreach (ControlLine line in file.Header)
+        {
+            text.Append(line.Text).Append('\n');
+        }
+
+        foreach (ControlSetting setting in file.Settings.Where(s => s.Key != FingerprintKey))
+        {
+            text.Append(setting.Key).Append('=').Append(setting.Value).Append('\n');
+        }
+
+        hash.AppendData(System.Text.Encoding.UTF8.GetBytes(text.ToString()));
+        if (generatorFile is not null)
+        {
+            try
+            {
+                hash.AppendData([0]);
+                hash.AppendData(FileKinds.ReadBounded(generatorFile, 256L << 20));
+            }
+            catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+            {
+                hash.AppendData("missing"u8);
+            }
+        }
+
+        return Convert.ToHexStringLower(hash.GetHashAndReset().AsSpan(0, 6));
+    }
+
     /// <summary>Gets how the frames' PNGs are named.</summary>
     public FrameNaming FrameNames { get; private init; }
 
@@ -120,6 +187,11 @@ public sealed class RenderJob
         var lines = new Dictionary<Parameter, ControlSetting>();
         foreach (ControlSetting setting in file.Settings)
         {
+            if (setting.Key == FingerprintKey)
+            {
+                continue; // not a scene setting: what control init and control set last wrote the settings as
+            }
+
             Parameter parameter = Parameters.ByKey(setting.Key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
                 ? p
                 : throw ControlFileException.At(path, setting.Line, UnknownKey(setting.Key));
@@ -169,11 +241,14 @@ public sealed class RenderJob
             }
         }
 
+        string? generatorFile = GeneratorLine.InputFile(generatorLine, folder);
         return new RenderJob(path, generator, output, fps, values)
         {
             SizeLine = sizeLine.Line,
             FrameNames = values.FrameNames,
-            GeneratorFile = GeneratorLine.InputFile(generatorLine, folder),
+            GeneratorFile = generatorFile,
+            Fingerprint = Hash(file, generatorFile),
+            AllowOutside = allowOutside,
         };
     }
 
@@ -325,6 +400,41 @@ public sealed class RenderJob
 /// <param name="faults">A test's fault hook.</param>
 public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, IFaultHook faults) : IFrameProcessor
 {
+    /// <summary>Gets the job frames are rendered with now (a sanctioned change of settings replaces it).</summary>
+    public RenderJob Job => job;
+
+    /// <inheritdoc />
+    public string? Version => job.Fingerprint;
+
+    /// <summary>
+    /// Before each claim: the settings and scene file as they stand must be the ones this worker renders with. A change
+    /// that <c>control set</c> made (the file's fingerprint line names what it now holds) is taken up: the job is
+    /// compiled again and every frame checked. Any other change (a hand edit, in place or by rename, of the control
+    /// file or its scene file) stops the worker with what to do, so no frame is rendered with settings that no longer
+    /// hold, and none with a mix.
+    /// </summary>
+    /// <inheritdoc />
+    public string? Prepare(ControlFile file)
+    {
+        ArgumentNullException.ThrowIfNull(file);
+        string now = RenderJob.FingerprintOf(file, job.Path);
+        if (now == job.Fingerprint)
+        {
+            return null;
+        }
+
+        if (RenderJob.DeclaredFingerprint(file) != now)
+        {
+            throw new ControlFileException($"{job.Path}: the film's settings or its scene file changed since this worker started (fingerprint {job.Fingerprint}, now {now}), but not through control set; this worker stopped rather than render with settings that no longer hold. To change a running film: graviray control set {job.Path} key=value; to accept an edit made by hand: graviray control set {job.Path} (it lists the finished frames made with other settings), then start the workers again");
+        }
+
+        RenderJob next = RenderJob.Compile(file, job.Path, job.AllowOutside);
+        next.ValidateFrames(file.Frames.Keys);
+        string before = job.Fingerprint;
+        job = next;
+        return $"the film's settings were changed by control set (fingerprint {before}, now {now}): rendering with them from here";
+    }
+
     /// <inheritdoc />
     public string Process(int frame, IFrameClaim claim, CancellationToken cancel)
     {

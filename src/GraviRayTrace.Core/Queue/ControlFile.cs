@@ -39,7 +39,9 @@ public enum FrameStatus
 /// <param name="Failures">How many tries the frame has had that did not finish: renders that threw, and (on a claim)
 /// holders that vanished with their lease: <c>{frame} 1 {worker} {time} {n}x {reason}</c> when pending,
 /// <c>{frame} 2 {worker} {lease expiry} {n}x</c> while claimed again.</param>
-public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? At = null, string? Reason = null, TimeSpan? Took = null, int Failures = 0)
+/// <param name="Version">The fingerprint of the settings a finished frame was made with (finished only, when known):
+/// <c>{frame} 3 {worker} {time} {seconds}s {version}</c>.</param>
+public readonly record struct FrameEntry(FrameStatus Status, string? Holder = null, DateTimeOffset? LeaseExpiry = null, DateTimeOffset? At = null, string? Reason = null, TimeSpan? Took = null, int Failures = 0, string? Version = null)
 {
     /// <summary>A pending frame whose render threw, with the count so far and the last error (made one line).</summary>
     /// <param name="worker">The worker it threw on.</param>
@@ -310,6 +312,10 @@ public sealed record ControlFile
         {
             text.Append(' ').Append(entry.Holder).Append(' ').Append(Time(at)).Append(' ')
                 .Append((took.TotalMilliseconds / 1000).ToString("0.###", CultureInfo.InvariantCulture)).Append('s');
+            if (entry.Version is string version && IsVersion(version))
+            {
+                text.Append(' ').Append(version);
+            }
         }
         else if (entry.Status == FrameStatus.Pending && entry.Failures > 0)
         {
@@ -380,6 +386,52 @@ public sealed record ControlFile
         }
 
         return raw.Length - 1;
+    }
+
+    /// <summary>Whether text is a settings fingerprint as finished lines carry it: 1 to 32 lower-case hex digits.</summary>
+    /// <param name="text">The text.</param>
+    /// <returns>True when it is.</returns>
+    public static bool IsVersion(string text) => text is { Length: > 0 and <= 32 } && text.All(c => char.IsAsciiDigit(c) || c is >= 'a' and <= 'f');
+
+    /// <summary>
+    /// The same file with settings given, changed or removed (a null value removes the line): a changed setting keeps
+    /// its line, a new one follows the last setting (or the header); every other line keeps its bytes.
+    /// </summary>
+    /// <param name="changes">Keys and their new values.</param>
+    /// <param name="path">The file, for messages.</param>
+    /// <returns>The new file.</returns>
+    public ControlFile WithSettings(IEnumerable<KeyValuePair<string, string?>> changes, string path)
+    {
+        ArgumentNullException.ThrowIfNull(changes);
+        string text = Format();
+        bool bom = text.Length > 0 && text[0] == '\uFEFF';
+        ControlFile now = Parse(text, path);
+        var raw = new List<string?>((bom ? text[1..] : text).Split('\n'));
+        string cr = raw.Count > 0 && raw[0]!.EndsWith('\r') ? "\r" : string.Empty;
+        int insertAt = now.Settings.Count > 0 ? now.Settings.Max(s => s.Line) : now.Header[^1].Line;
+        var added = new List<string?>();
+        foreach ((string key, string? value) in changes)
+        {
+            if (!IsKey(key) || (value is not null && !IsLineText(value)))
+            {
+                throw new ArgumentException($"not a setting: '{key}={value}'", nameof(changes));
+            }
+
+            if (now.Settings.Any(s => s.Key == key))
+            {
+                int index = now.Settings.First(s => s.Key == key).Line - 1;
+                string end = raw[index]!.EndsWith('\r') ? "\r" : string.Empty;
+                raw[index] = value is null ? null : key + "=" + value + end; // null: the line goes
+            }
+            else if (value is not null)
+            {
+                added.Add(key + "=" + value + cr);
+            }
+        }
+
+        raw.InsertRange(insertAt, added);
+        string result = string.Join('\n', raw.Where(l => l is not null));
+        return Parse((bom ? "\uFEFF" : string.Empty) + result, path);
     }
 
     /// <summary>The same file with many frames' entries replaced, in one copy (linear in the file's frames).</summary>
@@ -460,6 +512,12 @@ public sealed record ControlFile
         if (parts.Length == 5 && parts[1] == "3")
         {
             return ParseFinished(parts, line, path, number);
+        }
+
+        if (parts.Length == 6 && parts[1] == "3" && IsVersion(parts[5]))
+        {
+            (int finished, FrameEntry done) = ParseFinished(parts[..5], line, path, number);
+            return (finished, done with { Version = parts[5] });
         }
 
         if (parts.Length == 5 && parts[1] == "2" && parts[4].Length > 1 && parts[4][^1] == 'x'

@@ -157,15 +157,31 @@ public sealed class ControlStore
     public T Update<T>(Func<ControlFile, (ControlFile? NewFile, T Result)> change)
     {
         ArgumentNullException.ThrowIfNull(change);
+        int redone = 0;
         while (true)
         {
             using Held lockHandle = AcquireLock();
             Faults.Reached("locked");
+            Stamp read = StampOf(Path);
             ControlFile current = Read();
             Faults.Reached("read");
             (ControlFile? next, T result) = change(current);
             if (next is not null)
             {
+                // Editors and scripts do not take the lock: a file saved while this update was made (sed -i, an editor
+                // renaming its copy in, a save in place) would be lost under the rename. Read again and redo instead.
+                if (StampOf(Path) != read)
+                {
+                    if (++redone > 20)
+                    {
+                        throw new ControlFileException($"{Path}: another program keeps saving it while workers update it; stop it (an editor with auto-save, a sync tool) and start the worker again");
+                    }
+
+                    Warning($"{Path} was saved by another program while this worker updated it; reading it again");
+                    Thread.Sleep(50 * redone);
+                    continue;
+                }
+
                 // The lock file may have been deleted (a clean-up job, an output written over it) while it was held:
                 // then another worker may hold a lock on a new file at the path, and writing now would lose its
                 // update. Taken again from the start instead.
@@ -315,6 +331,15 @@ public sealed class ControlStore
         {
             return true; // refused outright: nobody else gets it either
         }
+    }
+
+    /// <summary>What tells one version of the file from another without reading it: identity, size and time of writing.</summary>
+    private readonly record struct Stamp(FileId? Id, long Length, long WriteTicks);
+
+    private static Stamp StampOf(string path)
+    {
+        var info = new FileInfo(path);
+        return info.Exists ? new Stamp(FileKinds.IdOf(path), info.Length, info.LastWriteTimeUtc.Ticks) : new Stamp(null, -1, 0);
     }
 
     /// <summary>The flock handle and, where needed, the owner-file lock; released in reverse order.</summary>

@@ -159,16 +159,28 @@ public interface IFrameProcessor
     /// <param name="cancel">Cancels the work.</param>
     /// <returns>A one-line summary for the log.</returns>
     string Process(int frame, IFrameClaim claim, CancellationToken cancel);
+
+    /// <summary>
+    /// Sees the control file as it stands, under its lock, before each claim: a processor whose work depends on the
+    /// file's settings takes up a sanctioned change here, or throws <see cref="ControlFileException"/> to stop the
+    /// worker before it claims anything with settings that no longer hold.
+    /// </summary>
+    /// <param name="file">The file.</param>
+    /// <returns>A line for the log, or null.</returns>
+    string? Prepare(ControlFile file) => null;
+
+    /// <summary>Gets what the frames are being made with (a settings fingerprint), written on each finished line.</summary>
+    string? Version => null;
 }
 
 /// <summary>
-/// One worker of the frame queue, as a lease protocol: <see cref="Claim"/> a pending frame (or one whose lease
+/// One worker of the frame queue, as a lease protocol: <see cref="Claim()"/> a pending frame (or one whose lease
 /// lapsed), <see cref="Renew"/> the lease every third of it while a <see cref="IFrameProcessor"/> works on it,
 /// then <see cref="Finish"/> it, or <see cref="Release"/> it when the work failed or was cancelled.
 /// </summary>
 /// <remarks>
 /// Invariant: this worker changes a frame's line only while the line is its own claim, the holder and lease expiry
-/// it last wrote (<see cref="Claim"/> and <see cref="Renew"/> remember the expiry). A frame reset or taken over by
+/// it last wrote (<see cref="Claim()"/> and <see cref="Renew"/> remember the expiry). A frame reset or taken over by
 /// another worker meanwhile is left as it is. Every lease is computed after the lock is taken, so time spent
 /// waiting for the lock never shortens it, and is stored to the millisecond the file keeps.
 /// </remarks>
@@ -206,7 +218,7 @@ public sealed class FrameWorker
         var done = new List<int>();
         while (!cancel.IsCancellationRequested)
         {
-            (int? frame, bool othersBusy, int remaining, int total) = Claim();
+            (int? frame, bool othersBusy, int remaining, int total) = Claim(processor);
             int failed = FailedCount;
             if (frame is not int n)
             {
@@ -265,7 +277,7 @@ public sealed class FrameWorker
                 throw;
             }
 
-            if (Finish(n, took.Elapsed))
+            if (Finish(n, took.Elapsed, processor.Version))
             {
                 _log.Finished(n, summary);
                 done.Add(n);
@@ -281,10 +293,20 @@ public sealed class FrameWorker
 
     /// <summary>Claims the first frame that is pending or whose lease lapsed, under the lock.</summary>
     /// <returns>The frame (or null), whether others hold frames, and the counts for the log.</returns>
-    public (int? Frame, bool OthersBusy, int Remaining, int Total) Claim()
+    public (int? Frame, bool OthersBusy, int Remaining, int Total) Claim() => Claim(null);
+
+    /// <summary>Claims as <see cref="Claim()"/> does, after the processor has seen the file as it stands.</summary>
+    /// <param name="processor">The processor that will render the frame, or null.</param>
+    /// <returns>The frame (or null), whether others hold frames, and the counts for the log.</returns>
+    public (int? Frame, bool OthersBusy, int Remaining, int Total) Claim(IFrameProcessor? processor)
     {
         return _store.Update(file =>
         {
+            if (processor?.Prepare(file) is string prepared)
+            {
+                _log.Info(prepared);
+            }
+
             DateTimeOffset now = DateTimeOffset.UtcNow; // under the lock: waiting for it does not eat into the lease
             IEnumerable<KeyValuePair<int, FrameEntry>> mine = file.Frames.Where(f => _options.Frames is null || _options.Frames.Contains(f.Key));
             int total = 0, remaining = 0;
@@ -375,12 +397,13 @@ public sealed class FrameWorker
     /// <param name="frame">The frame.</param>
     /// <param name="took">How long its processing took.</param>
     /// <returns>False when the line was reset or taken over meanwhile (it is left as it is).</returns>
-    public bool Finish(int frame, TimeSpan took)
+    /// <param name="version">What the frame was made with (a settings fingerprint), or null.</param>
+    public bool Finish(int frame, TimeSpan took, string? version = null)
     {
         try
         {
             bool finished = _store.Update(f => Holds(f, frame)
-                ? (f.With(frame, FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took)), true)
+                ? (f.With(frame, FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took) with { Version = version }), true)
                 : ((ControlFile?)null, false));
             _store.Faults.Reached("finished");
             return finished;
@@ -391,7 +414,7 @@ public sealed class FrameWorker
         }
     }
 
-    /// <summary>Gets how many of this worker's frames were failed at the last <see cref="Claim"/>.</summary>
+    /// <summary>Gets how many of this worker's frames were failed at the last <see cref="Claim()"/>.</summary>
     public int FailedCount { get; private set; }
 
     /// <summary>

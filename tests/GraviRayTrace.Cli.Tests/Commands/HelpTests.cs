@@ -28,7 +28,7 @@ public sealed partial class HelpTests
     }
 
     /// <summary>A placeholder that is not upper case nor a list of choices ("&lt;spin&gt;", "&lt;output&gt;").</summary>
-    [GeneratedRegex(@"<(?![A-Z0-9_]+(\.[a-z0-9]+)?>)[^>\s|]+>")]
+    [GeneratedRegex(@"<(?![A-Z0-9_=]+(\.[a-z0-9]+)?>)[^>\s|]+>")]
     private static partial Regex LowerCasePlaceholder();
 
     [Theory]

@@ -202,7 +202,7 @@ public sealed class HostileInputTests : IDisposable
         Assert.Contains("frame 57 failed:", run.Output);
         Assert.True(File.Exists(Path.Combine(_folder, "frames", "frame00000.png")));
         string text = File.ReadAllText(Path0);
-        Assert.Matches(@"\r\n0 3 w1 \S+Z [0-9.]+s\r\n57 4 w1 ", text); // the file keeps its CRLF lines
+        Assert.Matches(@"\r\n0 3 w1 \S+Z [0-9.]+s [0-9a-f]{12}\r\n57 4 w1 ", text); // the file keeps its CRLF lines
         Assert.Contains("frame00057.png is a folder", text);
 
         CliRun status = CliRunner.Run("control", "status", Path0);

@@ -139,6 +139,6 @@ public sealed class VideoCommandTests : IDisposable
         }
 
         Assert.Equal(before, File.ReadAllBytes(template));
-        Assert.Matches(@"# kept\r\n4400 3 \S+ \S+Z [0-9.]+s\r\n5390 3 \S+ \S+Z [0-9.]+s\r\n$", File.ReadAllText(Path.Combine(demo, "demo.control")));
+        Assert.Matches(@"# kept\r\n4400 3 \S+ \S+Z [0-9.]+s [0-9a-f]{12}\r\n5390 3 \S+ \S+Z [0-9.]+s [0-9a-f]{12}\r\n$", File.ReadAllText(Path.Combine(demo, "demo.control")));
     }
 }

@@ -108,6 +108,28 @@ public sealed class GeneratorLineTests : IDisposable
         Assert.Contains("the path file went away", after.Frames[1].Reason, StringComparison.Ordinal);
     }
 
+    [Fact]
+    public void ARunningWorkerTakesUpControlSetAndStopsAtAHandEdit()
+    {
+        string path = Path.Combine(_folder, "f.control");
+        File.WriteAllText(path, "DefaultPath\nout\n8 6\n25\nLow\nspin=0.5\n0 1\n");
+        var store = new ControlStore(path);
+        var processor = new FrameRenderProcessor(RenderJob.Read(store), 1, _ => (null, null), NoFaults.Instance);
+        Assert.Null(((IFrameProcessor)processor).Prepare(store.Read())); // unchanged
+
+        // As control set does it: the settings and the fingerprint they now have, together.
+        ControlFile set = store.Read().WithSettings([new("spin", "0.6")], path);
+        set = set.WithSettings([new(RenderJob.FingerprintKey, RenderJob.FingerprintOf(set, path))], path);
+        Assert.Contains("changed by control set", ((IFrameProcessor)processor).Prepare(set), StringComparison.Ordinal);
+        Assert.Equal(0.6, processor.Job.BaseScene.Spin);
+
+        // By hand: the settings change, the fingerprint line does not.
+        ControlFile edited = set.WithSettings([new("spin", "0.7")], path);
+        var e = Assert.Throws<ControlFileException>(() => ((IFrameProcessor)processor).Prepare(edited));
+        Assert.Contains("not through control set", e.Message, StringComparison.Ordinal);
+        Assert.Equal(0.6, processor.Job.BaseScene.Spin);
+    }
+
     private RenderJob Compile(string text)
     {
         string path = Path.Combine(_folder, "c.control");

@@ -55,4 +55,43 @@ public sealed class LockIdentityTests : IDisposable
         Assert.True(File.Exists(path + ".lock"));
         Assert.Equal(FrameStatus.Finished, store.Read().Frames[0].Status);
     }
+
+    /// <summary>Saves the control file as an editor or sed -i does (a new file renamed in) the first time it is read.</summary>
+    private sealed class EditOnce(string path) : IFaultHook
+    {
+        private bool _done;
+
+        public void Reached(string point)
+        {
+            if (point == "read" && !_done)
+            {
+                _done = true;
+                File.WriteAllText(path + ".edit", File.ReadAllText(path).Replace("spin=0.5", "spin=0.7", StringComparison.Ordinal));
+                File.Move(path + ".edit", path, overwrite: true);
+            }
+        }
+
+        public void BeforeWrite(string path)
+        {
+        }
+
+        public void BeforeRead(string path)
+        {
+        }
+    }
+
+    [Fact]
+    public void AnEditSavedWhileAWorkerUpdatesTheFileIsReadAgainNotLost()
+    {
+        string path = Path.Combine(_folder, "e.control");
+        File.WriteAllText(path, "DefaultPath\nframes\n8 6\n25\nLow\nspin=0.5\n0 1\n1 1\n");
+        var warnings = new List<string>();
+        var store = new ControlStore(path) { Faults = new EditOnce(path), Warning = warnings.Add };
+        store.Update(file => (file.With(1, FrameEntry.Pending with { Status = FrameStatus.Finished }), 0));
+        string text = File.ReadAllText(path);
+        Assert.Contains("spin=0.7\n", text, StringComparison.Ordinal); // the edit is kept
+        Assert.Contains("\n1 3\n", text, StringComparison.Ordinal); // and the update made on top of it
+        Assert.Contains(warnings, w => w.Contains("was saved by another program", StringComparison.Ordinal));
+    }
+
 }
