@@ -4,7 +4,8 @@ namespace GraviRayTrace.IO;
 /// Where a test may break the claim and update protocol: called at each named step and before each file write.
 /// The library never decides to fail by itself; a host (the CLI, from an environment variable it reads) injects a
 /// hook that kills the process at a step, or fails writes as a full disk would. Steps: locked, read, temp-written,
-/// written, claimed, rendered, png-written, finished.
+/// written, claimed, rendered, png-written, finished; settling (a read under the lock found the file mid-save and
+/// waits for it).
 /// </summary>
 public interface IFaultHook
 {

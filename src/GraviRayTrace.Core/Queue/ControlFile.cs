@@ -155,6 +155,9 @@ public sealed record ControlFile
     /// <summary>Gets the frames by number.</summary>
     public IReadOnlyDictionary<int, FrameEntry> Frames { get; init; } = new SortedDictionary<int, FrameEntry>();
 
+    /// <summary>Gets a value indicating whether the text read ended inside a line (no line end after its last line).</summary>
+    public bool EndsInsideALine => Original is Layout layout && layout.Raw.Length > 0 && layout.Raw[^1].TrimEnd('\r').Trim().Length > 0;
+
     /// <summary>Gets the text as it was read, so <see cref="Format"/> changes only the frame lines that changed.</summary>
     private Layout? Original { get; init; }
 
@@ -365,7 +368,15 @@ public sealed record ControlFile
             }
         }
 
-        return (layout.Bom ? "\uFEFF" : string.Empty) + string.Join('\n', lines);
+        // A file whose last line had no line end gets one: what workers write always ends a line, so a read that
+        // ends inside one is a save in progress (ControlStore waits for it), never a version of theirs.
+        string joined = string.Join('\n', lines);
+        if (joined.Length > 0 && !joined.EndsWith('\n'))
+        {
+            joined += (joined.EndsWith('\r') ? string.Empty : layout.CarriageReturn) + "\n";
+        }
+
+        return (layout.Bom ? "\uFEFF" : string.Empty) + joined;
 
         static string Frame(StringBuilder line, int frame, FrameEntry entry, string end)
         {

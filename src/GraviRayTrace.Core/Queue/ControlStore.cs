@@ -162,8 +162,7 @@ public sealed class ControlStore
         {
             using Held lockHandle = AcquireLock();
             Faults.Reached("locked");
-            Stamp read = StampOf(Path);
-            ControlFile current = Read();
+            (ControlFile current, Stamp read) = ReadWhole();
             Faults.Reached("read");
             (ControlFile? next, T result) = change(current);
             if (next is not null)
@@ -332,6 +331,72 @@ public sealed class ControlStore
             return true; // refused outright: nobody else gets it either
         }
     }
+
+    /// <summary>
+    /// Reads the file under the lock as a whole version of it. Workers replace it by rename, but an editor, a script or
+    /// a copy may save it in place (truncate, write part, pause, write the rest), and a read in between can parse: cut
+    /// after a frame line it reads as a shorter film, which written back would lose the rest for good. So a read that
+    /// is cut inside a line, that does not parse, or that has fewer frame lines than this store last read, is taken
+    /// only once the file has stood still for a moment; within a few seconds a save in progress ends and the whole
+    /// file is read. A file that stays so (frames removed by hand, a last line without its line end) is then taken as
+    /// it stands, and one that stays unreadable is the error it is.
+    /// </summary>
+    private (ControlFile File, Stamp Stamp) ReadWhole()
+    {
+        var watch = Stopwatch.StartNew();
+        while (true)
+        {
+            Stamp before = StampOf(Path);
+            string? problem = null;
+            ControlFile? file = null;
+            try
+            {
+                file = Read();
+                problem = file.EndsInsideALine ? "cut inside a line"
+                    : _lastFrameCount is int last && file.Frames.Count < last ? "with fewer frame lines than before"
+                    : null;
+            }
+            catch (ControlFileException e) when (watch.Elapsed < s_settleTimeout)
+            {
+                problem = e.Message;
+            }
+
+            if (problem is not null)
+            {
+                Faults.Reached("settling");
+            }
+
+            // A version already taken as it stands (a last line without its line end, say) is not waited for again.
+            if (problem is null || before == _takenAsItStands || watch.Elapsed >= s_settleTimeout || (StampOf(Path) == before && Settled(before)))
+            {
+                file ??= Read();
+                _lastFrameCount = file.Frames.Count;
+                _takenAsItStands = problem is null ? null : before;
+                return (file, before);
+            }
+
+            Thread.Sleep(s_settleStep);
+        }
+    }
+
+    /// <summary>Whether the file has not been written for 300 ms (by this machine's clock and the file's).</summary>
+    private bool Settled(Stamp stamp)
+    {
+        Thread.Sleep(s_settleTime);
+        return StampOf(Path) == stamp;
+    }
+
+    /// <summary>How long a suspicious read waits for the file to stand still.</summary>
+    private static readonly TimeSpan s_settleTime = TimeSpan.FromMilliseconds(300);
+
+    private static readonly TimeSpan s_settleStep = TimeSpan.FromMilliseconds(50);
+
+    /// <summary>How long a read waits at most for a save in progress to end.</summary>
+    private static readonly TimeSpan s_settleTimeout = TimeSpan.FromSeconds(5);
+
+    private int? _lastFrameCount;
+
+    private Stamp? _takenAsItStands;
 
     /// <summary>What tells one version of the file from another without reading it: identity, size and time of writing.</summary>
     private readonly record struct Stamp(FileId? Id, long Length, long WriteTicks);

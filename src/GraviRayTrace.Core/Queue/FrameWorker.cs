@@ -188,6 +188,9 @@ public sealed class FrameWorker
 {
     private readonly Dictionary<int, DateTimeOffset> _held = [];
     private readonly Dictionary<int, int> _failures = [];
+
+    /// <summary>The finished lines this worker wrote: what a stale copy of the file saved over it is restored to.</summary>
+    private readonly Dictionary<int, FrameEntry> _finished = [];
     private readonly ControlStore _store;
     private readonly WorkerOptions _options;
     private readonly IWorkerLog _log;
@@ -314,9 +317,30 @@ public sealed class FrameWorker
             int? pick = null;
             int failed = 0, tries = 0;
             var givenUp = new List<KeyValuePair<int, FrameEntry>>();
-            foreach ((int frame, FrameEntry entry) in mine)
+            foreach ((int frame, FrameEntry listed) in mine)
             {
                 total++;
+                FrameEntry entry = listed;
+
+                // An editor's stale snapshot saved over the file can put back this worker's old claim of a frame it
+                // has finished since: the farm would wait out a lease for a frame whose PNG is in place. Restored.
+                bool restore;
+                lock (_held)
+                {
+                    restore = entry.Status == FrameStatus.Processing && entry.Holder == _options.Name && !_held.ContainsKey(frame)
+                        && _finished.TryGetValue(frame, out entry);
+                }
+
+                if (restore)
+                {
+                    givenUp.Add(new(frame, entry));
+                    _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: its line showed this worker's old claim (a stale copy of the file saved over it?); restored to finished, as this worker finished it"));
+                }
+                else
+                {
+                    entry = listed;
+                }
+
                 bool free = entry.Status == FrameStatus.Pending || entry.IsStale(now);
 
                 // A lapsed claim is a try that did not finish: its holder vanished (killed, crashed, out of memory, or
@@ -402,9 +426,17 @@ public sealed class FrameWorker
     {
         try
         {
+            FrameEntry done = FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took) with { Version = version };
             bool finished = _store.Update(f => Holds(f, frame)
-                ? (f.With(frame, FrameEntry.Done(_options.Name, DateTimeOffset.UtcNow, took) with { Version = version }), true)
+                ? (f.With(frame, done), true)
                 : ((ControlFile?)null, false));
+            if (finished)
+            {
+                lock (_held)
+                {
+                    _finished[frame] = done;
+                }
+            }
             _store.Faults.Reached("finished");
             return finished;
         }

@@ -77,6 +77,23 @@ public sealed class FrameWorkerTests : IDisposable
     }
 
     [Fact]
+    public void AStaleCopySavedOverTheFileDoesNotMakeAFinishedFrameWaitOutALease()
+    {
+        // An editor opened the file while frame 0 was claimed, and saves its copy after the worker finished it.
+        ControlStore store = Store("0 1\n1 1\n");
+        var log = new Log();
+        var worker = new FrameWorker(store, new WorkerOptions("w", TimeSpan.FromMinutes(5)), log);
+        Assert.Equal(0, worker.Claim().Frame);
+        string snapshot = File.ReadAllText(store.Path);
+        Assert.True(worker.Finish(0, TimeSpan.FromSeconds(1)));
+        File.WriteAllText(store.Path, snapshot);
+
+        Assert.Equal(1, worker.Claim().Frame);
+        Assert.Equal(FrameStatus.Finished, store.Read().Frames[0].Status);
+        Assert.Contains(log.Lines, l => l.Contains("restored to finished", StringComparison.Ordinal));
+    }
+
+    [Fact]
     public void WhileTheClaimIsHeldTheResultIsPutInPlaceUnderTheLock()
     {
         ControlStore store = Store("0 1\n");

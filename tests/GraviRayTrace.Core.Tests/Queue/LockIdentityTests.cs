@@ -1,6 +1,7 @@
 using System;
 using System.Collections.Generic;
 using System.IO;
+using System.Linq;
 using GraviRayTrace.IO;
 using GraviRayTrace.Queue;
 using Xunit;
@@ -92,6 +93,79 @@ public sealed class LockIdentityTests : IDisposable
         Assert.Contains("spin=0.7\n", text, StringComparison.Ordinal); // the edit is kept
         Assert.Contains("\n1 3\n", text, StringComparison.Ordinal); // and the update made on top of it
         Assert.Contains(warnings, w => w.Contains("was saved by another program", StringComparison.Ordinal));
+    }
+
+
+    /// <summary>Signals when the store reaches a step.</summary>
+    private sealed class SignalAt(string step) : IFaultHook
+    {
+        public System.Threading.ManualResetEventSlim Reached { get; } = new();
+
+        void IFaultHook.Reached(string point)
+        {
+            if (point == step)
+            {
+                Reached.Set();
+            }
+        }
+
+        public void BeforeWrite(string path)
+        {
+        }
+
+        public void BeforeRead(string path)
+        {
+        }
+    }
+
+    [Theory]
+    [InlineData("after a frame line")]
+    [InlineData("inside a frame line")]
+    public void ASaveInPlaceThatIsReadHalfWayIsWaitedForNotTakenAsAShorterFilm(string cut)
+    {
+        // As Notepad, cp or a script saves: truncate, write part, pause, write the rest, into the same file.
+        string path = Path.Combine(_folder, "n.control");
+        string whole = "DefaultPath\nframes\n8 6\n25\nLow\n" + string.Concat(System.Linq.Enumerable.Range(0, 10).Select(f => $"{f} 1\n"));
+        File.WriteAllText(path, whole);
+        var settling = new SignalAt("settling");
+        var store = new ControlStore(path) { Faults = settling };
+        store.Update(file => (file.With(9, FrameEntry.Pending with { Status = FrameStatus.Finished }), 0)); // it has seen ten frames
+        string saved = File.ReadAllText(path).Replace("\n3 1\n", "\n3 1\n# saved by hand\n", StringComparison.Ordinal);
+        int half = cut == "after a frame line" ? saved.IndexOf("5 1\n", StringComparison.Ordinal) : saved.IndexOf("5 1\n", StringComparison.Ordinal) + 1;
+
+        Exception? failed = null;
+        using (var stream = new FileStream(path, FileMode.Open, FileAccess.Write, FileShare.ReadWrite | FileShare.Delete))
+        {
+            stream.SetLength(0);
+            stream.Write(System.Text.Encoding.UTF8.GetBytes(saved[..half]));
+            stream.Flush(flushToDisk: true);
+
+            // A thread of its own: a busy thread pool must not delay the update past the rest of the save.
+            var update = new System.Threading.Thread(() =>
+            {
+                try
+                {
+                    store.Update(file => (file.With(0, new FrameEntry(FrameStatus.Processing, "w", DateTimeOffset.UtcNow.AddMinutes(5))), 0));
+                }
+                catch (Exception e)
+                {
+                    failed = e;
+                }
+            });
+            update.Start();
+            Assert.True(settling.Reached.Wait(TimeSpan.FromSeconds(30)), "the update never read the half-saved file");
+            stream.Write(System.Text.Encoding.UTF8.GetBytes(saved[half..]));
+            stream.Flush(flushToDisk: true);
+            stream.Dispose();
+            Assert.True(update.Join(TimeSpan.FromSeconds(30)));
+        }
+
+        Assert.Null(failed);
+        ControlFile after = store.Read();
+        Assert.Equal(10, after.Frames.Count); // no frame line lost
+        Assert.Equal(FrameStatus.Processing, after.Frames[0].Status); // the update made on the whole file
+        Assert.Equal(FrameStatus.Finished, after.Frames[9].Status);
+        Assert.Contains("# saved by hand", File.ReadAllText(path), StringComparison.Ordinal);
     }
 
 }
