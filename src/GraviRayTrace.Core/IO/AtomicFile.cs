@@ -24,8 +24,43 @@ public static class AtomicFile
 
     private const string Suffix = ".tmp";
 
+    /// <summary>
+    /// host~instance~pid: the instance tells apart processes that share a host name but not a process table (containers
+    /// with host networking, PCs cloned from one image), so that a pid is only judged dead where it would be alive.
+    /// </summary>
     private static readonly string s_holder = string.Concat(
-        Environment.MachineName.Select(c => char.IsAsciiLetterOrDigit(c) || c is '-' or '_' ? c : '_')) + "~" + Environment.ProcessId.ToString(System.Globalization.CultureInfo.InvariantCulture);
+        Environment.MachineName.Select(c => char.IsAsciiLetterOrDigit(c) || c is '-' or '_' ? c : '_')) + "~" + Instance() + "~" + Environment.ProcessId.ToString(System.Globalization.CultureInfo.InvariantCulture);
+
+    /// <summary>Gets this process's holder name without its pid: host~instance.</summary>
+    internal static string HostAndInstance => s_holder[..s_holder.LastIndexOf('~')];
+
+    /// <summary>
+    /// A name for a probe file (a clock or write test) in <paramref name="folder"/>, named as temporary files are, so
+    /// that one a killed process leaves behind is removed by <see cref="RemoveStale"/> like any other.
+    /// </summary>
+    /// <param name="folder">The folder.</param>
+    /// <param name="what">What the probe is for (letters and '-').</param>
+    /// <returns>The path.</returns>
+    public static string ProbeName(string folder, string what) =>
+        Path.Combine(folder, "." + what + "." + s_holder + "." + Guid.NewGuid().ToString("N") + Suffix);
+
+    /// <summary>This process table's identity: on Linux the boot and the PID namespace (8 hex digits of SHA-256).</summary>
+    private static string Instance()
+    {
+        string identity;
+        try
+        {
+            identity = OperatingSystem.IsLinux()
+                ? File.ReadAllText("/proc/sys/kernel/random/boot_id").Trim() + " " + (new FileInfo("/proc/self/ns/pid").LinkTarget ?? string.Empty)
+                : "one process table a host"; // Windows and macOS give a host name to one machine and one table
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+        {
+            identity = "unknown";
+        }
+
+        return Convert.ToHexStringLower(System.Security.Cryptography.SHA256.HashData(Encoding.UTF8.GetBytes(identity)).AsSpan(0, 4));
+    }
 
     /// <summary>
     /// Removes the abandoned temporary files of killed writers in a folder: this host's whose process is gone, and

@@ -372,18 +372,41 @@ public sealed class RenderJob
         }
     }
 
-    /// <summary>Checks that the output folder can be written, creating it if needed.</summary>
-    /// <exception cref="OutputFolderException">It cannot.</exception>
+    /// <summary>The file in an output folder that names the control file whose frames it holds.</summary>
+    public const string OwnerMarker = ".graviray-film";
+
+    /// <summary>
+    /// Checks that the output folder can be written, creating it if needed, and that it is this film's: a folder holds
+    /// the frames of one control file, named in its <see cref="OwnerMarker"/> file (relative to the folder, so every
+    /// machine of a farm reads the same name), so that two films naming one folder (frames and ./frames, or names
+    /// that differ only in case on a share) cannot overwrite each other's frames.
+    /// </summary>
+    /// <exception cref="OutputFolderException">It cannot be written, or it is another film's.</exception>
     public void CheckOutputFolder()
     {
         try
         {
             Directory.CreateDirectory(OutputFolder);
-            string probe = System.IO.Path.Combine(OutputFolder, ".graviray-write-test-" + Guid.NewGuid().ToString("N"));
+            string marker = System.IO.Path.Combine(OutputFolder, OwnerMarker);
+            string mine = System.IO.Path.GetRelativePath(RealPath.Of(OutputFolder), RealPath.Of(Path)).Replace('\\', '/');
+            if (File.Exists(marker))
+            {
+                string? named = File.ReadLines(marker).Where(l => l.StartsWith("control=", StringComparison.Ordinal)).Select(l => l["control=".Length..].Trim()).FirstOrDefault();
+                if (named is not null && !string.Equals(named, mine, StringComparison.OrdinalIgnoreCase))
+                {
+                    throw new OutputFolderException($"{OutputFolder} holds the frames of another film, {named} (its {OwnerMarker} says so): give {Path} an output folder of its own (line 2), or delete {System.IO.Path.Combine(OutputFolder, OwnerMarker)} if that film is gone");
+                }
+            }
+            else
+            {
+                AtomicFile.WriteAllText(marker, $"# The frames in this folder belong to the graviray film below (relative to this folder); another control file\n# naming this folder is refused, so two films never overwrite each other's frames.\ncontrol={mine}\n");
+            }
+
+            string probe = AtomicFile.ProbeName(OutputFolder, "graviray-write-test");
             File.WriteAllBytes(probe, []);
             File.Delete(probe);
         }
-        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+        catch (Exception e) when (e is (IOException and not OutputFolderException) or UnauthorizedAccessException)
         {
             throw new OutputFolderException($"output folder {OutputFolder} is not writable: {e.Message}", e);
         }

@@ -21,7 +21,7 @@ public static class ClockSkew
     public static TimeSpan? Measure(string folder, Func<DateTimeOffset>? clock = null)
     {
         clock ??= () => DateTimeOffset.UtcNow;
-        string probe = Path.Combine(folder, ".graviray-clock-" + Guid.NewGuid().ToString("N") + ".tmp");
+        string probe = IO.AtomicFile.ProbeName(folder, "graviray-clock");
         try
         {
             DateTimeOffset before = clock();

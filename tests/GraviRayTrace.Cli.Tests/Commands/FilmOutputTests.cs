@@ -103,6 +103,29 @@ public sealed class FilmOutputTests : IDisposable
         AssertUnchanged(before);
     }
 
+    [Theory]
+    [InlineData("frames")]
+    [InlineData("./frames")]
+    [InlineData("FRAMES/../frames")]
+    public void ASecondFilmNamingTheSameOutputFolderIsRefused(string folder)
+    {
+        RenderFilm();
+        Dictionary<string, byte[]> before = Snapshot();
+        string other = Path.Combine(_folder, "b.control");
+        File.WriteAllText(other, $"DefaultPath\n{folder}\n33 25\n10\nLow\n0 1\n57 1\n");
+        CliRun run = CliRunner.Run("render", other);
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains("holds the frames of another film, ../c.control", run.Error);
+        Assert.Contains("give " + other + " an output folder of its own", run.Error);
+        Dictionary<string, byte[]> after = Snapshot();
+        foreach ((string file, byte[] bytes) in before)
+        {
+            Assert.True(bytes.AsSpan().SequenceEqual(after[file]), $"{file} changed"); // the first film's frames and file
+        }
+
+        Assert.All(after.Keys.Except(before.Keys), f => Assert.StartsWith(other, f, StringComparison.Ordinal)); // only b.control and its lock are new
+    }
+
     [Fact]
     public void AHardLinkToTheControlFileIsTheControlFile()
     {

@@ -15,9 +15,16 @@ public sealed class AtomicFileTests : IDisposable
     [Fact]
     public void AbandonedTemporariesAreRemovedByHolderAndAgeAndLiveOnesKept()
     {
-        string host = string.Concat(Environment.MachineName.Select(c => char.IsAsciiLetterOrDigit(c) || c is '-' or '_' ? c : '_'));
+        string host = AtomicFile.HostAndInstance; // host~instance: this host's name and process table
+        string name = string.Concat(Environment.MachineName.Select(c => char.IsAsciiLetterOrDigit(c) || c is '-' or '_' ? c : '_'));
+        Assert.StartsWith(name + "~", host, StringComparison.Ordinal);
         string guid = new('a', 32);
         string deadHere = Touch($".film.control.{host}~{int.MaxValue - 7}.{guid}.tmp");
+
+        // The same host name in another process table (a container with host networking, a PC cloned from one image):
+        // its pid says nothing here, so its file is left until it is old.
+        string sameNameElsewhere = Touch($".film.control.{name}~00000000~{int.MaxValue - 7}.{guid}.tmp");
+        string deadProbe = Touch($".graviray-clock.{host}~{int.MaxValue - 7}.{guid}.tmp");
         string liveHere = Touch($".film.control.{host}~{Environment.ProcessId}.{guid}.tmp");
         string freshElsewhere = Touch($".frame00001.png.other-pc~17.{guid}.tmp");
         string oldElsewhere = Touch($".frame00002.png.other-pc~17.{guid}.tmp");
@@ -26,7 +33,8 @@ public sealed class AtomicFileTests : IDisposable
 
         string[] removed = AtomicFile.RemoveStale(_folder).Select(Path.GetFileName).Order().ToArray()!;
 
-        Assert.Equal(new[] { Path.GetFileName(deadHere), Path.GetFileName(oldElsewhere) }.Order(), removed);
+        Assert.Equal(new[] { Path.GetFileName(deadHere), Path.GetFileName(oldElsewhere), Path.GetFileName(deadProbe) }.Order(), removed);
+        Assert.True(File.Exists(sameNameElsewhere));
         Assert.True(File.Exists(liveHere));
         Assert.True(File.Exists(freshElsewhere));
         Assert.True(File.Exists(notOurs));
