@@ -228,6 +228,7 @@ public sealed class ControlCommand : Command
                 // The file must read back as written and every frame must be one the workers can render.
                 RenderJob job = RenderJob.Compile(ControlFile.Parse(content.Format(), file.FullName), file.FullName, parse.GetValue(allowOutside));
                 job.ValidateFrames(list);
+                job.CheckInputs();
             }
             catch (ControlFileException e)
             {
@@ -256,7 +257,8 @@ public sealed class ControlCommand : Command
         Argument<FileInfo> control = ControlArgument();
         var json = new Option<bool>("--json") { Description = "One JSON object (counts, processing and failed frames, ETA) instead of text: for scripts and dashboards." };
         var watch = new Option<double?>("--watch") { Description = "Show the status again every this many seconds until every frame is finished or failed (Ctrl+C stops).", HelpName = "SECONDS" };
-        var command = new Command("status", "Show pending, processing (with holder and lease), finished, failed and stale frames, and an ETA.") { control, json, watch };
+        var workers = new Option<bool>("--workers") { Description = "Also a line a worker: frames finished, their mean time, what it holds now (and its lease), and when it last finished one." };
+        var command = new Command("status", "Show pending, processing (with holder and lease), finished, failed and stale frames, and an ETA.") { control, json, watch, workers };
         command.SetAction(parse =>
         {
             TextWriter output = parse.InvocationConfiguration.Output;
@@ -296,6 +298,7 @@ public sealed class ControlCommand : Command
                     // Counts are shown whatever the settings say (so a broken file can be seen and repaired), but a
                     // file no worker can render is not reported as fine.
                     RenderJob job = RenderJob.Compile(file, store.Path, allowOutside: true);
+                    job.CheckInputs();
                     broken = BrokenFrames(job, file);
                     outdated = file.Frames.Where(f => Outdated(f.Value, job.Fingerprint)).Select(f => f.Key).ToList();
                     edited = RenderJob.DeclaredFingerprint(file) is string declared && declared != job.Fingerprint;
@@ -317,6 +320,10 @@ public sealed class ControlCommand : Command
                 }
 
                 output.WriteLine(parse.GetValue(json) ? report.ToJson() : report.ToText());
+                if (parse.GetValue(workers) && !parse.GetValue(json))
+                {
+                    output.WriteLine(WorkerTable(file, DateTimeOffset.UtcNow));
+                }
                 output.Flush();
                 if (problem is not null)
                 {
@@ -605,6 +612,38 @@ public sealed class ControlCommand : Command
             return GravirayCli.ExitOk;
         });
         return command;
+    }
+
+    /// <summary>Per worker, from the frame lines: frames finished, their mean time, frames held now, last seen.</summary>
+    private static string WorkerTable(ControlFile file, DateTimeOffset now)
+    {
+        var rows = file.Frames.Values.Where(e => e.Holder is not null && e.Status is FrameStatus.Finished or FrameStatus.Processing)
+            .GroupBy(e => e.Holder!)
+            .Select(g => (
+                Worker: g.Key,
+                Done: g.Count(e => e.Status == FrameStatus.Finished),
+                Mean: g.Where(e => e.Took is not null).Select(e => e.Took!.Value.TotalSeconds).DefaultIfEmpty(double.NaN).Average(),
+                Holding: g.Where(e => e.Status == FrameStatus.Processing).Select(e => e.IsStale(now) ? "stale" : "live").ToList(),
+                Lease: g.Where(e => e.Status == FrameStatus.Processing).Select(e => e.LeaseExpiry).Max(),
+                Last: g.Where(e => e.Status == FrameStatus.Finished).Select(e => e.At).Max()))
+            .OrderByDescending(r => r.Last)
+            .ToList();
+        if (rows.Count == 0)
+        {
+            return "workers: none has finished or holds a frame yet";
+        }
+
+        var text = new System.Text.StringBuilder("workers:\n");
+        foreach (var r in rows)
+        {
+            string mean = double.IsNaN(r.Mean) ? "-" : string.Create(CultureInfo.InvariantCulture, $"{r.Mean:F2} s a frame");
+            string holding = r.Holding.Count == 0 ? "holds nothing"
+                : $"holds {VideoCommand.Plural(r.Holding.Count, "frame")} ({string.Join(", ", r.Holding.Distinct())}{(r.Lease is DateTimeOffset lease ? ", lease until " + lease.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss'Z'", CultureInfo.InvariantCulture) : string.Empty)})";
+            string last = r.Last is DateTimeOffset at ? "last finished " + at.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss'Z'", CultureInfo.InvariantCulture) : "none finished";
+            text.Append(CultureInfo.InvariantCulture, $"  {r.Worker}: {VideoCommand.Plural(r.Done, "frame")} finished, {mean}, {holding}, {last}").Append('\n');
+        }
+
+        return text.ToString().TrimEnd('\n');
     }
 
     /// <summary>Whether a finished frame was made with other settings than <paramref name="fingerprint"/> (unknown: no).</summary>

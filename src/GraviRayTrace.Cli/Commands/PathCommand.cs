@@ -175,6 +175,7 @@ public sealed class PathCommand : Command
             var store = new ControlStore(input.FullName);
             ControlFile file = store.Read();
             RenderJob job = RenderJob.Compile(file, store.Path, allowOutside);
+            job.CheckInputs();
             if (file.Frames.Count == 0)
             {
                 throw new UsageException($"{store.Path}: lists no frames");

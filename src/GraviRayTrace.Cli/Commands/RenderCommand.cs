@@ -165,6 +165,7 @@ public sealed class RenderCommand : Command
                 throw new UsageException($"{store.Path}:{job.SizeLine}: {memory}");
             }
 
+            job.CheckInputs();
             job.CheckOutputFolder();
             if (ClockSkew.Warning(ClockSkew.Measure(store.Folder)) is string skew)
             {
@@ -219,6 +220,12 @@ public sealed class RenderCommand : Command
                 runner = new FrameWorker(store, options, log);
                 IReadOnlyList<int> done = runner.Run(processor, cancel.Token);
                 log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {VideoCommand.Plural(done.Count, "frame")}"));
+            }
+
+            // Stopped by a signal while it waited for other workers' frames: not done, and a scheduler must not read 0.
+            if (cancel.IsCancellationRequested)
+            {
+                return ExitCancelled;
             }
 
             // The film is not whole while frames are marked failed: say so to a scheduler too.

@@ -197,6 +197,7 @@ public sealed class StillCommand : Command
             var store = new Queue.ControlStore(control.FullName);
             Queue.ControlFile file = store.Read();
             Jobs.RenderJob job = Jobs.RenderJob.Compile(file, store.Path, parse.GetValue(AllowOutsideOption));
+            job.CheckInputs();
             (SceneDescription scene, RenderSettings settings) = job.Frame(frame, threads);
             return (scene, settings, Jobs.FilmFiles.Of(job, file));
         }

@@ -63,6 +63,26 @@ public sealed class RenderJob
     /// </summary>
     public string Fingerprint { get; private init; } = string.Empty;
 
+    /// <summary>Gets the textures the file names: key, line and full path.</summary>
+    public IReadOnlyList<(string Key, int Line, string File)> TextureLines { get; private init; } = [];
+
+    /// <summary>
+    /// Checks that the files the control file names for its frames are there and readable (the textures; the scene file
+    /// and generator are read by the compile itself), so that a wrong name is an error of its line before any work,
+    /// not a worker's failure later.
+    /// </summary>
+    /// <exception cref="ControlFileException">One is not: names the file, the line and the key.</exception>
+    public void CheckInputs()
+    {
+        foreach ((string key, int line, string file) in TextureLines)
+        {
+            if (FileKinds.InputProblem(file) is string problem)
+            {
+                throw ControlFileException.At(Path, line, $"{key}: {file} {problem}");
+            }
+        }
+    }
+
     /// <summary>Gets a value indicating whether the job was compiled trusting paths outside the control file's folder.</summary>
     public bool AllowOutside { get; private init; }
 
@@ -249,6 +269,9 @@ public sealed class RenderJob
             GeneratorFile = generatorFile,
             Fingerprint = Hash(file, generatorFile),
             AllowOutside = allowOutside,
+            TextureLines = [.. new[] { (Parameters.SkyTexture, values.Scene.SkyTexture), (Parameters.DiscTexture, values.Scene.DiscTexture) }
+                .Where(t => t.Item2 is not null && lines.ContainsKey(t.Item1))
+                .Select(t => (t.Item1.Key, lines[t.Item1].Line, t.Item2!))],
         };
     }
 

@@ -101,4 +101,30 @@ public sealed class SettingsDriftTests : IDisposable
         Assert.Equal(fingerprint, Read().Frames[3].Version);
         Assert.Matches(@"\n3 3 \S+ \S+Z [0-9.]+s " + fingerprint + @"\n", File.ReadAllText(Control));
     }
+
+    [Fact]
+    public void StatusListsTheWorkers()
+    {
+        File.WriteAllText(Control, "DefaultPath\nframes\n8 6\n25\nLow\n0 3 pc-1:7 2026-12-20T10:00:00.000Z 2s\n1 3 pc-1:7 2026-12-20T10:00:05.000Z 4s\n2 2 pc-2:9 2099-01-01T00:00:00.000Z\n3 1\n");
+        CliRun run = CliRunner.Run("control", "status", Control, "--workers");
+        Assert.Contains("  pc-1:7: 2 frames finished, 3.00 s a frame, holds nothing, last finished 2026-12-20T10:00:05Z", run.Output);
+        Assert.Contains("  pc-2:9: 0 frames finished, -, holds 1 frame (live, lease until 2099-01-01T00:00:00Z), none finished", run.Output);
+    }
+
+
+    [Theory]
+    [InlineData("control status")]
+    [InlineData("render")]
+    [InlineData("path --no-sheet")]
+    public void AMissingTextureIsNamedByFileLineAndKeyBeforeAnyWork(string command)
+    {
+        File.WriteAllText(Control, "DefaultPath\nframes\n8 6\n25\nLow\nskyTexture=textures/nosuch.png\n0 1\n");
+        byte[] before = File.ReadAllBytes(Control);
+        CliRun run = CliRunner.Run([.. command.Split(' ').Take(command.StartsWith("path", StringComparison.Ordinal) ? 1 : command.Split(' ').Length), Control, .. command.StartsWith("path", StringComparison.Ordinal) ? ["--no-sheet"] : Array.Empty<string>()]);
+        Assert.Equal(2, run.ExitCode);
+        Assert.Contains($"{Control}:6: skyTexture: {Path.Combine(_folder, "textures", "nosuch.png")} not found", run.Error);
+        Assert.Equal(before, File.ReadAllBytes(Control));
+        Assert.False(Directory.Exists(Path.Combine(_folder, "frames")));
+    }
+
 }

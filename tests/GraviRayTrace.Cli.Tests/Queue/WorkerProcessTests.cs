@@ -161,6 +161,18 @@ public sealed partial class WorkerProcessTests : IDisposable
     }
 
     [Fact]
+    public void SigtermWhileWaitingForOtherWorkersIsNotReportedAsDone()
+    {
+        // Nothing left to claim, but another worker's frame is processing: the worker waits, and SIGTERM ends the wait.
+        // A scheduler reads exit 0 as "done"; the film is not.
+        File.WriteAllText(Control, "DefaultPath\nframes\n16 12\n25\nLow\n0 2 other 2099-01-01T00:00:00.000Z\n");
+        using Worker worker = Worker.Start(null, "render", Control);
+        Worker.WaitUntil(() => worker.Output.Contains("waiting for frames other workers hold", StringComparison.Ordinal), TimeSpan.FromSeconds(30), "the wait");
+        worker.Terminate();
+        Assert.Equal(130, worker.Wait(TimeSpan.FromSeconds(30)));
+    }
+
+    [Fact]
     public void KillingWorkersAtEveryStepLosesAndCorruptsNothing()
     {
         // A worker dies (as by SIGKILL) at the k-th time it reaches each step of the claim and update protocol.
