@@ -9,7 +9,8 @@ namespace GraviRayTrace.Cli;
 /// <summary>
 /// The test hook behind GRAVIRAY_FAULT, read here in the host and nowhere in the library: NAME kills the process
 /// the first time the protocol reaches step NAME, NAME:N the N-th time, and disk-full makes every file write fail
-/// with the I/O error of a full disk, and read-error:N makes the N-th read of a frame (by video) fail as a failing
+/// with the I/O error of a full disk, exit0@NAME ends the process with Environment.Exit(0) at step NAME (as a
+/// plugin that calls it would), and read-error:N makes the N-th read of a frame (by video) fail as a failing
 /// disk or share does. Steps: locked, read, temp-written, written, claimed, rendered, png-written,
 /// finished.
 /// </summary>
@@ -44,6 +45,11 @@ internal sealed class EnvironmentFaultHook : IFaultHook
 
     public void Reached(string point)
     {
+        if (_point == "exit0@" + point)
+        {
+            Environment.Exit(0);
+        }
+
         if (_point == point && Interlocked.Increment(ref _seen) == _count)
         {
             // As abrupt as SIGKILL: no finally blocks, no flushing.

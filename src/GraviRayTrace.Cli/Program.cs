@@ -1,6 +1,7 @@
 using System;
 using System.IO;
 using System.Text;
+using System.Threading;
 
 namespace GraviRayTrace.Cli;
 
@@ -15,12 +16,27 @@ public static class Program
         // Console.Out flushes on every line; a batch prints one line per ray, so buffer and flush at the end.
         using var output = new StreamWriter(Console.OpenStandardOutput(), new UTF8Encoding(false), 1 << 16) { AutoFlush = false };
         GravirayCli.Interactive = !Console.IsOutputRedirected && !Console.IsErrorRedirected;
+
+        // Code graviray loads (a scene generator's assembly) may end the process with Environment.Exit, even with 0,
+        // in the middle of a command: the command did not finish, so the process must not report success.
+        bool finished = false;
+        AppDomain.CurrentDomain.ProcessExit += (_, _) =>
+        {
+            if (!Volatile.Read(ref finished))
+            {
+                Console.Error.WriteLine($"error: the process was ended (Environment.Exit({Environment.ExitCode})) before the command finished: by a scene generator's code? Whatever it was doing is not done; exit code {GravirayCli.ExitFailure}");
+                Environment.ExitCode = GravirayCli.ExitFailure;
+            }
+        };
         try
         {
-            return GravirayCli.Run(args, output, Console.Error);
+            int code = GravirayCli.Run(args, output, Console.Error);
+            Volatile.Write(ref finished, true);
+            return code;
         }
         finally
         {
+            Volatile.Write(ref finished, true);
             output.Flush();
         }
     }

@@ -5,6 +5,7 @@ using System.IO;
 using System.Linq;
 using System.Reflection;
 using System.Runtime.Loader;
+using GraviRayTrace.IO;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Scenes;
 
@@ -45,7 +46,8 @@ public static class GeneratorLine
             return known;
         }
 
-        if (text.StartsWith(KeyframesKeyword + " ", StringComparison.OrdinalIgnoreCase) || text.Equals(KeyframesKeyword, StringComparison.OrdinalIgnoreCase))
+        // Any white space after the keyword: a tab typed in an editor is a separator too.
+        if (text.StartsWith(KeyframesKeyword, StringComparison.OrdinalIgnoreCase) && (text.Length == KeyframesKeyword.Length || char.IsWhiteSpace(text[KeyframesKeyword.Length])))
         {
             string file = text[KeyframesKeyword.Length..].Trim();
             if (file.Length == 0)
@@ -65,7 +67,11 @@ public static class GeneratorLine
         int comma = text.IndexOf(',', StringComparison.Ordinal);
         if (comma > 0)
         {
-            return FromAssembly(text[..comma].Trim(), text[(comma + 1)..].Trim(), line, controlPath, folder);
+            // 'Type, Assembly, Version=1.0.0.0, ...' as .NET writes an assembly-qualified name: the assembly's simple name
+            // is the part before the next comma.
+            string assembly = text[(comma + 1)..];
+            int next = assembly.IndexOf(',', StringComparison.Ordinal);
+            return FromAssembly(text[..comma].Trim(), (next >= 0 ? assembly[..next] : assembly).Trim(), line, controlPath, folder);
         }
 
         throw ControlFileException.At(controlPath, line.Line,
@@ -90,7 +96,14 @@ public static class GeneratorLine
         }
 
         int comma = text.IndexOf(',', StringComparison.Ordinal);
-        return comma > 0 ? Path.GetFullPath(Path.Combine(folder, text[(comma + 1)..].Trim() + ".dll")) : null;
+        if (comma <= 0)
+        {
+            return null;
+        }
+
+        string assembly = text[(comma + 1)..];
+        int next = assembly.IndexOf(',', StringComparison.Ordinal);
+        return Path.GetFullPath(Path.Combine(folder, (next >= 0 ? assembly[..next] : assembly).Trim() + ".dll"));
     }
 
     [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]
@@ -104,6 +117,12 @@ public static class GeneratorLine
         }
 
         string dll = Path.Combine(folder, assemblyName + ".dll");
+        if (FileKinds.Of(dll, followLinks: true) is not (FileKind.Regular or FileKind.Missing) && FileKinds.InputProblem(dll) is string notAFile)
+        {
+            // A FIFO there would hang every command that reads the control file.
+            throw ControlFileException.At(controlPath, line.Line, $"scene generator assembly {dll} {notAFile}");
+        }
+
         if (!File.Exists(dll))
         {
             throw ControlFileException.At(controlPath, line.Line,
@@ -145,6 +164,10 @@ public static class GeneratorLine
         catch (TargetInvocationException e)
         {
             throw ControlFileException.At(controlPath, line.Line, $"the constructor of '{typeName}' threw: {e.InnerException?.Message ?? e.Message}");
+        }
+        catch (TypeInitializationException e)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"the static constructor of '{typeName}' threw: {e.InnerException?.Message ?? e.Message}");
         }
     }
 

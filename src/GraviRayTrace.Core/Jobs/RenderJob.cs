@@ -205,6 +205,18 @@ public sealed class RenderJob
 
         values.Render = values.Render with { Width = width, Height = height };
         var lines = new Dictionary<Parameter, ControlSetting>();
+
+        // A generator is a user's code: what it answers is checked, not trusted (a null list would crash every command).
+        IReadOnlyCollection<string> pathKeys;
+        try
+        {
+            pathKeys = generator.PathKeys ?? throw new ControlFileException($"{path}:{generatorLine.Line}: the scene generator {generator.Name} gives no PathKeys (null); it must list the keys its path sets, or none");
+        }
+        catch (Exception e) when (e is not ControlFileException and not OutOfMemoryException)
+        {
+            throw ControlFileException.At(path, generatorLine.Line, $"the scene generator's PathKeys threw {e.GetType().Name}: {e.Message}");
+        }
+
         foreach (ControlSetting setting in file.Settings)
         {
             if (setting.Key == FingerprintKey)
@@ -215,7 +227,7 @@ public sealed class RenderJob
             Parameter parameter = Parameters.ByKey(setting.Key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
                 ? p
                 : throw ControlFileException.At(path, setting.Line, UnknownKey(setting.Key));
-            if (generator.PathKeys.Contains(parameter.Key))
+            if (pathKeys.Contains(parameter.Key))
             {
                 throw ControlFileException.At(path, setting.Line, $"'{setting.Key}' is set for each frame by the camera path of {generator.Name} (line 1), so a setting would be overruled; the Fixed path and scene files without it take it from here");
             }

@@ -74,7 +74,7 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
     /// <param name="tolerance">The tolerance.</param>
     /// <returns>Null when valid, else the message.</returns>
     public static string? CheckTolerance(double tolerance) =>
-        tolerance >= MinTolerance && tolerance <= MaxTolerance ? null : FormattableString.Invariant($"tolerance must be in [{MinTolerance:R}, {MaxTolerance:R}]");
+        tolerance >= MinTolerance && tolerance <= MaxTolerance ? null : FormattableString.Invariant($"must be in [{MinTolerance:R}, {MaxTolerance:R}]");
 
     /// <summary>The one range check of a step budget.</summary>
     /// <param name="maxSteps">The budget.</param>

@@ -1,5 +1,6 @@
 using System;
 using System.Collections.Generic;
+using System.Diagnostics;
 using System.IO;
 using System.Linq;
 using System.Text.RegularExpressions;
@@ -251,6 +252,35 @@ public sealed partial class WorkerProcessTests : IDisposable
         Assert.Equal(FrameStatus.Failed, file.Frames[0].Status);
         Assert.Contains("claimed 3 times and never finished", file.Frames[0].Reason, StringComparison.Ordinal);
         Assert.Equal(FrameStatus.Finished, file.Frames[57].Status);
+    }
+
+    [Fact]
+    public void AnExitZeroFromInsideAFrameIsNeverReportedAsSuccess()
+    {
+        // As a generator's Environment.Exit(0) in the middle of a frame: the film is not done, and a scheduler must
+        // not read 0.
+        Init("16x12", "Low", "0");
+        (int code, string output) = Worker.Run(new Dictionary<string, string> { ["GRAVIRAY_FAULT"] = "exit0@rendered" }, "render", Control);
+        Assert.Equal(1, code);
+        Assert.Contains("before the command finished", output);
+        Assert.Equal(FrameStatus.Processing, Read().Frames[0].Status); // its lease lapses; the claim counts as a try
+    }
+
+    [Fact]
+    public void AGeneratorAssemblyThatIsAFifoIsRefusedWithoutHanging()
+    {
+        FileKindTestsFifo(Path.Combine(_folder, "Plugin.dll"));
+        File.WriteAllText(Control, "My.Generator, Plugin\nframes\n16 12\n25\nLow\n0 1\n");
+        (int code, string output) = Worker.Run(null, "control", "status", Control);
+        Assert.Equal(2, code);
+        Assert.Contains("Plugin.dll is a FIFO", output);
+    }
+
+    private static void FileKindTestsFifo(string path)
+    {
+        using Process mkfifo = Process.Start("mkfifo", path);
+        mkfifo.WaitForExit();
+        Assert.Equal(0, mkfifo.ExitCode);
     }
 
     [Fact]

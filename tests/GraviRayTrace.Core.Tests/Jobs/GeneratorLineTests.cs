@@ -130,6 +130,28 @@ public sealed class GeneratorLineTests : IDisposable
         Assert.Equal(0.6, processor.Job.BaseScene.Spin);
     }
 
+    [Fact]
+    public void AGeneratorWithNoPathKeysIsAnErrorOfLineOneNotACrash()
+    {
+        string name = "Keyless" + Guid.NewGuid().ToString("N");
+        SceneGenerators.Register(new KeylessGenerator(name));
+        var e = Assert.Throws<ControlFileException>(() => Compile(name + "\nout\n32 24\n25\nLow\nspin=0.5\n0 1\n"));
+        Assert.Contains(":1: the scene generator " + name + " gives no PathKeys (null)", e.Message, StringComparison.Ordinal);
+    }
+
+    private sealed class KeylessGenerator(string name) : ISceneGenerator
+    {
+        public string Name => name;
+
+        public System.Collections.Generic.IReadOnlyList<string> Aliases => [];
+
+        public System.Collections.Generic.IReadOnlyCollection<string> PathKeys => null!;
+
+        public int FrameCount(double fps) => 10;
+
+        public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) => baseScene;
+    }
+
     private RenderJob Compile(string text)
     {
         string path = Path.Combine(_folder, "c.control");

@@ -81,4 +81,17 @@ public sealed class WindowsFilesTests : IDisposable
         Assert.Equal(Path.Combine(_folder, "tex", "disc.png"), job.BaseScene.DiscTexture);
         Assert.Equal("Keyframes orbit.json", job.Generator.Name);
     }
+
+    [Fact]
+    public void LineOneReadsAsWrittenByHandOrByDotNet()
+    {
+        Write(Path.Combine("scenes", "s.json"), Encoding.UTF8.GetBytes(Scene));
+        string tab = Write("t.control", Encoding.UTF8.GetBytes("Keyframes\tscenes/s.json\nframes\n8 6\n25\nLow\n0 1\n"));
+        Assert.Equal("Keyframes s.json", RenderJob.Read(new ControlStore(tab)).Generator.Name);
+
+        string qualified = Write("q.control", Encoding.UTF8.GetBytes("My.Generator, Plugin, Version=1.0.0.0, Culture=neutral\nframes\n8 6\n25\nLow\n0 1\n"));
+        var e = Assert.Throws<ControlFileException>(() => RenderJob.Read(new ControlStore(qualified)));
+        Assert.Contains("expected " + Path.Combine(_folder, "Plugin.dll"), e.Message, StringComparison.Ordinal);
+    }
+
 }

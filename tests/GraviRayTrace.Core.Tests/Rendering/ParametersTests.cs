@@ -26,7 +26,7 @@ public class ParametersTests
         { new[] { "spin=1.5", "discInner=40", "discOuter=30" }, "spin: |spin| must be < 1" },
         { new[] { "tolerance=1", "spin=2", "threshold=7" }, "spin: |spin| must be < 1" },
         { new[] { "discOuter=2", "spin=0.9" }, FormattableString.Invariant($"discInner: the disc's inner radius ({GraviRayTrace.Spacetime.Kerr.Isco(0.9, true):R}) must be below its outer radius (2)") },
-        { new[] { "threshold=7", "tolerance=1" }, "tolerance: tolerance must be in [1E-14, 0.01]" },
+        { new[] { "threshold=7", "tolerance=1" }, "tolerance: must be in [1E-14, 0.01]" },
     };
 
     [Theory]
