@@ -82,6 +82,21 @@ public static class GravirayCli
         }
     }
 
+    /// <summary>"control reset ": the words that name the command a parse reached, for its help.</summary>
+    private static string CommandPath(System.CommandLine.Parsing.CommandResult result)
+    {
+        var names = new List<string>();
+        for (System.CommandLine.Parsing.SymbolResult? r = result; r is not null; r = r.Parent)
+        {
+            if (r is System.CommandLine.Parsing.CommandResult c && c.Command is not RootCommand)
+            {
+                names.Insert(0, c.Command.Name);
+            }
+        }
+
+        return names.Count == 0 ? string.Empty : string.Join(' ', names) + " ";
+    }
+
     /// <summary>"unknown option '--spn' (did you mean --spin?)": a parse error, with the nearest name the command knows.</summary>
     private static string Explain(ParseResult parse, System.CommandLine.Parsing.ParseError e)
     {
@@ -121,7 +136,7 @@ public static class GravirayCli
                 error.WriteLine("error: " + Explain(parse, e));
             }
 
-            error.WriteLine($"Run 'graviray {(parse.CommandResult.Command is RootCommand ? string.Empty : parse.CommandResult.Command.Name + " ")}--help' for usage.");
+            error.WriteLine($"Run 'graviray {CommandPath(parse.CommandResult)}--help' for usage.");
             return ExitBadInput;
         }
 

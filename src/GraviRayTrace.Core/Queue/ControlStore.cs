@@ -240,6 +240,12 @@ public sealed class ControlStore
                     continue;
                 }
             }
+            catch (IOException e) when (!IsHeldByAnother(e))
+            {
+                // Not another worker's lock: a read-only share (EROFS), a full disk, a vanished folder. Waiting would
+                // only blame "another process" a minute later.
+                throw new IOException($"cannot open the lock file {_lockPath}: {e.Message}", e);
+            }
             catch (IOException) when (watch.Elapsed < LockTimeout)
             {
                 Backoff(ref delay);
@@ -279,6 +285,16 @@ public sealed class ControlStore
             Backoff(ref delay);
         }
     }
+
+    /// <summary>
+    /// Whether an open may have failed because another process holds the file: anything but the errors that say the
+    /// file cannot be opened at all, whoever holds it (a read-only file system, a full disk or quota, a missing folder;
+    /// on Unix the exception's HResult is the errno), which no waiting mends.
+    /// </summary>
+    private static bool IsHeldByAnother(IOException e) =>
+        e is not DirectoryNotFoundException
+        && !(!OperatingSystem.IsWindows() && e.HResult is 30 /* EROFS */ or 28 /* ENOSPC */ or 122 /* EDQUOT, Linux */ or 69 /* EDQUOT, macOS */)
+        && !(OperatingSystem.IsWindows() && (e.HResult & 0xFFFF) is 19 /* write-protected */ or 112 /* disk full */ or 3 /* path not found */);
 
     /// <summary>Held by another worker: back off with jitter so that workers do not retry in step.</summary>
     private void Backoff(ref TimeSpan delay)
