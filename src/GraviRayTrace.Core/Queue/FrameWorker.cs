@@ -228,9 +228,9 @@ public sealed class FrameWorker
                 if (othersBusy && _options.Wait)
                 {
                     _log.Info("nothing to claim; waiting for frames other workers hold");
-                    // A quarter lease, but at most 15 s: a worker waiting at the film's end notices others finishing
+                    // A quarter lease, but at most 5 s: a worker waiting at the film's end notices others finishing
                     // soon, while the lock it takes to look stays mostly free for them.
-                    cancel.WaitHandle.WaitOne(_options.Poll ?? TimeSpan.FromSeconds(Math.Clamp(_options.Lease.TotalSeconds / 4, 1, 15)));
+                    cancel.WaitHandle.WaitOne(_options.Poll ?? TimeSpan.FromSeconds(Math.Clamp(_options.Lease.TotalSeconds / 4, 1, 5)));
                     continue;
                 }
 
