@@ -30,7 +30,7 @@ public sealed class RenderCommand : Command
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
         Arguments.Add(ControlArgument);
-        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, MaxFailuresOption, FramesOption, FrameIndexEnvOption, FrameNumberEnvOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
+        foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, MaxFailuresOption, FramesOption, FrameIndexEnvOption, FrameNumberEnvOption, FrameTimeLimitOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
         {
             Options.Add(option);
         }
@@ -61,6 +61,9 @@ public sealed class RenderCommand : Command
 
     /// <summary>Gets --frame-index-env.</summary>
     public Option<string?> FrameIndexEnvOption { get; } = new("--frame-index-env") { Description = "Render one frame: the N-th of the control file's frames (0 is its first, whatever its number), N from this environment variable (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX, $(Process) in HTCondor), so an array 0..count-1 renders any film.", HelpName = "NAME" };
+
+    /// <summary>Gets --frame-time-limit.</summary>
+    public Option<double> FrameTimeLimitOption { get; } = new("--frame-time-limit") { Description = "Seconds a frame (its scene and its render) may take before it is given up as that frame's failure, counted against --max-failures; a hung generator is abandoned. 0: 20 times the film's median frame time so far, at least 120 s (an hour before any frame is finished).", DefaultValueFactory = _ => 0, HelpName = "SECONDS" };
 
     /// <summary>Gets --frame-number-env.</summary>
     public Option<string?> FrameNumberEnvOption { get; } = new("--frame-number-env") { Description = "Render the one frame whose number is in this environment variable (for schedulers that hand out frame numbers).", HelpName = "NAME" };
@@ -198,7 +201,16 @@ public sealed class RenderCommand : Command
             {
                 output.WriteLine($"removed a killed worker's temporary file {stale}");
             }
-            var processor = new FrameRenderProcessor(job, threads, Textures.For, faults);
+            double limitSeconds = parse.GetValue(FrameTimeLimitOption);
+            if (!(limitSeconds >= 0 && limitSeconds <= 7 * 86400))
+            {
+                throw new UsageException("--frame-time-limit: must be from 0 (automatic) to 604800 seconds");
+            }
+
+            var processor = new FrameRenderProcessor(job, threads, Textures.For, faults)
+            {
+                TimeLimit = limitSeconds > 0 ? TimeSpan.FromSeconds(limitSeconds) : AutomaticTimeLimit(file),
+            };
             FrameWorker? runner = null;
             if (GravirayCli.Interactive)
             {
@@ -247,6 +259,13 @@ public sealed class RenderCommand : Command
         {
             throw new UsageException(e.Message, e);
         }
+    }
+
+    /// <summary>20 times the median time of the film's finished frames, at least 2 minutes; an hour before there are three.</summary>
+    private static TimeSpan AutomaticTimeLimit(ControlFile file)
+    {
+        double[] took = [.. file.Frames.Values.Where(f => f.Status == FrameStatus.Finished && f.Took is not null).Select(f => f.Took!.Value.TotalSeconds).Order()];
+        return took.Length < 3 ? TimeSpan.FromHours(1) : TimeSpan.FromSeconds(Math.Max(120, 20 * took[took.Length / 2]));
     }
 
     /// <summary>The frames this worker may take: a list, a frame number, or an index into the file's frames (resolved once it is read).</summary>

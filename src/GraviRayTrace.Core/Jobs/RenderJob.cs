@@ -4,6 +4,7 @@ using System.Globalization;
 using System.IO;
 using System.Linq;
 using System.Threading;
+using System.Threading.Tasks;
 using GraviRayTrace.IO;
 using GraviRayTrace.Queue;
 using GraviRayTrace.Rendering;
@@ -458,11 +459,38 @@ public sealed class RenderJob
 /// <param name="faults">A test's fault hook.</param>
 public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, IFaultHook faults) : IFrameProcessor
 {
+    /// <summary>
+    /// Gets or sets the longest a frame may take, its scene and its render together, before it is given up as a failure
+    /// of that frame (counted against --max-failures); infinite: no limit.
+    /// </summary>
+    public TimeSpan TimeLimit { get; set; } = Timeout.InfiniteTimeSpan;
+
     /// <summary>Gets the job frames are rendered with now (a sanctioned change of settings replaces it).</summary>
     public RenderJob Job => job;
 
     /// <inheritdoc />
     public string? Version => job.Fingerprint;
+
+    /// <summary>
+    /// A frame's scene from the generator, on a thread of its own: a generator is a user's code and may hang, and a
+    /// worker must still obey SIGTERM within seconds and give the frame up at its time limit. A thread left hanging is
+    /// abandoned (a background thread, so it does not keep the process alive).
+    /// </summary>
+    private (SceneDescription Scene, RenderSettings Settings) SceneOf(int frame, CancellationToken cancel)
+    {
+        RenderJob current = job;
+        var task = Task.Factory.StartNew(() => current.Frame(frame, threads), CancellationToken.None, TaskCreationOptions.LongRunning, TaskScheduler.Default);
+        try
+        {
+            task.Wait(cancel);
+        }
+        catch (AggregateException e) when (e.InnerException is not null)
+        {
+            System.Runtime.ExceptionServices.ExceptionDispatchInfo.Capture(e.InnerException).Throw();
+        }
+
+        return task.Result;
+    }
 
     /// <summary>
     /// Before each claim: the settings and scene file as they stand must be the ones this worker renders with. A change
@@ -499,9 +527,11 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         ArgumentNullException.ThrowIfNull(claim);
         SceneDescription scene;
         RenderSettings settings;
+        using var limit = new CancellationTokenSource(TimeLimit);
+        using var both = CancellationTokenSource.CreateLinkedTokenSource(cancel, limit.Token);
         try
         {
-            (scene, settings) = job.Frame(frame, threads);
+            (scene, settings) = SceneOf(frame, both.Token);
         }
         catch (ControlFileException e)
         {
@@ -509,6 +539,10 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
             // its own, a scene that turns invalid only now) fails this frame, not the farm: the worker counts it
             // against --max-failures and goes on.
             throw new FrameRenderException(e.Message, e);
+        }
+        catch (OperationCanceledException) when (!cancel.IsCancellationRequested)
+        {
+            throw new FrameRenderException(string.Create(CultureInfo.InvariantCulture, $"the scene generator {job.Generator.Name} gave no scene for frame {frame} within the frame time limit ({TimeLimit.TotalSeconds:F0} s); its thread was abandoned"));
         }
 
         string path = job.FramePath(frame);
@@ -520,7 +554,16 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
         }
 
         (Texture? sky, Texture? disc) = textures(scene);
-        Frame image = new FrameRenderer(scene, settings, sky, disc).Render(cancel);
+        Frame image;
+        try
+        {
+            image = new FrameRenderer(scene, settings, sky, disc).Render(both.Token);
+        }
+        catch (OperationCanceledException) when (!cancel.IsCancellationRequested)
+        {
+            throw new FrameRenderException(string.Create(CultureInfo.InvariantCulture, $"frame {frame} took longer than the frame time limit ({TimeLimit.TotalSeconds:F0} s; render --frame-time-limit sets it)"));
+        }
+
         faults.Reached("rendered");
         try
         {

@@ -152,6 +152,43 @@ public sealed class GeneratorLineTests : IDisposable
         public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) => baseScene;
     }
 
+    [Fact]
+    public void AGeneratorThatHangsIsGivenUpAtTheTimeLimitAndStopsAtOnceWhenTheWorkerIs()
+    {
+        string name = "Hanging" + Guid.NewGuid().ToString("N");
+        var hanging = new FlakyGenerator(name);
+        SceneGenerators.Register(hanging);
+        string path = Path.Combine(_folder, "h.control");
+        File.WriteAllText(path, name + "\nout\n8 6\n25\nLow\n0 1\n");
+        RenderJob job = RenderJob.Read(new ControlStore(path));
+        job.ValidateFrames([0]);
+        hanging.Hang = true;
+        var processor = new FrameRenderProcessor(job, 1, _ => (null, null), NoFaults.Instance) { TimeLimit = TimeSpan.FromMilliseconds(300) };
+
+        var watch = System.Diagnostics.Stopwatch.StartNew();
+        var e = Assert.Throws<FrameRenderException>(() => processor.Process(0, new AlwaysHeld(), System.Threading.CancellationToken.None));
+        Assert.Contains("gave no scene for frame 0 within the frame time limit", e.Message, StringComparison.Ordinal);
+        Assert.True(watch.Elapsed < TimeSpan.FromSeconds(20));
+
+        // SIGTERM (the worker's token) is obeyed within moments, whatever the generator does.
+        processor.TimeLimit = System.Threading.Timeout.InfiniteTimeSpan;
+        using var stop = new System.Threading.CancellationTokenSource(TimeSpan.FromMilliseconds(200));
+        watch.Restart();
+        Assert.ThrowsAny<OperationCanceledException>(() => processor.Process(0, new AlwaysHeld(), stop.Token));
+        Assert.True(watch.Elapsed < TimeSpan.FromSeconds(20));
+        hanging.Hang = false;
+    }
+
+    [Fact]
+    public void ARenderLongerThanTheTimeLimitFailsThatFrame()
+    {
+        string path = Path.Combine(_folder, "slow.control");
+        File.WriteAllText(path, "DefaultPath\nout\n640 480\n25\nUltraHigh\neffects=none\n0 1\n");
+        var processor = new FrameRenderProcessor(RenderJob.Read(new ControlStore(path)), 1, _ => (null, null), NoFaults.Instance) { TimeLimit = TimeSpan.FromMilliseconds(50) };
+        var e = Assert.Throws<FrameRenderException>(() => processor.Process(0, new AlwaysHeld(), System.Threading.CancellationToken.None));
+        Assert.Contains("took longer than the frame time limit", e.Message, StringComparison.Ordinal);
+    }
+
     private RenderJob Compile(string text)
     {
         string path = Path.Combine(_folder, "c.control");
@@ -186,14 +223,23 @@ public sealed class GeneratorLineTests : IDisposable
     {
         public bool Broken { get; set; }
 
+        public volatile bool Hang;
+
         public string Name => name;
 
         public System.Collections.Generic.IReadOnlyList<string> Aliases => [];
 
         public int FrameCount(double fps) => 10;
 
-        public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) =>
-            Broken ? throw new IOException("the path file went away") : baseScene;
+        public SceneDescription Frame(SceneDescription baseScene, int frame, double fps)
+        {
+            while (Hang)
+            {
+                System.Threading.Thread.Sleep(10); // as a generator stuck on a share that does not answer
+            }
+
+            return Broken ? throw new IOException("the path file went away") : baseScene;
+        }
     }
 
     private sealed class ThrowingGenerator(string name) : ISceneGenerator
