@@ -179,10 +179,11 @@ public static class AtomicFile
     /// <param name="path">The target file.</param>
     /// <param name="text">The content.</param>
     /// <param name="faults">A test's fault hook (null: none).</param>
-    public static void WriteAllText(string path, string text, IFaultHook? faults = null)
+    /// <param name="commit">Runs the final rename, or refuses it (see <see cref="Write"/>).</param>
+    public static void WriteAllText(string path, string text, IFaultHook? faults = null, Func<Action, bool>? commit = null)
     {
         byte[] bytes = new UTF8Encoding(false).GetBytes(text);
-        Write(path, s => s.Write(bytes), faults);
+        Write(path, s => s.Write(bytes), faults, commit);
     }
 
     /// <summary>

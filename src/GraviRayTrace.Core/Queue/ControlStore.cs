@@ -98,6 +98,24 @@ public sealed class ControlStore
     /// <returns>The parsed file.</returns>
     public ControlFile Read()
     {
+        // A file being saved in place by an editor or a script may be read half-written and not parse: it is read
+        // again once it has stood still for a moment; only what stays wrong is the error it is.
+        for (int attempt = 0; ; attempt++)
+        {
+            Stamp before = StampOf(Path);
+            try
+            {
+                return ReadAsItStands();
+            }
+            catch (ControlFileException e) when (attempt < 10 && e.InnerException is null && !(StampOf(Path) == before && Settled(before)))
+            {
+                // It changed while it was read or just after: a save in progress. Read it again.
+            }
+        }
+    }
+
+    private ControlFile ReadAsItStands()
+    {
         // Windows' ReplaceFile (and Wine's) moves the old file away before the new one takes its name, and a file
         // being replaced may refuse an open for a moment: a reader without the lock retries for about half a second
         // before it calls the file missing or unreadable.
@@ -190,7 +208,28 @@ public sealed class ControlStore
                     continue;
                 }
 
-                AtomicFile.WriteAllText(Path, next.Format(), Faults);
+                // Checked again at the rename itself: the temporary file's write and flush take milliseconds, in which
+                // an editor can open the file and start saving into it.
+                try
+                {
+                    AtomicFile.WriteAllText(Path, next.Format(), Faults, rename =>
+                    {
+                        if (StampOf(Path) != read)
+                        {
+                            return false;
+                        }
+
+                        rename();
+                        return true;
+                    });
+                }
+                catch (CommitRefusedException) when (redone < 20)
+                {
+                    redone++;
+                    Warning($"{Path} was saved by another program while this worker updated it; reading it again");
+                    continue;
+                }
+
                 Faults.Reached("written");
             }
 

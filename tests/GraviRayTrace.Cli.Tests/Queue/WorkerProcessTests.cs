@@ -284,6 +284,51 @@ public sealed partial class WorkerProcessTests : IDisposable
     }
 
     [Fact]
+    public void TenSavesInPlaceWhileThreeWorkersRenderLoseNoFrameLine()
+    {
+        // As Notepad, cp or a script saves while the farm renders: the file read as it stands, a comment added (with a
+        // byte-order mark and CRLF line ends, as Windows writes), then truncate, the first half, fsync, a pause, the rest.
+        Init("64x48", "High", "0-79");
+        using Worker a = Worker.Start(null, "render", Control, "--worker", "a", "--threads", "1", "--lease", "60");
+        using Worker b = Worker.Start(null, "render", Control, "--worker", "b", "--threads", "1", "--lease", "60");
+        using Worker c = Worker.Start(null, "render", Control, "--worker", "c", "--threads", "1", "--lease", "60");
+        var watch = Stopwatch.StartNew();
+        for (int save = 1; save <= 10; save++)
+        {
+            string text = File.ReadAllText(Control).TrimStart('\uFEFF').Replace("\r\n", "\n", StringComparison.Ordinal);
+            text = text.Replace("\nHigh\n", $"\nHigh\n# edited {save}\n", StringComparison.Ordinal).Replace("\n", "\r\n", StringComparison.Ordinal);
+            byte[] bytes = [0xEF, 0xBB, 0xBF, .. System.Text.Encoding.UTF8.GetBytes(text)];
+            using (var stream = new FileStream(Control, FileMode.Open, FileAccess.Write, FileShare.ReadWrite | FileShare.Delete))
+            {
+                stream.SetLength(0);
+                stream.Write(bytes, 0, bytes.Length / 2);
+                stream.Flush(flushToDisk: true);
+                System.Threading.Thread.Sleep(50);
+                stream.Write(bytes, bytes.Length / 2, bytes.Length - (bytes.Length / 2));
+            }
+
+            System.Threading.Thread.Sleep(100);
+        }
+
+        foreach (Worker worker in new[] { a, b, c })
+        {
+            int code = worker.Wait(TimeSpan.FromMinutes(2));
+            Assert.True(code == 0, worker.Output);
+        }
+
+        Assert.True(watch.Elapsed < TimeSpan.FromSeconds(60), "the farm waited out a lease");
+        ControlFile file = Read();
+        Assert.Equal(Enumerable.Range(0, 80), file.Frames.Keys.Order());
+        Assert.All(file.Frames.Values, f => Assert.Equal(FrameStatus.Finished, f.Status));
+
+        // The saves' own lines are kept too, but for a window of microseconds that no lock can close: an editor that
+        // opens the file just before a worker renames its update over it and truncates it just after writes into the
+        // replaced file. So they are counted here, not required.
+        string final = File.ReadAllText(Control);
+        Assert.Contains("# edited", final, StringComparison.Ordinal);
+    }
+
+    [Fact]
     public void AnIndexedJobRendersAFilmWhoseFramesDoNotStartAtZero()
     {
         // A Kubernetes Indexed Job or a Slurm array counts 0..count-1; the film lists 4400, 4410, ... 4450.
