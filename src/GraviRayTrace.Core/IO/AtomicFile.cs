@@ -180,9 +180,17 @@ public static class AtomicFile
     /// <param name="text">The content.</param>
     /// <param name="faults">A test's fault hook (null: none).</param>
     /// <param name="commit">Runs the final rename, or refuses it (see <see cref="Write"/>).</param>
-    public static void WriteAllText(string path, string text, IFaultHook? faults = null, Func<Action, bool>? commit = null)
+    public static void WriteAllText(string path, string text, IFaultHook? faults = null, Func<Action, bool>? commit = null) =>
+        WriteBytes(path, new UTF8Encoding(false).GetBytes(text), faults, commit);
+
+    /// <summary>Writes bytes atomically.</summary>
+    /// <param name="path">The target file.</param>
+    /// <param name="bytes">The content.</param>
+    /// <param name="faults">A test's fault hook (null: none).</param>
+    /// <param name="commit">Runs the final rename, or refuses it (see <see cref="Write"/>).</param>
+    public static void WriteBytes(string path, byte[] bytes, IFaultHook? faults = null, Func<Action, bool>? commit = null)
     {
-        byte[] bytes = new UTF8Encoding(false).GetBytes(text);
+        ArgumentNullException.ThrowIfNull(bytes);
         Write(path, s => s.Write(bytes), faults, commit);
     }
 

@@ -66,6 +66,77 @@ public static class TextFiles
         return bytes;
     }
 
+    /// <summary>The first of 256 code points (Unicode's last private-use plane) that stand for bytes that are not UTF-8.</summary>
+    private const int ByteEscape = 0x10FF00;
+
+    /// <summary>
+    /// Decodes UTF-8 so that it encodes back to the same bytes: a byte that is not part of valid UTF-8 (a Windows-1252
+    /// 'é' in a comment) becomes a code point of its own, U+10FF00 plus the byte, which <see cref="EncodeKeepingBytes"/>
+    /// turns back into that byte. A file written by a worker then keeps every byte of the lines it did not change.
+    /// </summary>
+    /// <param name="bytes">The bytes.</param>
+    /// <returns>The text.</returns>
+    public static string DecodeKeepingBytes(byte[] bytes)
+    {
+        ArgumentNullException.ThrowIfNull(bytes);
+        try
+        {
+            return s_strict.GetString(bytes);
+        }
+        catch (DecoderFallbackException)
+        {
+            var text = new StringBuilder(bytes.Length);
+            ReadOnlySpan<byte> left = bytes;
+            while (!left.IsEmpty)
+            {
+                if (Rune.DecodeFromUtf8(left, out Rune rune, out int used) == System.Buffers.OperationStatus.Done)
+                {
+                    text.Append(rune.ToString());
+                    left = left[used..];
+                }
+                else
+                {
+                    text.Append(char.ConvertFromUtf32(ByteEscape + left[0]));
+                    left = left[1..];
+                }
+            }
+
+            return text.ToString();
+        }
+    }
+
+    /// <summary>Encodes text as UTF-8, turning the code points <see cref="DecodeKeepingBytes"/> made for bytes back into them.</summary>
+    /// <param name="text">The text.</param>
+    /// <returns>The bytes.</returns>
+    public static byte[] EncodeKeepingBytes(string text)
+    {
+        ArgumentNullException.ThrowIfNull(text);
+        if (!text.Contains('\uDBFF', StringComparison.Ordinal))
+        {
+            return Encoding.UTF8.GetBytes(text); // U+10FF00-U+10FFFF all start with the high surrogate U+DBFF
+        }
+
+        var bytes = new System.Collections.Generic.List<byte>(text.Length + 16);
+        Span<byte> buffer = stackalloc byte[4];
+        foreach (Rune rune in text.EnumerateRunes())
+        {
+            if (rune.Value >= ByteEscape)
+            {
+                bytes.Add((byte)(rune.Value - ByteEscape));
+            }
+            else
+            {
+                int n = rune.EncodeToUtf8(buffer);
+                for (int i = 0; i < n; i++)
+                {
+                    bytes.Add(buffer[i]);
+                }
+            }
+        }
+
+        return [.. bytes];
+    }
+
     /// <summary>
     /// Why bytes look like UTF-16 without a byte-order mark (NUL bytes, which no text file of graviray's holds), or
     /// null; for a control file too, which workers rewrite and so must stay UTF-8.

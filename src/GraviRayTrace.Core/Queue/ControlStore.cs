@@ -1,7 +1,6 @@
 using System;
 using System.Diagnostics;
 using System.IO;
-using System.Text;
 using System.Threading;
 using GraviRayTrace.IO;
 
@@ -161,8 +160,9 @@ public sealed class ControlStore
             throw new ControlFileException($"{path}: {utf16}");
         }
 
-        // Decoded without stripping a byte-order mark: it stays U+FEFF, which the parser notes and a rewrite keeps.
-        return new UTF8Encoding(false).GetString(bytes);
+        // Decoded without stripping a byte-order mark: it stays U+FEFF, which the parser notes and a rewrite keeps. Bytes
+        // that are not UTF-8 (a Windows-1252 comment) are kept as they are too, not turned into U+FFFD by a rewrite.
+        return TextFiles.DecodeKeepingBytes(bytes);
     }
 
     /// <summary>
@@ -212,7 +212,7 @@ public sealed class ControlStore
                 // an editor can open the file and start saving into it.
                 try
                 {
-                    AtomicFile.WriteAllText(Path, next.Format(), Faults, rename =>
+                    AtomicFile.WriteBytes(Path, TextFiles.EncodeKeepingBytes(next.Format()), Faults, rename =>
                     {
                         if (StampOf(Path) != read)
                         {
@@ -248,7 +248,7 @@ public sealed class ControlStore
             throw new IOException($"{Path} exists already");
         }
 
-        AtomicFile.WriteAllText(Path, file.Format(), Faults);
+        AtomicFile.WriteBytes(Path, TextFiles.EncodeKeepingBytes(file.Format()), Faults);
     }
 
     private Held AcquireLock()

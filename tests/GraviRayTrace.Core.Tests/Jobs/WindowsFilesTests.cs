@@ -94,4 +94,18 @@ public sealed class WindowsFilesTests : IDisposable
         Assert.Contains("expected " + Path.Combine(_folder, "Plugin.dll"), e.Message, StringComparison.Ordinal);
     }
 
+
+    [Fact]
+    public void AWindows1252CommentKeepsItsBytesThroughAWorkersRewrite()
+    {
+        byte[] before = [.. Encoding.UTF8.GetBytes("DefaultPath\r\nframes\r\n8 6\r\n25\r\nLow\r\n# caf"), 0xE9, .. Encoding.UTF8.GetBytes(" \u00e9t\u00e9 \U0001F600\r\n0 1\r\n1 1\r\n")];
+        string path = Write("w.control", before);
+        var store = new ControlStore(path);
+        store.Update(file => (file.With(1, FrameEntry.Pending with { Status = FrameStatus.Finished }), 0));
+        byte[] after = File.ReadAllBytes(path);
+        Assert.Equal(before.Length, after.Length); // "1 1" became "1 3": same length
+        Assert.Equal(before[..^5], after[..^5]); // the comment's 0xE9 (not U+FFFD), the UTF-8 and the emoji as they were
+        Assert.Equal("1 3\r\n", Encoding.ASCII.GetString(after[^5..]));
+    }
+
 }
