@@ -222,20 +222,7 @@ public static class FileKinds
             return WindowsId(path);
         }
 
-        if (s_noShim)
-        {
-            return null;
-        }
-
-        try
-        {
-            return Native.Stat(path, out Native.FileStatus status) == 0 ? new FileId((ulong)status.Dev, (ulong)status.Ino) : null;
-        }
-        catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
-        {
-            s_noShim = true;
-            return null;
-        }
+        return UnixId((out Native.FileStatus status) => Native.Stat(path, out status));
     }
 
     /// <summary>The identity of the file an open handle holds (fstat(2), or the Windows file id).</summary>
@@ -258,6 +245,14 @@ public static class FileKinds
             }
         }
 
+        return UnixId((out Native.FileStatus status) => Native.FStat(handle, out status));
+    }
+
+    private delegate int StatCall(out Native.FileStatus status);
+
+    /// <summary>Device and inode from a stat call of the runtime's shim, or null (no such file, or no shim).</summary>
+    private static FileId? UnixId(StatCall stat)
+    {
         if (s_noShim)
         {
             return null;
@@ -265,7 +260,7 @@ public static class FileKinds
 
         try
         {
-            return Native.FStat(handle, out Native.FileStatus status) == 0 ? new FileId((ulong)status.Dev, (ulong)status.Ino) : null;
+            return stat(out Native.FileStatus status) == 0 ? new FileId((ulong)status.Dev, (ulong)status.Ino) : null;
         }
         catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException)
         {
@@ -292,11 +287,9 @@ public static class FileKinds
         try
         {
             using Microsoft.Win32.SafeHandles.SafeFileHandle handle = File.OpenHandle(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete);
-            return WindowsNative.GetFileInformationByHandle(handle, out WindowsNative.ByHandleFileInformation info)
-                ? new FileId(info.VolumeSerialNumber, ((ulong)info.FileIndexHigh << 32) | info.FileIndexLow)
-                : null;
+            return IdOf(handle);
         }
-        catch (Exception e) when (e is IOException or UnauthorizedAccessException or EntryPointNotFoundException or DllNotFoundException)
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
         {
             return null;
         }
