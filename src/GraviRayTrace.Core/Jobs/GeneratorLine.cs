@@ -161,6 +161,10 @@ public static class GeneratorLine
         {
             return (ISceneGenerator)Activator.CreateInstance(type)!;
         }
+        catch (TargetInvocationException e) when (e.InnerException is TypeInitializationException t)
+        {
+            throw ControlFileException.At(controlPath, line.Line, $"the static constructor of '{typeName}' threw: {t.InnerException?.Message ?? t.Message}");
+        }
         catch (TargetInvocationException e)
         {
             throw ControlFileException.At(controlPath, line.Line, $"the constructor of '{typeName}' threw: {e.InnerException?.Message ?? e.Message}");

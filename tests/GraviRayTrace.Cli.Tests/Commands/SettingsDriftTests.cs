@@ -127,4 +127,21 @@ public sealed class SettingsDriftTests : IDisposable
         Assert.False(Directory.Exists(Path.Combine(_folder, "frames")));
     }
 
+
+    [Fact]
+    public void ASceneFileEditedByHandAfterFramesWereMadeIsNoticedToo()
+    {
+        string scene = Path.Combine(_folder, "orbit.json");
+        File.Copy(Path.Combine(GraviRayTrace.Tests.Repository.Root, "controls", "scenes", "orbit.json"), scene);
+        Assert.Equal(0, CliRunner.Run("control", "init", Control, "--generator", "Keyframes orbit.json", "--width", "24", "--height", "18", "--quality", "Low", "--frames", "0-3").ExitCode);
+        Assert.Equal(0, CliRunner.Run("render", Control, "--frames", "0-1").ExitCode);
+        File.WriteAllText(scene + ".new", File.ReadAllText(scene).Replace("\"distance\": 30", "\"distance\": 31", StringComparison.Ordinal));
+        File.Move(scene + ".new", scene, overwrite: true);
+
+        CliRun refused = CliRunner.Run("render", Control);
+        Assert.Equal(2, refused.ExitCode);
+        Assert.Contains("its settings or scene file were edited by hand", refused.Error);
+        Assert.Contains("2 finished frames were made with other settings", refused.Error);
+    }
+
 }

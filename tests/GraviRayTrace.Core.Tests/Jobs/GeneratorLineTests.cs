@@ -189,6 +189,17 @@ public sealed class GeneratorLineTests : IDisposable
         Assert.Contains("took longer than the frame time limit", e.Message, StringComparison.Ordinal);
     }
 
+    [Fact]
+    public void AGeneratorWhoseStaticConstructorThrowsIsAnErrorOfLineOne()
+    {
+        // This test assembly, copied beside the control file, is the generator's assembly: its type below throws as it
+        // is first touched, as a plugin's static constructor might.
+        string dll = typeof(GeneratorLineTests).Assembly.Location;
+        File.Copy(dll, Path.Combine(_folder, "StaticThrows.dll"));
+        var e = Assert.Throws<ControlFileException>(() => Compile(typeof(StaticThrowsGenerator).FullName + ", StaticThrows\nout\n32 24\n25\nLow\n0 1\n"));
+        Assert.Contains(":1: the static constructor of 'GraviRayTrace.Tests.Jobs.StaticThrowsGenerator' threw: a plugin's static constructor failed", e.Message, StringComparison.Ordinal);
+    }
+
     private RenderJob Compile(string text)
     {
         string path = Path.Combine(_folder, "c.control");
@@ -253,4 +264,20 @@ public sealed class GeneratorLineTests : IDisposable
         public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) =>
             frame == 4 ? null! : throw new InvalidOperationException("no scene for " + frame);
     }
+}
+
+/// <summary>A generator whose static constructor throws (loaded by the test above from a copy of this assembly).</summary>
+public sealed class StaticThrowsGenerator : ISceneGenerator
+{
+    // An explicit static constructor, so that it runs before the first instance is made (not lazily, as a field
+    // initializer's may).
+    static StaticThrowsGenerator() => throw new InvalidOperationException("a plugin's static constructor failed");
+
+    public string Name => "StaticThrows";
+
+    public System.Collections.Generic.IReadOnlyList<string> Aliases => [];
+
+    public int FrameCount(double fps) => 1;
+
+    public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) => baseScene;
 }
