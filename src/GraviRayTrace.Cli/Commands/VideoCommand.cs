@@ -105,7 +105,7 @@ public sealed class VideoCommand : Command
         if (frames.Missing.Count > 0 && !allowGaps)
         {
             throw new UsageException(string.Create(CultureInfo.InvariantCulture,
-                $"{job.Path}: {frames.Missing.Count} of {all} frames are not finished or have no PNG: {frames.MissingRanges()} (render them, or give --allow-gaps)"));
+                $"{job.Path}: {frames.Missing.Count} of {Plural(all, "frame")} {(frames.Missing.Count == 1 ? "is" : "are")} not finished or {(frames.Missing.Count == 1 ? "has" : "have")} no PNG: {frames.MissingRanges()} (render them, or give --allow-gaps)"));
         }
     }
 
