@@ -58,11 +58,27 @@ public sealed class WindowsUnderWineTests : IDisposable
         start.Environment["WINEDEBUG"] = "-all";
         start.Environment["WINEDLLOVERRIDES"] = "winedbg.exe=d"; // else a crashed process exits 0 under Wine's debugger
         var process = Process.Start(start)!;
-        process.OutputDataReceived += (_, e) => File.AppendAllText(output, e.Data + "\n");
-        process.ErrorDataReceived += (_, e) => File.AppendAllText(output, e.Data + "\n");
+        process.OutputDataReceived += (_, e) => Append(output, e.Data);
+        process.ErrorDataReceived += (_, e) => Append(output, e.Data);
         process.BeginOutputReadLine();
         process.BeginErrorReadLine();
         return process;
+    }
+
+    /// <summary>
+    /// Appends a line of a Wine process's output to its log. A Wine helper may hold the pipes open and write after the
+    /// test ended and removed its folder: a line then has nowhere to go, and must not crash the test host.
+    /// </summary>
+    private static void Append(string log, string? line)
+    {
+        try
+        {
+            File.AppendAllText(log, line + "\n");
+        }
+        catch (Exception e) when (e is IOException or UnauthorizedAccessException)
+        {
+            // The folder is gone: the test is over.
+        }
     }
 
     private static int Finish(Process process, TimeSpan timeout)
