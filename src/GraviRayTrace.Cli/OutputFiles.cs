@@ -1,3 +1,4 @@
+using System;
 using System.IO;
 using System.Linq;
 using GraviRayTrace.IO;
@@ -79,8 +80,9 @@ internal static class OutputFiles
 
         try
         {
-            // Small files only: a control file is text of at most 64 MiB, and a PNG or an MP4 fails at its first line.
-            if (new FileInfo(path).Length <= ControlStore.MaxBytes)
+            // Text files only, of at most 64 MiB, as a control file is: a look at the first 4 KiB passes over an MP4 or a
+            // PNG (NUL bytes, or no UTF-8) without reading it whole.
+            if (new FileInfo(path).Length <= ControlStore.MaxBytes && LooksLikeText(path))
             {
                 // Parsed as the queue parses it, and with a header as a film's: a size, a rate and a quality (a PNG
                 // or a short text can parse as a film with no frames).
@@ -100,5 +102,18 @@ internal static class OutputFiles
         }
 
         return null;
+    }
+
+    private static bool LooksLikeText(string path)
+    {
+        byte[] head = new byte[4096];
+        int read;
+        using (var stream = new FileStream(path, FileMode.Open, FileAccess.Read, FileShare.ReadWrite | FileShare.Delete))
+        {
+            read = stream.ReadAtLeast(head, head.Length, throwOnEndOfStream: false);
+        }
+
+        System.ReadOnlySpan<byte> text = head.AsSpan(0, read);
+        return !text.Contains((byte)0) && System.Text.Unicode.Utf8.IsValid(text[..System.Math.Max(0, read - 4)]);
     }
 }
