@@ -34,7 +34,7 @@ public sealed class ControlCommand : Command
         command.SetAction(parse =>
         {
             var store = new ControlStore(parse.GetValue(control)!.FullName);
-            ControlFile read = Read(store);
+            Read(store); // a file that is not there or not a control file is the error, before the settings are read
             var changes = new List<KeyValuePair<string, string?>>();
             foreach (string pair in parse.GetValue(pairs) ?? [])
             {

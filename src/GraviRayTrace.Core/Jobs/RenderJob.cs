@@ -54,6 +54,9 @@ public sealed class RenderJob
     /// <summary>Gets the scene file or generator assembly line 1 names (full path), or null for a built-in path.</summary>
     public string? GeneratorFile { get; private init; }
 
+    /// <summary>SHA-256 of scene files and generator assemblies, by path, size and time of writing.</summary>
+    private static readonly System.Collections.Concurrent.ConcurrentDictionary<(string Path, long Length, long WriteTicks), byte[]> s_fileHashes = new();
+
     /// <summary>The setting that records the fingerprint <c>control init</c> and <c>control set</c> wrote.</summary>
     public const string FingerprintKey = "fingerprint";
 
@@ -129,8 +132,13 @@ public sealed class RenderJob
         {
             try
             {
+                // Every claim asks, under the lock: a generator assembly of megabytes is hashed once a version of it.
+                var info = new FileInfo(generatorFile);
+                (string, long, long) version = (info.FullName, info.Length, info.LastWriteTimeUtc.Ticks);
+                byte[] digest = s_fileHashes.TryGetValue(version, out byte[]? known) ? known
+                    : s_fileHashes[version] = System.Security.Cryptography.SHA256.HashData(FileKinds.ReadBounded(generatorFile, 256L << 20));
                 hash.AppendData([0]);
-                hash.AppendData(FileKinds.ReadBounded(generatorFile, 256L << 20));
+                hash.AppendData(digest);
             }
             catch (Exception e) when (e is IOException or UnauthorizedAccessException)
             {
