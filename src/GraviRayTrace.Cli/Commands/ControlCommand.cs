@@ -89,8 +89,8 @@ public sealed class ControlCommand : Command
                 ? $"{store.Path}: its settings as they stand are the film's now (fingerprint {before} -> {after})"
                 : $"{store.Path}: {string.Join(", ", changes.Select(c => c.Value is null ? c.Key + " removed" : c.Key + "=" + c.Value))} (fingerprint {before} -> {after}); running workers take it up at their next claim");
             output.WriteLine(outdated == 0 ? "no finished frame was made with other settings"
-                : requeued > 0 ? $"{VideoCommand.Plural(requeued, "finished frame")} made with other settings returned to pending"
-                : $"{VideoCommand.Plural(outdated, "finished frame")} {(outdated == 1 ? "was" : "were")} made with other settings (control status lists them; control reset --outdated, or control set --requeue, renders them again)");
+                : requeued > 0 ? $"{Words.Plural(requeued, "finished frame")} made with other settings returned to pending"
+                : $"{Words.Plural(outdated, "finished frame")} {(outdated == 1 ? "was" : "were")} made with other settings (control status lists them; control reset --outdated, or control set --requeue, renders them again)");
             return GravirayCli.ExitOk;
         });
         return command;
@@ -243,7 +243,7 @@ public sealed class ControlCommand : Command
             OutputFiles.Check("CONTROL_FILE", file);
 
             new ControlStore(file.FullName).Create(content);
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {VideoCommand.Plural(list.Count, "frame")} of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {Words.Plural(list.Count, "frame")} of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
             return GravirayCli.ExitOk;
         });
         return command;
@@ -382,7 +382,7 @@ public sealed class ControlCommand : Command
         public string ToText()
         {
             var text = new System.Text.StringBuilder();
-            text.Append(CultureInfo.InvariantCulture, $"{Path}: {VideoCommand.Plural(Frames, "frame")}: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
+            text.Append(CultureInfo.InvariantCulture, $"{Path}: {Words.Plural(Frames, "frame")}: {Pending} pending, {Processing.Count} processing ({Processing.Count(p => p.Stale)} stale), {Finished} finished, {Failed.Count} failed").Append('\n');
             if (EditedByHand)
             {
                 text.Append("  its settings or scene file were edited by hand since control set wrote them: control set FILE accepts them (running workers stop at their next claim until then)").Append('\n');
@@ -390,12 +390,12 @@ public sealed class ControlCommand : Command
 
             if (Outdated.Count > 0)
             {
-                text.Append(CultureInfo.InvariantCulture, $"  {VideoCommand.Plural(Outdated.Count, "finished frame")} made with other settings than the file's (control reset --outdated renders them again): {string.Join(", ", Outdated.Take(20))}{(Outdated.Count > 20 ? " ..." : string.Empty)}").Append('\n');
+                text.Append(CultureInfo.InvariantCulture, $"  {Words.Plural(Outdated.Count, "finished frame")} made with other settings than the file's (control reset --outdated renders them again): {string.Join(", ", Outdated.Take(20))}{(Outdated.Count > 20 ? " ..." : string.Empty)}").Append('\n');
             }
 
             if (Broken.Count > 0)
             {
-                text.Append(CultureInfo.InvariantCulture, $"  {VideoCommand.Plural(Broken.Count, "frame")} marked finished {(Broken.Count == 1 ? "has" : "have")} no whole PNG of the film's size (control reset --broken returns them to pending):").Append('\n');
+                text.Append(CultureInfo.InvariantCulture, $"  {Words.Plural(Broken.Count, "frame")} marked finished {(Broken.Count == 1 ? "has" : "have")} no whole PNG of the film's size (control reset --broken returns them to pending):").Append('\n');
                 foreach (BrokenFrame b in Broken.Take(20))
                 {
                     text.Append(CultureInfo.InvariantCulture, $"  frame {b.Frame}: {b.Png} {b.Problem}").Append('\n');
@@ -608,7 +608,7 @@ public sealed class ControlCommand : Command
 
                 return (changes.Count > 0 ? file.WithFrames(changes) : null, changes.Count);
             });
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{VideoCommand.Plural(count, "frame")} returned to pending"));
+            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{Words.Plural(count, "frame")} returned to pending"));
             return GravirayCli.ExitOk;
         });
         return command;
@@ -638,9 +638,9 @@ public sealed class ControlCommand : Command
         {
             string mean = double.IsNaN(r.Mean) ? "-" : string.Create(CultureInfo.InvariantCulture, $"{r.Mean:F2} s a frame");
             string holding = r.Holding.Count == 0 ? "holds nothing"
-                : $"holds {VideoCommand.Plural(r.Holding.Count, "frame")} ({string.Join(", ", r.Holding.Distinct())}{(r.Lease is DateTimeOffset lease ? ", lease until " + lease.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss'Z'", CultureInfo.InvariantCulture) : string.Empty)})";
+                : $"holds {Words.Plural(r.Holding.Count, "frame")} ({string.Join(", ", r.Holding.Distinct())}{(r.Lease is DateTimeOffset lease ? ", lease until " + lease.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss'Z'", CultureInfo.InvariantCulture) : string.Empty)})";
             string last = r.Last is DateTimeOffset at ? "last finished " + at.UtcDateTime.ToString("yyyy-MM-dd'T'HH:mm:ss'Z'", CultureInfo.InvariantCulture) : "none finished";
-            text.Append(CultureInfo.InvariantCulture, $"  {r.Worker}: {VideoCommand.Plural(r.Done, "frame")} finished, {mean}, {holding}, {last}").Append('\n');
+            text.Append(CultureInfo.InvariantCulture, $"  {r.Worker}: {Words.Plural(r.Done, "frame")} finished, {mean}, {holding}, {last}").Append('\n');
         }
 
         return text.ToString().TrimEnd('\n');

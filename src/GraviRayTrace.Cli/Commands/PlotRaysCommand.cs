@@ -103,7 +103,7 @@ public sealed class PlotRaysCommand : Command
         string csv = Path.ChangeExtension(png.FullName, ".csv");
         AtomicFile.WriteAllText(csv, RayFan.ToCsv(rays));
         string counts = string.Join(", ", rays.GroupBy(r => Tracing.RayJson.OutcomeName(r.Result.Outcome)).Select(g => string.Create(CultureInfo.InvariantCulture, $"{g.Count()} {g.Key}")));
-        parse.InvocationConfiguration.Output.WriteLine($"{png.FullName}: {VideoCommand.Plural(rays.Count, "ray")} ({counts}); points in {csv}");
+        parse.InvocationConfiguration.Output.WriteLine($"{png.FullName}: {Words.Plural(rays.Count, "ray")} ({counts}); points in {csv}");
         return GravirayCli.ExitOk;
     }
 }

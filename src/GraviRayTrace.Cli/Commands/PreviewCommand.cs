@@ -226,7 +226,7 @@ public sealed class PreviewCommand : Command
 
         string[] notes = skipped.Distinct().ToArray();
         parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture,
-            $"{gif.FullName}: {VideoCommand.Plural(inGif, "frame")} at {delay / 100.0:F2} s each; {sheet.FullName}: frames {string.Join(", ", onSheet)}{(frames.Missing.Count > 0 ? $" ({VideoCommand.Plural(frames.Missing.Count, "frame")} not finished left out)" : string.Empty)}{(notes.Length > 0 ? $"; left out {VideoCommand.Plural(notes.Length, "broken frame")}: {string.Join("; ", notes.Take(5))}" : string.Empty)}"));
+            $"{gif.FullName}: {Words.Plural(inGif, "frame")} at {delay / 100.0:F2} s each; {sheet.FullName}: frames {string.Join(", ", onSheet)}{(frames.Missing.Count > 0 ? $" ({Words.Plural(frames.Missing.Count, "frame")} not finished left out)" : string.Empty)}{(notes.Length > 0 ? $"; left out {Words.Plural(notes.Length, "broken frame")}: {string.Join("; ", notes.Take(5))}" : string.Empty)}"));
         return GravirayCli.ExitOk;
     }
 }

@@ -161,7 +161,7 @@ public sealed class RenderCommand : Command
             if (RenderJob.DeclaredFingerprint(atStart) is string declared && declared != job.Fingerprint
                 && atStart.Frames.Values.Count(f => f.Status == FrameStatus.Finished && f.Version is string v && v != job.Fingerprint) is int made and > 0)
             {
-                throw new UsageException($"{store.Path}: its settings or scene file were edited by hand since control set wrote them (fingerprint {declared}, now {job.Fingerprint}), and {VideoCommand.Plural(made, "finished frame")} {(made == 1 ? "was" : "were")} made with other settings: run graviray control set {store.Path} to accept the edit (and control reset --outdated to render those frames again), then start the workers");
+                throw new UsageException($"{store.Path}: its settings or scene file were edited by hand since control set wrote them (fingerprint {declared}, now {job.Fingerprint}), and {Words.Plural(made, "finished frame")} {(made == 1 ? "was" : "were")} made with other settings: run graviray control set {store.Path} to accept the edit (and control reset --outdated to render those frames again), then start the workers");
             }
             if (job.Render.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
             {
@@ -224,14 +224,14 @@ public sealed class RenderCommand : Command
                         runner = new FrameWorker(store, options, log);
                         done = runner.Run(processor, cancel.Token);
                     });
-                AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {VideoCommand.Plural(done.Count, "frame")}"));
+                AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {Words.Plural(done.Count, "frame")}"));
             }
             else
             {
                 var log = new LineLog(output, worker);
                 runner = new FrameWorker(store, options, log);
                 IReadOnlyList<int> done = runner.Run(processor, cancel.Token);
-                log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {VideoCommand.Plural(done.Count, "frame")}"));
+                log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {Words.Plural(done.Count, "frame")}"));
             }
 
             // Stopped by a signal while it waited for other workers' frames: not done, and a scheduler must not read 0.
@@ -306,7 +306,7 @@ public sealed class RenderCommand : Command
     {
 
         public void Claimed(int frame, int remaining, int total) =>
-            Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: claimed ({remaining} of {VideoCommand.Plural(total, "frame")} left)"));
+            Line(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: claimed ({remaining} of {Words.Plural(total, "frame")} left)"));
 
         public void Finished(int frame, string summary)
         {

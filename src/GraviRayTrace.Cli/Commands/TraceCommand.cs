@@ -246,7 +246,7 @@ public sealed class TraceCommand : Command
         RayResult result = RayTracer.Trace(start, bounds, settings, ref recorder);
         AtomicFile.WriteAllText(path.FullName, recorder.ToCsv(request.Spin));
         output.WriteLine(RayJson.FormatResult("null", result));
-        error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"wrote {Commands.VideoCommand.Plural(recorder.Points.Count, "point")} to {path.FullName}"));
+        error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"wrote {Words.Plural(recorder.Points.Count, "point")} to {path.FullName}"));
         return GravirayCli.ExitOk;
     }
 
@@ -284,7 +284,7 @@ public sealed class TraceCommand : Command
             output.WriteLine,
             p => error.WriteLine($"{source}:{p.LineNumber}: {p.Field}: {p.Message}"),
             packets));
-        error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"traced {Commands.VideoCommand.Plural(summary.Rays, "ray")} ({summary.Undetermined} undetermined), rejected {Commands.VideoCommand.Plural(summary.Errors, "line")}"));
+        error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"traced {Words.Plural(summary.Rays, "ray")} ({summary.Undetermined} undetermined), rejected {Words.Plural(summary.Errors, "line")}"));
         return GravirayCli.ExitOk;
     }
 }

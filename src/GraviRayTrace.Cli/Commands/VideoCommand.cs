@@ -91,13 +91,13 @@ public sealed class VideoCommand : Command
         if (frames.Broken.Count > 0 && !allowGaps)
         {
             throw new UsageException(string.Create(CultureInfo.InvariantCulture,
-                $"{job.Path}: {Plural(frames.Broken.Count, "finished frame")} of {all} {(frames.Broken.Count == 1 ? "is" : "are")} not a whole PNG of the film's {job.Render.Width} x {job.Render.Height}: {frames.BrokenList()} (control reset --broken returns them to pending; or give --allow-gaps to leave them out)"));
+                $"{job.Path}: {Words.Plural(frames.Broken.Count, "finished frame")} of {all} {(frames.Broken.Count == 1 ? "is" : "are")} not a whole PNG of the film's {job.Render.Width} x {job.Render.Height}: {frames.BrokenList()} (control reset --broken returns them to pending; or give --allow-gaps to leave them out)"));
         }
 
         if (frames.Present.Count == 0)
         {
             throw new UsageException(frames.Finished == 0 ? $"{job.Path}: no frame is finished yet"
-                : !Directory.Exists(job.OutputFolder) ? $"{job.Path}: {Plural(frames.Finished, "frame")} {(frames.Finished == 1 ? "is" : "are")} marked finished, but the output folder {job.OutputFolder} does not exist (was it moved or deleted? control reset --broken returns the frames to pending)"
+                : !Directory.Exists(job.OutputFolder) ? $"{job.Path}: {Words.Plural(frames.Finished, "frame")} {(frames.Finished == 1 ? "is" : "are")} marked finished, but the output folder {job.OutputFolder} does not exist (was it moved or deleted? control reset --broken returns the frames to pending)"
                 : frames.Broken.Count > 0 ? $"{job.Path}: no finished frame is a whole PNG of the film's size: {frames.BrokenList()}"
                 : $"{job.Path}: no finished frame has its PNG in {job.OutputFolder} (control reset --broken returns them to pending)");
         }
@@ -105,15 +105,9 @@ public sealed class VideoCommand : Command
         if (frames.Missing.Count > 0 && !allowGaps)
         {
             throw new UsageException(string.Create(CultureInfo.InvariantCulture,
-                $"{job.Path}: {frames.Missing.Count} of {Plural(all, "frame")} {(frames.Missing.Count == 1 ? "is" : "are")} not finished or {(frames.Missing.Count == 1 ? "has" : "have")} no PNG: {frames.MissingRanges()} (render them, or give --allow-gaps)"));
+                $"{job.Path}: {frames.Missing.Count} of {Words.Plural(all, "frame")} {(frames.Missing.Count == 1 ? "is" : "are")} not finished or {(frames.Missing.Count == 1 ? "has" : "have")} no PNG: {frames.MissingRanges()} (render them, or give --allow-gaps)"));
         }
     }
-
-    /// <summary>"1 frame", "2 frames".</summary>
-    /// <param name="count">The count.</param>
-    /// <param name="noun">The noun in the singular.</param>
-    /// <returns>The text.</returns>
-    internal static string Plural(long count, string noun) => string.Create(CultureInfo.InvariantCulture, $"{count} {noun}{(count == 1 ? string.Empty : "s")}");
 
     private int Execute(ParseResult parse)
     {
@@ -144,16 +138,16 @@ public sealed class VideoCommand : Command
         var left = new System.Collections.Generic.List<string>();
         if (frames.Missing.Count > 0)
         {
-            left.Add($"left out {Plural(frames.Missing.Count, "missing frame")}: {frames.MissingRanges()}");
+            left.Add($"left out {Words.Plural(frames.Missing.Count, "missing frame")}: {frames.MissingRanges()}");
         }
 
         if (frames.Broken.Count + encoder.Undecodable.Count > 0)
         {
-            left.Add($"left out {Plural(frames.Broken.Count + encoder.Undecodable.Count, "broken frame")}: {string.Join("; ", frames.Broken.Select(b => $"frame {b.Frame}: {b.Png} {b.Problem}").Concat(encoder.Undecodable).Take(5))}");
+            left.Add($"left out {Words.Plural(frames.Broken.Count + encoder.Undecodable.Count, "broken frame")}: {string.Join("; ", frames.Broken.Select(b => $"frame {b.Frame}: {b.Png} {b.Problem}").Concat(encoder.Undecodable).Take(5))}");
         }
 
         output.WriteLine(string.Create(CultureInfo.InvariantCulture,
-            $"{target.FullName}: {Plural(encoder.Encoded, "frame")} at {fps} fps ({encoder.Encoded / fps:F1} s), H.264 yuv420p, crf {crf}{(left.Count > 0 ? "; " + string.Join("; ", left) : string.Empty)}"));
+            $"{target.FullName}: {Words.Plural(encoder.Encoded, "frame")} at {fps} fps ({encoder.Encoded / fps:F1} s), H.264 yuv420p, crf {crf}{(left.Count > 0 ? "; " + string.Join("; ", left) : string.Empty)}"));
         return GravirayCli.ExitOk;
     }
 
@@ -177,7 +171,7 @@ public sealed class VideoCommand : Command
             bool fed = false;
             try
             {
-                Encoded = LongTask.Run(output, $"encoding {Plural(frames.Count, "frame")}", progress => Feed(process, frames, progress));
+                Encoded = LongTask.Run(output, $"encoding {Words.Plural(frames.Count, "frame")}", progress => Feed(process, frames, progress));
                 fed = true;
                 process.WaitForExit();
             }
@@ -193,7 +187,7 @@ public sealed class VideoCommand : Command
 
             if (process.ExitCode != 0)
             {
-                throw new IOException(string.Create(CultureInfo.InvariantCulture, $"ffmpeg failed (exit code {process.ExitCode}) after {Plural(Encoded, "frame")}: {errors.Result.Trim()}"));
+                throw new IOException(string.Create(CultureInfo.InvariantCulture, $"ffmpeg failed (exit code {process.ExitCode}) after {Words.Plural(Encoded, "frame")}: {errors.Result.Trim()}"));
             }
 
             if (!File.Exists(temp))
@@ -219,7 +213,7 @@ public sealed class VideoCommand : Command
 
             if (counted != Encoded)
             {
-                throw new IOException(string.Create(CultureInfo.InvariantCulture, $"ffmpeg wrote {Plural(counted, "frame")} of the {Encoded} it was given (is the disk full?); the old video, if any, was left as it was"));
+                throw new IOException(string.Create(CultureInfo.InvariantCulture, $"ffmpeg wrote {Words.Plural(counted, "frame")} of the {Encoded} it was given (is the disk full?); the old video, if any, was left as it was"));
             }
         }
 

@@ -123,7 +123,7 @@ public static class FilmBench
             text.Append(CultureInfo.InvariantCulture, $"| {r.Frame} | {r.Distance:0.#} | {r.Tolerance:0.0e0} | {r.Seconds:F2} | {r.Rays} | {r.Rays / Math.Max(r.Seconds, 1e-9):F0} | {r.Undetermined} |\n");
         }
 
-        text.Append(CultureInfo.InvariantCulture, $"\nMean {mean:F2} s per frame over {rows.Count} {(rows.Count == 1 ? "frame" : "frames")}: the film's {filmFrames} frames would take {mean * filmFrames / 3600:F1} hours on this machine.\n");
+        text.Append(CultureInfo.InvariantCulture, $"\nMean {mean:F2} s per frame over {Words.Plural(rows.Count, "frame")}: the film's {filmFrames} frames would take {mean * filmFrames / 3600:F1} hours on this machine.\n");
         return text.ToString();
     }
 }

@@ -46,16 +46,15 @@ public static class GeneratorLine
             return known;
         }
 
-        // Any white space after the keyword: a tab typed in an editor is a separator too.
-        if (text.StartsWith(KeyframesKeyword, StringComparison.OrdinalIgnoreCase) && (text.Length == KeyframesKeyword.Length || char.IsWhiteSpace(text[KeyframesKeyword.Length])))
+        (string? sceneFile, string? typeName, string? assemblyName) = Forms(text);
+        if (sceneFile is not null)
         {
-            string file = text[KeyframesKeyword.Length..].Trim();
-            if (file.Length == 0)
+            if (sceneFile.Length == 0)
             {
                 throw ControlFileException.At(controlPath, line.Line, "Keyframes needs a scene file, for example 'Keyframes scenes/orbit.json'");
             }
 
-            string full = Path.GetFullPath(Path.Combine(folder, RenderJob.Portable(file)));
+            string full = Path.GetFullPath(Path.Combine(folder, RenderJob.Portable(sceneFile)));
             if (!allowOutside && RenderJob.OutsideProblem(folder, full, isFolder: false) is string outside)
             {
                 throw ControlFileException.At(controlPath, line.Line, $"the scene file {outside}");
@@ -64,14 +63,9 @@ public static class GeneratorLine
             return new KeyframeSceneGenerator(SceneFile.Load(full));
         }
 
-        int comma = text.IndexOf(',', StringComparison.Ordinal);
-        if (comma > 0)
+        if (typeName is not null)
         {
-            // 'Type, Assembly, Version=1.0.0.0, ...' as .NET writes an assembly-qualified name: the assembly's simple name
-            // is the part before the next comma.
-            string assembly = text[(comma + 1)..];
-            int next = assembly.IndexOf(',', StringComparison.Ordinal);
-            return FromAssembly(text[..comma].Trim(), (next >= 0 ? assembly[..next] : assembly).Trim(), line, controlPath, folder);
+            return FromAssembly(typeName, assemblyName!, line, controlPath, folder);
         }
 
         throw ControlFileException.At(controlPath, line.Line,
@@ -90,20 +84,34 @@ public static class GeneratorLine
             return null;
         }
 
-        if (text.StartsWith(KeyframesKeyword, StringComparison.OrdinalIgnoreCase))
+        (string? sceneFile, string? typeName, string? assemblyName) = Forms(text);
+        return sceneFile is not null ? Path.GetFullPath(Path.Combine(folder, RenderJob.Portable(sceneFile)))
+            : typeName is not null ? Path.GetFullPath(Path.Combine(folder, assemblyName + ".dll"))
+            : null;
+    }
+
+    /// <summary>
+    /// Line 1's two file-naming forms, read once for <see cref="Resolve"/> and <see cref="InputFile"/>:
+    /// <c>Keyframes FILE</c> (any white space after the keyword, a tab typed in an editor too), or
+    /// <c>Type, Assembly[, Version=..., ...]</c> (the assembly's simple name is the part before the next comma, as .NET
+    /// writes an assembly-qualified name). Neither: all null.
+    /// </summary>
+    private static (string? SceneFile, string? TypeName, string? AssemblyName) Forms(string text)
+    {
+        if (text.StartsWith(KeyframesKeyword, StringComparison.OrdinalIgnoreCase) && (text.Length == KeyframesKeyword.Length || char.IsWhiteSpace(text[KeyframesKeyword.Length])))
         {
-            return Path.GetFullPath(Path.Combine(folder, RenderJob.Portable(text[KeyframesKeyword.Length..].Trim())));
+            return (text[KeyframesKeyword.Length..].Trim(), null, null);
         }
 
         int comma = text.IndexOf(',', StringComparison.Ordinal);
         if (comma <= 0)
         {
-            return null;
+            return (null, null, null);
         }
 
         string assembly = text[(comma + 1)..];
         int next = assembly.IndexOf(',', StringComparison.Ordinal);
-        return Path.GetFullPath(Path.Combine(folder, (next >= 0 ? assembly[..next] : assembly).Trim() + ".dll"));
+        return (null, text[..comma].Trim(), (next >= 0 ? assembly[..next] : assembly).Trim());
     }
 
     [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]

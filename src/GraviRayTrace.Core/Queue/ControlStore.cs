@@ -106,8 +106,14 @@ public sealed class ControlStore
             {
                 return ReadAsItStands();
             }
-            catch (ControlFileException e) when (attempt < 10 && e.InnerException is null && !(StampOf(Path) == before && Settled(before)))
+            catch (ControlFileException e) when (attempt < 10 && e.InnerException is null)
             {
+                Faults.Reached("settling");
+                if (StampOf(Path) == before && Settled(before))
+                {
+                    throw; // it stood still: it is as bad as it reads
+                }
+
                 // It changed while it was read or just after: a save in progress. Read it again.
             }
         }
@@ -391,8 +397,8 @@ public sealed class ControlStore
     /// Reads the file under the lock as a whole version of it. Workers replace it by rename, but an editor, a script or
     /// a copy may save it in place (truncate, write part, pause, write the rest), and a read in between can parse: cut
     /// after a frame line it reads as a shorter film, which written back would lose the rest for good. So a read that
-    /// is cut inside a line, that does not parse, or that has fewer frame lines than this store last read, is taken
-    /// only once the file has stood still for a moment; within a few seconds a save in progress ends and the whole
+    /// is cut inside a line or has fewer frame lines than this store last read (one that does not parse is waited out
+    /// by <see cref="Read"/>) is taken only once the file has stood still for a moment; within a few seconds a save in progress ends and the whole
     /// file is read. A file that stays so (frames removed by hand, a last line without its line end) is then taken as
     /// it stands, and one that stays unreadable is the error it is.
     /// </summary>
@@ -401,21 +407,13 @@ public sealed class ControlStore
         var watch = Stopwatch.StartNew();
         while (true)
         {
+            // Read itself waits out a save that leaves the file unparsable; what is left is a file that parses but
+            // is suspicious.
             Stamp before = StampOf(Path);
-            string? problem = null;
-            ControlFile? file = null;
-            try
-            {
-                file = Read();
-                problem = file.EndsInsideALine ? "cut inside a line"
-                    : _lastFrameCount is int last && file.Frames.Count < last ? "with fewer frame lines than before"
-                    : null;
-            }
-            catch (ControlFileException e) when (watch.Elapsed < s_settleTimeout)
-            {
-                problem = e.Message;
-            }
-
+            ControlFile file = Read();
+            string? problem = file.EndsInsideALine ? "cut inside a line"
+                : _lastFrameCount is int last && file.Frames.Count < last ? "with fewer frame lines than before"
+                : null;
             if (problem is not null)
             {
                 Faults.Reached("settling");
@@ -424,7 +422,6 @@ public sealed class ControlStore
             // A version already taken as it stands (a last line without its line end, say) is not waited for again.
             if (problem is null || before == _takenAsItStands || watch.Elapsed >= s_settleTimeout || (StampOf(Path) == before && Settled(before)))
             {
-                file ??= Read();
                 _lastFrameCount = file.Frames.Count;
                 _takenAsItStands = problem is null ? null : before;
                 return (file, before);

@@ -316,7 +316,7 @@ public sealed class FrameWorker
             bool othersBusy = false;
             int? pick = null;
             int failed = 0, tries = 0;
-            var givenUp = new List<KeyValuePair<int, FrameEntry>>();
+            var changes = new List<KeyValuePair<int, FrameEntry>>(); // frames given up or restored, written with the claim
             foreach ((int frame, FrameEntry listed) in mine)
             {
                 total++;
@@ -333,7 +333,7 @@ public sealed class FrameWorker
 
                 if (restore)
                 {
-                    givenUp.Add(new(frame, entry));
+                    changes.Add(new(frame, entry));
                     _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: its line showed this worker's old claim (a stale copy of the file saved over it?); restored to finished, as this worker finished it"));
                 }
                 else
@@ -351,7 +351,7 @@ public sealed class FrameWorker
                 {
                     FrameEntry line = FrameEntry.Failure(_options.Name, now, string.Create(CultureInfo.InvariantCulture,
                         $"claimed {before} times and never finished: each holder vanished with its lease (the last, {entry.Holder}), as when a frame kills or hangs the worker"));
-                    givenUp.Add(new(frame, line));
+                    changes.Add(new(frame, line));
                     _log.Info(string.Create(CultureInfo.InvariantCulture, $"frame {frame}: {line.Reason}; marked failed"));
                     failed++;
                     continue;
@@ -368,7 +368,7 @@ public sealed class FrameWorker
             }
 
             FailedCount = failed;
-            ControlFile? changed = givenUp.Count > 0 ? file.WithFrames(givenUp) : null;
+            ControlFile? changed = changes.Count > 0 ? file.WithFrames(changes) : null;
             if (pick is not int n)
             {
                 return (changed, ((int?)null, othersBusy, remaining, total));
