@@ -41,13 +41,13 @@ public class PacketBenchmarks
     }
 
     [Benchmark(Baseline = true)]
-    public void Scalar() => RayTracer.TraceMany(_starts, _bounds, _settings, _results, packets: false);
+    public void Scalar() => RayTracer.TraceMany(_starts, _bounds, _settings with { Packets = PacketWidth.None }, _results);
 
     /// <summary>Sixteen lanes in two AVX-512 registers (in software where the processor has no AVX-512).</summary>
     [Benchmark]
-    public void Packets512() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.Two512);
+    public void Packets512() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, PacketWidth.Two512);
 
     /// <summary>Sixteen lanes in four 256-bit registers (AVX2).</summary>
     [Benchmark]
-    public void Packets256() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, RayTracer.PacketWidth.Four256);
+    public void Packets256() => RayTracer.TracePackets(_starts, _bounds, _settings, _results, PacketWidth.Four256);
 }

@@ -6,6 +6,7 @@ using System.IO;
 using GraviRayTrace.IO;
 using GraviRayTrace.Cli.Reports;
 using GraviRayTrace.Rendering;
+using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Cli.Commands;
 
@@ -107,14 +108,12 @@ public sealed class BenchCommand : Command
         int[] frames = FilmBench.Sample(Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames), count);
         output.WriteLine($"machine: {FilmBench.Machine()}");
         IReadOnlyList<FilmBenchRow> rows;
-        string packetsUsed = string.Empty;
+        PacketWidth? packets = PacketChoice.Parse(parse.GetValue(FilmPacketsOption)!);
+        string packetsUsed = PacketChoice.Describe(packets);
+        output.WriteLine($"packets: {packetsUsed}");
         try
         {
-            rows = PacketChoice.Run(parse.GetValue(FilmPacketsOption)!, (packets, used) =>
-            {
-                packetsUsed = used;
-                output.WriteLine($"packets: {used}");
-                return LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
+            rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
                 {
                     string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
                     if (GravirayCli.Interactive)
@@ -128,7 +127,6 @@ public sealed class BenchCommand : Command
 
                     progress((double)Array.IndexOf(frames, row.Frame) / frames.Length + (1.0 / frames.Length));
                 }));
-            });
         }
         catch (TextureException e)
         {

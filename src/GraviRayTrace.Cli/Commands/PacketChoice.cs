@@ -1,4 +1,3 @@
-using System;
 using System.CommandLine;
 using GraviRayTrace.Tracing;
 
@@ -6,7 +5,8 @@ namespace GraviRayTrace.Cli.Commands;
 
 /// <summary>
 /// The <c>--packets</c> option of the commands that compare speeds (<c>bench film</c>, <c>trace</c>): which registers
-/// rays are traced in. The results are the same bits whatever it says.
+/// rays are traced in, passed on in the settings (<see cref="TraceSettings.Packets"/>). The results are the same bits
+/// whatever it says.
 /// </summary>
 internal static class PacketChoice
 {
@@ -23,28 +23,21 @@ internal static class PacketChoice
         return option;
     }
 
-    /// <summary>Runs <paramref name="run"/> with the choice in force, and the machine's own width again after it.</summary>
-    /// <typeparam name="T">What it returns.</typeparam>
+    /// <summary>The width an option value names.</summary>
     /// <param name="choice">The option's value.</param>
-    /// <param name="run">The work, given whether to use packets at all and what the rays are traced in (for reports).</param>
-    /// <returns>What the work returns.</returns>
-    public static T Run<T>(string choice, Func<bool, string, T> run)
+    /// <returns>The width; null for the machine's.</returns>
+    public static PacketWidth? Parse(string choice) => choice switch
     {
-        bool packets = choice != "off";
-        RayTracer.ForcedWidth = choice switch
-        {
-            "512" => RayTracer.PacketWidth.Two512,
-            "256" => RayTracer.PacketWidth.Four256,
-            "128" => RayTracer.PacketWidth.Eight128,
-            _ => null,
-        };
-        try
-        {
-            return run(packets, packets ? RayTracer.PacketDescription : "off: one ray at a time (--packets off)");
-        }
-        finally
-        {
-            RayTracer.ForcedWidth = null;
-        }
-    }
+        "512" => PacketWidth.Two512,
+        "256" => PacketWidth.Four256,
+        "128" => PacketWidth.Eight128,
+        "off" => PacketWidth.None,
+        _ => null,
+    };
+
+    /// <summary>What rays are traced in, for reports.</summary>
+    /// <param name="width">The width (null: the machine's).</param>
+    /// <returns>A phrase.</returns>
+    public static string Describe(PacketWidth? width) =>
+        width == PacketWidth.None ? "off: one ray at a time (--packets off)" : RayTracer.PacketDescription(width ?? RayTracer.MachineWidth);
 }

@@ -277,13 +277,12 @@ public sealed class TraceCommand : Command
 
     private static int RunBatch(IEnumerable<string> lines, string source, TraceSettings settings, int threads, string packetChoice, TextWriter output, TextWriter error)
     {
-        BatchSummary summary = PacketChoice.Run(packetChoice, (packets, _) => RayBatch.Run(
+        BatchSummary summary = RayBatch.Run(
             lines,
-            settings,
+            settings with { Packets = PacketChoice.Parse(packetChoice) },
             threads,
             output.WriteLine,
-            p => error.WriteLine($"{source}:{p.LineNumber}: {p.Field}: {p.Message}"),
-            packets));
+            p => error.WriteLine($"{source}:{p.LineNumber}: {p.Field}: {p.Message}"));
         error.WriteLine(string.Create(CultureInfo.InvariantCulture, $"traced {Words.Plural(summary.Rays, "ray")} ({summary.Undetermined} undetermined), rejected {Words.Plural(summary.Errors, "line")}"));
         return GravirayCli.ExitOk;
     }

@@ -7,6 +7,7 @@ using System.Text;
 using GraviRayTrace.Jobs;
 using GraviRayTrace.Rendering;
 using GraviRayTrace.Scenes;
+using GraviRayTrace.Tracing;
 
 namespace GraviRayTrace.Cli.Reports;
 
@@ -40,11 +41,11 @@ public static class FilmBench
     /// <param name="frames">The frames.</param>
     /// <param name="threads">Threads (0: all cores).</param>
     /// <param name="tolerance">A tolerance for every frame instead of the film's, or null.</param>
-    /// <param name="packets">Trace in packets where the machine has them.</param>
+    /// <param name="packets">The registers rays are traced in (null: the machine's).</param>
     /// <param name="textures">Loads a scene's textures.</param>
     /// <param name="done">Called after each frame.</param>
     /// <returns>One row per frame.</returns>
-    public static IReadOnlyList<FilmBenchRow> Run(RenderJob job, IReadOnlyList<int> frames, int threads, double? tolerance, bool packets, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, Action<FilmBenchRow> done)
+    public static IReadOnlyList<FilmBenchRow> Run(RenderJob job, IReadOnlyList<int> frames, int threads, double? tolerance, PacketWidth? packets, Func<SceneDescription, (Texture? Sky, Texture? Disc)> textures, Action<FilmBenchRow> done)
     {
         ArgumentNullException.ThrowIfNull(job);
         ArgumentNullException.ThrowIfNull(frames);

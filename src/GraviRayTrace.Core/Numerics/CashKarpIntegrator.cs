@@ -8,7 +8,8 @@ namespace GraviRayTrace.Numerics;
 /// <summary>
 /// Adaptive embedded Runge-Kutta 5(4) integrator with the Cash-Karp coefficients
 /// (J. R. Cash and A. H. Karp, ACM TOMS 16 (1990) 201, Table 1; Numerical Recipes 2nd ed. eq. 16.2.6).
-/// It knows nothing of the system it integrates: the system is a struct type argument.
+/// It knows nothing of the system it integrates: the system is a struct type argument. Its arithmetic is
+/// <see cref="CashKarpStages"/> and <see cref="StepControl"/>'s, on one lane, which the packet tracer runs on sixteen.
 /// </summary>
 /// <remarks>
 /// <para>Usage: <see cref="Reset"/> with the start state, then repeatedly <see cref="TryAdvance"/>, which
@@ -28,22 +29,6 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     where TSystem : struct, IOdeSystem<TState>
     where TState : struct
 {
-    // Cash-Karp coupling coefficients. The nodes (1/5, 3/10, 3/5, 1, 7/8) are not needed: systems are autonomous.
-    internal const double A21 = 1.0 / 5.0;
-    internal const double A31 = 3.0 / 40.0, A32 = 9.0 / 40.0;
-    internal const double A41 = 3.0 / 10.0, A42 = -9.0 / 10.0, A43 = 6.0 / 5.0;
-    internal const double A51 = -11.0 / 54.0, A52 = 5.0 / 2.0, A53 = -70.0 / 27.0, A54 = 35.0 / 27.0;
-    internal const double A61 = 1631.0 / 55296.0, A62 = 175.0 / 512.0, A63 = 575.0 / 13824.0;
-    internal const double A64 = 44275.0 / 110592.0, A65 = 253.0 / 4096.0;
-
-    // Fifth-order weights (propagated) and the differences to the fourth-order weights (error estimate).
-    internal const double B1 = 37.0 / 378.0, B3 = 250.0 / 621.0, B4 = 125.0 / 594.0, B6 = 512.0 / 1771.0;
-    internal const double E1 = B1 - (2825.0 / 27648.0);
-    internal const double E3 = B3 - (18575.0 / 48384.0);
-    internal const double E4 = B4 - (13525.0 / 55296.0);
-    internal const double E5 = -277.0 / 14336.0;
-    internal const double E6 = B6 - 0.25;
-
     // Not readonly on purpose: calling a method of a readonly field of an unconstrained-readonly
     // generic struct makes a defensive copy of the system on every evaluation.
 #pragma warning disable IDE0044
@@ -203,16 +188,14 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     public double InitialStep()
     {
         Span<double> y = Of(ref _y), dydt = Of(ref _dydt), tmp = Of(ref _tmp), k2 = Of(ref _k2);
-        double d0 = 0, d1 = 0;
+        Lane1 absolute = _control.Absolute, relative = _control.Relative;
+        Lane1 d0 = 0, d1 = 0;
         for (int i = 0; i < y.Length; i++)
         {
-            double scale = _control.Absolute + (_control.Relative * Math.Abs(y[i]));
-            d0 = Math.Max(d0, Math.Abs(y[i]) / scale);
-            d1 = Math.Max(d1, Math.Abs(dydt[i]) / scale);
+            CashKarpStages.FirstScales(ref d0, ref d1, y[i], dydt[i], absolute, relative);
         }
 
-        double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
-        h0 = Math.Min(h0, _control.MaxStep);
+        double h0 = CashKarpStages.FirstTrial(d0, d1, _control.MaxStep).Value;
         for (int i = 0; i < y.Length; i++)
         {
             tmp[i] = y[i] + (h0 * dydt[i]);
@@ -220,23 +203,16 @@ public ref struct CashKarpIntegrator<TSystem, TState>
 
         _system.Evaluate(in _tmp, ref _k2);
         Evaluations++;
-        double d2 = 0;
+        Lane1 d2 = 0;
         for (int i = 0; i < y.Length; i++)
         {
-            double scale = _control.Absolute + (_control.Relative * Math.Abs(y[i]));
-            d2 = Math.Max(d2, Math.Abs(k2[i] - dydt[i]) / scale);
+            d2 = CashKarpStages.FirstChange<Lane1>(d2, y[i], dydt[i], k2[i], absolute, relative);
         }
 
-        d2 /= h0;
-        double dMax = Math.Max(d1, d2);
-        // (0.01 / dMax)^(1/5), by the step control's fixed root where its range holds the argument (every ray a
-        // camera starts): once a ray, but Newton's loop to its fixed point took six to nine divisions in a chain.
-        double x = 0.01 / dMax;
-        double h1 = dMax <= 1e-15 ? Math.Max(1e-6, h0 * 1e-3)
-            : x >= DetMath.FixedRootLeast && x <= DetMath.FixedRootMost ? 1.0 / DetMath.InverseFifthRootFixed(x)
-            : 1.0 / DetMath.InverseFifthRoot(x);
-        double h = Math.Min(100 * h0, h1);
-        return Math.Clamp(h, _control.MinStep, _control.MaxStep);
+        // The root by the step control's fixed root where its range holds the argument (every ray a camera starts):
+        // once a ray, but Newton's loop to its fixed point took six to nine divisions in a chain.
+        double h = CashKarpStages.FirstStep<Lane1>(h0, d1, d2, _control.MinStep, _control.MaxStep, out Lane1 outOfRange).Value;
+        return Lane1.IsSet(outOfRange) ? CashKarpStages.FirstStepGeneral(h0, d1.Value, d2.Value, _control.MinStep, _control.MaxStep) : h;
     }
 
     /// <summary>
@@ -257,29 +233,23 @@ public ref struct CashKarpIntegrator<TSystem, TState>
             if (err <= 1.0)
             {
                 hTaken = hTry;
-                if (!Predictive)
+                Lane1 predictive = Predictive ? Lane1.Equal(0, 0) : 0;
+                double growth = StepControl.AcceptedGrowth<Lane1>(err, hTry, _hAccepted, _rootAccepted, predictive, out Lane1 root).Value;
+                if (Predictive)
                 {
-                    h = hTry * StepControl.Growth(err);
-                    return true;
+                    _hAccepted = hTry;
+                    _rootAccepted = root.Value;
                 }
 
-                // One root for both factors: where the plain factor takes it, it is the same fixed root.
-                double root = StepControl.PredictiveRoot(err);
-                double growth = StepControl.PredictiveGrowth(StepControl.Growth(err, StepControl.Safety * root), hTry, _hAccepted, root, _rootAccepted);
-                _hAccepted = hTry;
-                _rootAccepted = root;
                 h = hTry * growth;
                 return true;
             }
 
             RejectedSteps++;
 
-            // err^(-1/4) from basic operations only, so step sequences are the same on every machine.
-            // NaN or infinite error (a stage left the domain): shrink as hard as allowed. A NaN step (from a NaN cap or
-            // state) fails at once: "not at least the minimum" is true for NaN, where "below the minimum" is not, and
-            // the loop must end whatever the input.
-            double shrink = double.IsFinite(err) ? StepControl.Safety / Math.Sqrt(Math.Sqrt(err)) : StepControl.MaxShrink;
-            hTry *= Math.Max(StepControl.MaxShrink, shrink);
+            // A NaN step (from a NaN cap or state) fails at once: "not at least the minimum" is true for NaN, where
+            // "below the minimum" is not, and the loop must end whatever the input.
+            hTry = StepControl.Retry<Lane1>(hTry, err).Value;
             if (!(hTry >= _control.MinStep))
             {
                 hTaken = 0;
@@ -303,48 +273,46 @@ public ref struct CashKarpIntegrator<TSystem, TState>
 
         for (int i = 0; i < n; i++)
         {
-            tmp[i] = y[i] + (h * A21 * k1[i]);
+            tmp[i] = CashKarpStages.Stage2<Lane1>(y[i], h, k1[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k2);
         for (int i = 0; i < n; i++)
         {
-            tmp[i] = y[i] + (h * ((A31 * k1[i]) + (A32 * k2[i])));
+            tmp[i] = CashKarpStages.Stage3<Lane1>(y[i], h, k1[i], k2[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k3);
         for (int i = 0; i < n; i++)
         {
-            tmp[i] = y[i] + (h * ((A41 * k1[i]) + (A42 * k2[i]) + (A43 * k3[i])));
+            tmp[i] = CashKarpStages.Stage4<Lane1>(y[i], h, k1[i], k2[i], k3[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k4);
         for (int i = 0; i < n; i++)
         {
-            tmp[i] = y[i] + (h * ((A51 * k1[i]) + (A52 * k2[i]) + (A53 * k3[i]) + (A54 * k4[i])));
+            tmp[i] = CashKarpStages.Stage5<Lane1>(y[i], h, k1[i], k2[i], k3[i], k4[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k5);
         for (int i = 0; i < n; i++)
         {
-            tmp[i] = y[i] + (h * ((A61 * k1[i]) + (A62 * k2[i]) + (A63 * k3[i]) + (A64 * k4[i]) + (A65 * k5[i])));
+            tmp[i] = CashKarpStages.Stage6<Lane1>(y[i], h, k1[i], k2[i], k3[i], k4[i], k5[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k6);
         Evaluations += 5;
 
-        double norm = 0;
+        Lane1 norm = 0, absolute = _control.Absolute, relative = _control.Relative;
         Span<double> yNew = Of(ref _yNew);
         for (int i = 0; i < n; i++)
         {
-            yNew[i] = y[i] + (h * ((B1 * k1[i]) + (B3 * k3[i]) + (B4 * k4[i]) + (B6 * k6[i])));
-            double err = h * ((E1 * k1[i]) + (E3 * k3[i]) + (E4 * k4[i]) + (E5 * k5[i]) + (E6 * k6[i]));
-            double scale = _control.Absolute + (_control.Relative * Math.Max(Math.Max(Math.Abs(y[i]), Math.Abs(yNew[i])), _system.Threshold(i)));
-            norm = Math.Max(norm, Math.Abs(err) / scale);
+            Lane1 proposed = CashKarpStages.Fifth<Lane1>(y[i], h, k1[i], k3[i], k4[i], k6[i]);
+            yNew[i] = proposed.Value;
+            norm = Lane1.Max(norm, CashKarpStages.ErrorShare<Lane1>(y[i], proposed, h, k1[i], k3[i], k4[i], k5[i], k6[i], absolute, relative, _system.Threshold(i)));
         }
 
-        // Math.Max propagates NaN; make it an unambiguous rejection.
-        return double.IsNaN(norm) ? double.PositiveInfinity : norm;
+        return CashKarpStages.Norm(norm).Value;
     }
 
     /// <summary>

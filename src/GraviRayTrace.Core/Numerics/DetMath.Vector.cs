@@ -2,7 +2,11 @@ using System.Runtime.CompilerServices;
 
 namespace GraviRayTrace.Numerics;
 
-/// <summary>The packet form of <see cref="DetMath.SinCos(double)"/>: every lane gets the scalar function's bits.</summary>
+/// <summary>
+/// The packet forms of <see cref="DetMath.SinCos(double)"/> and <see cref="DetMath.InverseFifthRootFixed(double)"/>:
+/// every lane gets the scalar function's bits. At one lane (<see cref="Lane1"/>) they are the scalar functions, side
+/// by side with the packet form as TensorPrimitives keeps an operator's two forms.
+/// </summary>
 /// <remarks>
 /// The same operations in the same order on each lane (IEEE addition, multiplication and division round the same
 /// in a vector register as in a scalar one, and no multiply-add is fused on either path). The scalar code's two
@@ -42,6 +46,15 @@ public static partial class DetMath
     internal static void SinCosInline<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
         where TLanes : struct, ILanes<TLanes>
     {
+        if (typeof(TLanes) == typeof(Lane1))
+        {
+            // One lane is the scalar function itself: its branches cost one lane nothing, the selections do.
+            (double s, double c) = SinCos(Unsafe.BitCast<TLanes, Lane1>(x).Value);
+            sin = Unsafe.BitCast<Lane1, TLanes>(s);
+            cos = Unsafe.BitCast<Lane1, TLanes>(c);
+            return;
+        }
+
         TLanes ax = TLanes.Abs(x);
         TLanes tiny = TLanes.Less(ax, TLanes.Create(7.450580596923828e-9));
         TLanes reducible = TLanes.Less(ax, TLanes.Create(MaxReducible));
@@ -97,6 +110,11 @@ public static partial class DetMath
     internal static TLanes InverseFifthRootFixed<TLanes>(TLanes x)
         where TLanes : struct, ILanes<TLanes>
     {
+        if (typeof(TLanes) == typeof(Lane1))
+        {
+            return Unsafe.BitCast<Lane1, TLanes>(InverseFifthRootFixed(Unsafe.BitCast<TLanes, Lane1>(x).Value));
+        }
+
         // -ilogb(x) from the exponent bits (exact whole numbers in doubles); 2^-e x and 2^q are exact, as ScaleB's.
         TLanes negE = TLanes.Create(1023) - TLanes.Exponent(x);
         TLanes q = TLanes.Floor(negE * TLanes.Create(0.2));

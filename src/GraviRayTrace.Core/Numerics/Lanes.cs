@@ -1,12 +1,13 @@
+using System;
 using System.Runtime.CompilerServices;
 using System.Runtime.Intrinsics;
 
 namespace GraviRayTrace.Numerics;
 
 /// <summary>
-/// Sixteen doubles operated on together: the arithmetic of a ray packet, written once against this interface and
-/// compiled by the JIT for each register width (a struct type argument, so calls are direct and nothing boxes).
-/// Sixteen lanes for every width, so the packet's bookkeeping has one shape.
+/// Doubles operated on together: the tracer's arithmetic, written once against this interface and compiled by the JIT
+/// for each width (a struct type argument, so calls are direct and nothing boxes). The packets have sixteen lanes in
+/// every register width, so their bookkeeping has one shape; <see cref="Lane1"/> is one ray, the scalar tracer's.
 /// </summary>
 /// <remarks>
 /// <para>
@@ -46,10 +47,10 @@ internal interface ILanes<TSelf>
     /// <summary>Every lane <paramref name="x"/>.</summary>
     static abstract TSelf Create(double x);
 
-    /// <summary>Sixteen consecutive doubles from <paramref name="first"/>.</summary>
+    /// <summary>The lanes' count of consecutive doubles from <paramref name="first"/>.</summary>
     static abstract TSelf Load(ref double first);
 
-    /// <summary>Writes the lanes to sixteen consecutive doubles from <paramref name="first"/>.</summary>
+    /// <summary>Writes the lanes to consecutive doubles from <paramref name="first"/>.</summary>
     static abstract void Store(TSelf value, ref double first);
 
     /// <summary>Lanes of <paramref name="whenTrue"/> where <paramref name="mask"/> is set, else of <paramref name="whenFalse"/>.</summary>
@@ -115,6 +116,126 @@ internal static class LaneBits
 
     /// <summary>The lanes of every width.</summary>
     public const int Count = 16;
+}
+
+/// <summary>
+/// One lane: a double, with the scalar operators. The tracer's shared arithmetic at this width is the scalar tracer's
+/// own code (the JIT inlines every operation to the plain double one), so the scalar and packet paths are one source.
+/// </summary>
+/// <remarks>
+/// A mask is a double with all bits set (true) or none (false), as a vector lane's; the selections test its bits.
+/// </remarks>
+internal readonly struct Lane1 : ILanes<Lane1>
+{
+    private readonly double _v;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public Lane1(double v)
+    {
+        _v = v;
+    }
+
+    /// <summary>Gets the lane's double.</summary>
+    public double Value
+    {
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        get => _v;
+    }
+
+    public static bool IsHardwareAccelerated => true;
+
+    private static double True => BitConverter.Int64BitsToDouble(-1);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static implicit operator Lane1(double v) => new(v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator +(Lane1 a, Lane1 b) => new(a._v + b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator -(Lane1 a, Lane1 b) => new(a._v - b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator *(Lane1 a, Lane1 b) => new(a._v * b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator /(Lane1 a, Lane1 b) => new(a._v / b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator -(Lane1 a) => new(-a._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator &(Lane1 a, Lane1 b) => new(BitConverter.Int64BitsToDouble(BitConverter.DoubleToInt64Bits(a._v) & BitConverter.DoubleToInt64Bits(b._v)));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator |(Lane1 a, Lane1 b) => new(BitConverter.Int64BitsToDouble(BitConverter.DoubleToInt64Bits(a._v) | BitConverter.DoubleToInt64Bits(b._v)));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 operator ~(Lane1 a) => new(BitConverter.Int64BitsToDouble(~BitConverter.DoubleToInt64Bits(a._v)));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Create(double x) => new(x);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Load(ref double first) => new(first);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static void Store(Lane1 value, ref double first) => first = value._v;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Select(Lane1 mask, Lane1 whenTrue, Lane1 whenFalse) => IsSet(mask) ? whenTrue : whenFalse;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Equal(Lane1 a, Lane1 b) => Mask(a._v == b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Less(Lane1 a, Lane1 b) => Mask(a._v < b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 LessOrEqual(Lane1 a, Lane1 b) => Mask(a._v <= b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Greater(Lane1 a, Lane1 b) => Mask(a._v > b._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Abs(Lane1 x) => new(Math.Abs(x._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Max(Lane1 a, Lane1 b) => new(Math.Max(a._v, b._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Min(Lane1 a, Lane1 b) => new(Math.Min(a._v, b._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Round(Lane1 x) => new(Math.Round(x._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Floor(Lane1 x) => new(Math.Floor(x._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 IsNaN(Lane1 x) => Mask(double.IsNaN(x._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static bool All(Lane1 mask) => IsSet(mask);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static uint Bits(Lane1 mask) => IsSet(mask) ? 1u : 0u;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Sqrt(Lane1 x) => new(Math.Sqrt(x._v));
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Exponent(Lane1 x) => new((BitConverter.DoubleToInt64Bits(x._v) >> 52) & 0x7ff);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Pow2(Lane1 k) => new(BitConverter.Int64BitsToDouble(((long)k._v + 1023) << 52));
+
+    /// <summary>Whether a mask is set (any bit: a mask has all or none).</summary>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static bool IsSet(Lane1 mask) => BitConverter.DoubleToInt64Bits(mask._v) != 0;
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Lane1 Mask(bool value) => new(value ? True : 0.0);
 }
 
 /// <summary>Sixteen lanes in two AVX-512 registers.</summary>

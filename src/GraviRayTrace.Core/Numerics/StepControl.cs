@@ -1,4 +1,5 @@
 using System;
+using System.Runtime.CompilerServices;
 
 namespace GraviRayTrace.Numerics;
 
@@ -84,14 +85,61 @@ public readonly record struct StepControl
     /// <returns>From 1 to <see cref="MaxGrowth"/>.</returns>
     public static double Growth(double err) => Growth(err, RootNeeded(err) ? Safety * DetMath.InverseFifthRootFixed(err) : double.NaN);
 
-    /// <summary><see cref="Growth(double)"/> with Safety x err^(-1/5) taken already (by a packet, for its lanes).</summary>
+    /// <summary><see cref="Growth(double)"/> with Safety x err^(-1/5) taken already.</summary>
     /// <param name="err">The accepted step's error norm.</param>
     /// <param name="safetyTimesRoot">Safety x err^(-1/5); read only where <see cref="RootNeeded"/> is true.</param>
     /// <returns>From 1 to <see cref="MaxGrowth"/>.</returns>
-    public static double Growth(double err, double safetyTimesRoot) =>
-        err <= FullGrowthError ? MaxGrowth
-        : err >= NoGrowthError ? 1.0
-        : Math.Min(MaxGrowth, Math.Max(1.0, safetyTimesRoot));
+    public static double Growth(double err, double safetyTimesRoot) => Growth<Lane1>(err, safetyTimesRoot).Value;
+
+    /// <summary><see cref="Growth(double, double)"/> per lane: the one formula of every width.</summary>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    internal static T Growth<T>(T err, T safetyTimesRoot)
+        where T : struct, ILanes<T> =>
+        T.Select(
+            T.LessOrEqual(err, T.Create(FullGrowthError)),
+            T.Create(MaxGrowth),
+            T.Select(T.LessOrEqual(T.Create(NoGrowthError), err), T.Create(1), T.Min(T.Create(MaxGrowth), T.Max(T.Create(1), safetyTimesRoot))));
+
+    /// <summary>
+    /// The factor an accepted step grows by, per lane, as <see cref="CashKarpIntegrator{TSystem, TState}.TryAdvance"/>
+    /// takes it: <see cref="Growth(double)"/>, capped by <see cref="PredictiveGrowth"/> in the lanes that have the
+    /// predictive control. One root serves both factors where both take it (it is the same fixed root).
+    /// </summary>
+    /// <typeparam name="T">The lanes.</typeparam>
+    /// <param name="err">The accepted step's error norm (read only in lanes accepted: 0 to 1).</param>
+    /// <param name="h">The accepted step.</param>
+    /// <param name="hPrevious">The accepted step before it, 0 for none.</param>
+    /// <param name="rootPrevious">That step's <see cref="PredictiveRoot"/>, 0 for none.</param>
+    /// <param name="predictive">The mask of lanes with the predictive control.</param>
+    /// <param name="root">This step's <see cref="PredictiveRoot"/> in the predictive lanes, else 0: the next step's <paramref name="rootPrevious"/>.</param>
+    /// <returns>The factor.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    internal static T AcceptedGrowth<T>(T err, T h, T hPrevious, T rootPrevious, T predictive, out T root)
+        where T : struct, ILanes<T>
+    {
+        T needed = T.Greater(err, T.Create(FullGrowthError)) & T.Less(err, T.Create(NoGrowthError));
+        T inRange = predictive & T.LessOrEqual(T.Create(DetMath.FixedRootLeast), err) & T.LessOrEqual(err, T.Create(DetMath.FixedRootMost));
+        T rooted = needed | inRange;
+
+        // The lanes not rooted take the root of 1, to stay in its range; none reads it.
+        T r = T.All(~rooted) ? T.Create(0) : DetMath.InverseFifthRootFixed(T.Select(rooted, err, T.Create(1)));
+        root = T.Select(inRange, r, T.Create(0));
+        return PredictiveGrowth(Growth(err, T.Create(Safety) * r), h, hPrevious, root, rootPrevious, predictive);
+    }
+
+    /// <summary>
+    /// The step a rejected trial of error norm <paramref name="err"/> retries with: h Safety / err^(1/4), shrunk by at
+    /// most <see cref="MaxShrink"/>, and by that where the error is not finite (a stage left the domain). From basic
+    /// operations only, so step sequences are the same on every machine.
+    /// </summary>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    internal static T Retry<T>(T h, T err)
+        where T : struct, ILanes<T>
+    {
+        T finite = T.Less(T.Abs(err), T.Create(double.PositiveInfinity));
+        T shrink = T.Select(finite, T.Create(Safety) / T.Sqrt(T.Sqrt(err)), T.Create(MaxShrink));
+        return h * T.Max(T.Create(MaxShrink), shrink);
+    }
 
     /// <summary>The least an accepted step may shrink to by <see cref="PredictiveGrowth"/>.</summary>
     public const double MinPredictiveGrowth = 0.2;
@@ -122,15 +170,23 @@ public readonly record struct StepControl
     /// <param name="root">Its error norm's <see cref="PredictiveRoot"/>.</param>
     /// <param name="rootPrevious">That of the step before, 0 for none.</param>
     /// <returns>The factor.</returns>
-    public static double PredictiveGrowth(double growth, double h, double hPrevious, double root, double rootPrevious)
+    public static double PredictiveGrowth(double growth, double h, double hPrevious, double root, double rootPrevious) =>
+        PredictiveGrowth<Lane1>(growth, h, hPrevious, root, rootPrevious, Lane1.Equal(0, 0)).Value;
+
+    /// <summary><see cref="PredictiveGrowth(double, double, double, double, double)"/> in the lanes of <paramref name="enabled"/>.</summary>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    internal static T PredictiveGrowth<T>(T growth, T h, T hPrevious, T root, T rootPrevious, T enabled)
+        where T : struct, ILanes<T>
     {
-        if (!(hPrevious > 0) || !(root > 0) || !(rootPrevious > 0))
+        T zero = T.Create(0);
+        T predicting = enabled & T.Greater(hPrevious, zero) & T.Greater(root, zero) & T.Greater(rootPrevious, zero);
+        if (T.All(~predicting))
         {
             return growth;
         }
 
-        double predicted = (Safety * (h * (root * root))) / (hPrevious * rootPrevious);
-        return Math.Max(MinPredictiveGrowth, Math.Min(growth, predicted));
+        T predicted = (T.Create(Safety) * (h * (root * root))) / (hPrevious * rootPrevious);
+        return T.Select(predicting, T.Max(T.Create(MinPredictiveGrowth), T.Min(growth, predicted)), growth);
     }
 
     /// <summary>Whether <see cref="Growth(double)"/> needs the root for this error norm (the clamp does not decide).</summary>

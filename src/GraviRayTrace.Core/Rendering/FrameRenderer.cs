@@ -17,8 +17,8 @@ namespace GraviRayTrace.Rendering;
 /// <param name="Threshold">Largest channel difference of sqrt(linear light), 0..1, that counts as "the same colour".</param>
 /// <param name="Threads">Threads to use, 0 for all cores. The image does not depend on it.</param>
 /// <param name="MaxSteps">Step budget per ray.</param>
-/// <param name="Packets">Trace each row's rays together, in packets where the machine has them (the image is the same either way).</param>
-public sealed record RenderSettings(int Width, int Height, QualityMode Quality, double Threshold = RenderSettings.DefaultThreshold, int Threads = 0, int MaxSteps = TraceSettings.DefaultMaxSteps, bool Packets = true)
+/// <param name="Packets">The registers each row's rays are traced in together (<see cref="TraceSettings.Packets"/>: null for the machine's, <see cref="PacketWidth.None"/> for one at a time); the image is the same either way.</param>
+public sealed record RenderSettings(int Width, int Height, QualityMode Quality, double Threshold = RenderSettings.DefaultThreshold, int Threads = 0, int MaxSteps = TraceSettings.DefaultMaxSteps, PacketWidth? Packets = null)
 {
     /// <summary>The default threshold: about 10 of 255 levels on a perceptual (sqrt of linear) scale.</summary>
     public const double DefaultThreshold = 0.04;
@@ -117,7 +117,7 @@ public sealed class FrameRenderer
         _settings = settings;
         _camera = new Camera(scene, settings.Width, settings.Height);
         _shader = new Shader(scene, _camera, sky, disc);
-        _trace = _camera.Settings with { MaxSteps = settings.MaxSteps };
+        _trace = _camera.Settings with { MaxSteps = settings.MaxSteps, Packets = settings.Packets };
         _bounds = _camera.Bounds(_trace);
     }
 
@@ -263,7 +263,7 @@ public sealed class FrameRenderer
         public void SampleMany(ReadOnlySpan<double> xs, ReadOnlySpan<double> ys, Span<Rgb> colours, ref long rays)
         {
             int n = xs.Length;
-            if (renderer._bounds.Translucent || !renderer._settings.Packets)
+            if (renderer._bounds.Translucent || renderer._trace.Packets == PacketWidth.None)
             {
                 for (int i = 0; i < n; i++)
                 {

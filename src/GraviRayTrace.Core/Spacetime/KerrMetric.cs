@@ -1,5 +1,6 @@
 using System;
 using System.Runtime.CompilerServices;
+using GraviRayTrace.Numerics;
 
 namespace GraviRayTrace.Spacetime;
 
@@ -63,7 +64,7 @@ public readonly struct KerrMetric
     /// <param name="u">1/r.</param>
     /// <returns>Δ / r².</returns>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public double DeltaOverR2(double u) => 1 - (2 * u) + (A2 * u * u);
+    public double DeltaOverR2(double u) => KerrEquations.DeltaOverR2<Lane1>(A2, u).Value;
 
     /// <summary>A = (r² + a²)² - a² Δ sin²θ.</summary>
     /// <param name="r">Radius.</param>

@@ -22,8 +22,8 @@ namespace GraviRayTrace.Spacetime;
 /// </summary>
 /// <remarks>
 /// <para>State layout: [u, p_u, χ, p_χ, φ] in a fixed-size <see cref="KerrState"/>. One sin/cos pair per
-/// evaluation; no allocation. Δ/r² comes from <see cref="KerrMetric.DeltaOverR2"/>, Θ(χ) and Θ'(χ) from
-/// <see cref="PhotonConstants.PolarPotential"/> and <see cref="PhotonConstants.PolarForce"/>: written once each.</para>
+/// evaluation; no allocation. The arithmetic is <see cref="KerrEquations"/>', written once for one ray and for the
+/// packet tracer's lanes; one spin reaches it, the photon's (a metric of another spin is refused).</para>
 /// <para>Why <see cref="Project"/> matters: near the photon shell a ray's fate and winding depend on its
 /// constants through ln(1/ε), ε its distance from the critical curve, so an error δ in the first integral
 /// p_u² = U(u) acts like an error δ in the constants and is amplified by about 1/ε (measured: direction
@@ -56,38 +56,26 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     /// <summary>The polar event coordinate χ and its momentum p_χ.</summary>
     public static readonly EventCoordinate Polar = new(Chi, PChi);
 
-    private readonly KerrMetric _metric;
-    private readonly double _a;
-    private readonly double _lambda;
-    private readonly double _aLambda;
-    private readonly double _c1;
-    private readonly double _c2;
-    private readonly double _c3;
+    private readonly PhotonCoefficients _coefficients;
     private readonly double _polarMomentumBound;
 
     /// <summary>Creates the system for one photon.</summary>
     /// <param name="constants">The photon's constants of motion.</param>
     public KerrPhotonSystem(in PhotonConstants constants)
-        : this(constants, new KerrMetric(constants.Spin))
     {
+        Constants = constants;
+        _coefficients = new PhotonCoefficients(constants);
+        _polarMomentumBound = constants.PolarMomentumBound;
     }
 
     /// <summary>Creates the system for one photon in a metric made once per frame.</summary>
     /// <param name="constants">The photon's constants of motion.</param>
-    /// <param name="metric">The metric of the same spin.</param>
+    /// <param name="metric">The metric: of the photon's own spin (one spin reaches the equations, the photon's).</param>
+    /// <exception cref="ArgumentException">The metric's spin is not the photon's.</exception>
     public KerrPhotonSystem(in PhotonConstants constants, in KerrMetric metric)
+        : this(constants)
     {
-        Constants = constants;
-        _metric = metric;
-        _a = constants.Spin;
-        _lambda = constants.Lambda;
-        _aLambda = _a * _lambda;
-
-        // U'(u)/2 = c1 u + c2 u^2 + c3 u^3 with U = 1 + U2 u^2 + U3 u^3 + U4 u^4.
-        _c1 = constants.U2;
-        _c2 = 1.5 * constants.U3;
-        _c3 = 2 * constants.U4;
-        _polarMomentumBound = constants.PolarMomentumBound;
+        CheckSpin(constants, metric);
     }
 
     /// <summary>Gets the constants of motion.</summary>
@@ -96,25 +84,29 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     /// <inheritdoc />
     public static int Dimension => StateSize;
 
+    /// <summary>Throws unless a photon and a metric have one spin (the same bits: a² and Δ then agree exactly).</summary>
+    /// <param name="constants">The photon's constants.</param>
+    /// <param name="metric">The metric.</param>
+    /// <exception cref="ArgumentException">The spins differ.</exception>
+    public static void CheckSpin(in PhotonConstants constants, in KerrMetric metric)
+    {
+        if (BitConverter.DoubleToInt64Bits(constants.Spin) != BitConverter.DoubleToInt64Bits(metric.Spin))
+        {
+            throw new ArgumentException($"the ray's spin {constants.Spin:R} is not the metric's {metric.Spin:R}", nameof(metric));
+        }
+    }
+
     /// <inheritdoc />
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public void Evaluate(in KerrState y, ref KerrState dydt)
     {
-        double u = y[U];
-        double chi = y[Chi];
-        (double sin, double cos) = DetMath.SinCos(chi);
-        double inverseSin = 1.0 / sin;
-        double inverseSin2 = inverseSin * inverseSin;
-
-        // Delta / r^2: zero on the horizons; the tracer stops before the outer one.
-        double deltaOverR2 = _metric.DeltaOverR2(u);
-
+        Lane1 u = y[U], chi = y[Chi];
+        KerrEquations.Derivatives(_coefficients, u, chi, out Lane1 dpu, out Lane1 dpChi, out Lane1 dphi);
         dydt[U] = y[PU];
-        dydt[PU] = u * (_c1 + (u * (_c2 + (u * _c3))));
+        dydt[PU] = dpu.Value;
         dydt[Chi] = y[PChi];
-        dydt[PChi] = Constants.PolarForce(sin, cos, inverseSin, inverseSin2);
-        double lambdaTwist = _lambda == 0 ? 0 : _lambda * inverseSin2;
-        dydt[Phi] = (_a * u * (2 - (_aLambda * u)) / deltaOverR2) + lambdaTwist;
+        dydt[PChi] = dpChi.Value;
+        dydt[Phi] = dphi.Value;
     }
 
     /// <summary>
@@ -136,38 +128,19 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     /// Restores p_u² = U(u) and p_χ² = Θ(χ) by one Gauss-Newton step each along the gradient of the
     /// constraint g: (x, p) -= g ∇g / |∇g|², with ∇g = (-U'(u), 2 p_u) and (-Θ'(χ), 2 p_χ). The step is of
     /// the size of the local error, so it keeps the integrator's order; it reduces g to O(g²).
+    /// (<see cref="KerrEquations.Project{T, TC}"/>, the packets' too.)
     /// </summary>
     /// <param name="y">The state.</param>
     /// <returns>max(|p_u² - U(u)|, |p_χ² - Θ(χ)|) before the correction.</returns>
     public double Project(ref KerrState y)
     {
-        double u = y[U], pu = y[PU];
-        double g = (pu * pu) - Constants.RadialPotential(u);
-        double dU = Constants.RadialPotentialDerivative(u);
-        double norm2 = (dU * dU) + (4 * pu * pu);
-        if (norm2 > 0 && double.IsFinite(g))
-        {
-            double k = g / norm2;
-            y[U] = u + (k * dU);
-            y[PU] = pu - (2 * k * pu);
-        }
-
-        double chi = y[Chi], pChi = y[PChi];
-        (double sin, double cos) = DetMath.SinCos(chi);
-        double inverseSin = 1.0 / sin;
-        double inverseSin2 = inverseSin * inverseSin;
-        double theta = Constants.PolarPotential(cos, inverseSin2);
-        double dTheta = 2 * Constants.PolarForce(sin, cos, inverseSin, inverseSin2);
-        double gPolar = (pChi * pChi) - theta;
-        double normPolar2 = (dTheta * dTheta) + (4 * pChi * pChi);
-        if (normPolar2 > 0 && double.IsFinite(gPolar) && double.IsFinite(normPolar2))
-        {
-            double k = gPolar / normPolar2;
-            y[Chi] = chi + (k * dTheta);
-            y[PChi] = pChi - (2 * k * pChi);
-        }
-
-        return Math.Max(Math.Abs(g), Math.Abs(gPolar));
+        Lane1 u = y[U], pu = y[PU], chi = y[Chi], pChi = y[PChi];
+        KerrEquations.Project(_coefficients, ref u, ref pu, ref chi, ref pChi, out Lane1 projection);
+        y[U] = u.Value;
+        y[PU] = pu.Value;
+        y[Chi] = chi.Value;
+        y[PChi] = pChi.Value;
+        return projection.Value;
     }
 }
 

@@ -1,5 +1,6 @@
 using System;
 using System.Runtime.CompilerServices;
+using GraviRayTrace.Numerics;
 
 namespace GraviRayTrace.Spacetime;
 
@@ -83,11 +84,7 @@ public readonly struct PhotonConstants
     /// <summary>U(u) = u^4 R(1/u).</summary>
     /// <param name="u">1/r.</param>
     /// <returns>The radial potential in u.</returns>
-    public double RadialPotential(double u)
-    {
-        double u2 = u * u;
-        return 1 + (u2 * (U2 + (u * (U3 + (u * U4)))));
-    }
+    public double RadialPotential(double u) => KerrEquations.RadialPotential<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), u).Value;
 
     /// <summary>
     /// Whether U(u) &gt; 0 on the whole of [<paramref name="uLo"/>, <paramref name="uHi"/>], proven: the quartic's
@@ -149,7 +146,7 @@ public readonly struct PhotonConstants
     /// <summary>dU/du.</summary>
     /// <param name="u">1/r.</param>
     /// <returns>U'(u).</returns>
-    public double RadialPotentialDerivative(double u) => u * ((2 * U2) + (u * ((3 * U3) + (4 * U4 * u))));
+    public double RadialPotentialDerivative(double u) => KerrEquations.RadialPotentialDerivative<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), u).Value;
 
     /// <summary>
     /// Theta(theta) = eta + a^2 cos^2 - lambda^2 cos^2 / sin^2 (Gralla and Lupsasca 2020, eq. 9), from the
@@ -159,12 +156,7 @@ public readonly struct PhotonConstants
     /// <param name="inverseSin2">1 / sin^2 theta.</param>
     /// <returns>The polar potential.</returns>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public double PolarPotential(double cos, double inverseSin2)
-    {
-        double c2 = cos * cos;
-        double lambdaTerm = Lambda2 == 0 ? 0 : Lambda2 * c2 * inverseSin2;
-        return Eta + (A2 * c2) - lambdaTerm;
-    }
+    public double PolarPotential(double cos, double inverseSin2) => KerrEquations.PolarPotential<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), cos, inverseSin2).Value;
 
     /// <summary>
     /// Theta'(theta)/2 = -a^2 sin cos + lambda^2 cos / sin^3: the polar force of the second-order equations. For
@@ -180,11 +172,7 @@ public readonly struct PhotonConstants
     /// cycles a register on this Xeon, against 4 for a product), and one less changes the result by about an ulp.
     /// </remarks>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public double PolarForce(double sin, double cos, double inverseSin, double inverseSin2)
-    {
-        double lambdaForce = Lambda2 == 0 ? 0 : Lambda2 * cos * inverseSin2 * inverseSin;
-        return (-A2 * sin * cos) + lambdaForce;
-    }
+    public double PolarForce(double sin, double cos, double inverseSin, double inverseSin2) => KerrEquations.PolarForce<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), sin, cos, inverseSin, inverseSin2).Value;
 
     /// <summary>
     /// The Mino-time period of the polar motion, exact: with z = cos^2 theta the polar equation is

@@ -29,19 +29,17 @@ public static class RayBatch
 
     /// <summary>Runs the batch.</summary>
     /// <param name="lines">The input lines.</param>
-    /// <param name="settings">Integrator settings (a line's own tolerance wins).</param>
+    /// <param name="settings">Integrator settings (a line's own tolerance wins) and the packet width.</param>
     /// <param name="maxDegreeOfParallelism">Threads to use; results do not depend on it.</param>
     /// <param name="writeLine">Receives each output line, in order.</param>
     /// <param name="reportProblem">Receives each rejected line.</param>
-    /// <param name="packets">False traces one ray at a time (the results are the same bits; to compare speeds).</param>
     /// <returns>Counts.</returns>
     public static BatchSummary Run(
         IEnumerable<string> lines,
         TraceSettings settings,
         int maxDegreeOfParallelism,
         Action<string> writeLine,
-        Action<BatchProblem> reportProblem,
-        bool packets = true)
+        Action<BatchProblem> reportProblem)
     {
         ArgumentNullException.ThrowIfNull(lines);
         ArgumentNullException.ThrowIfNull(writeLine);
@@ -92,7 +90,7 @@ public static class RayBatch
                         starts[k] = parsed[k].Start;
                     }
 
-                    RayTracer.TraceMany(starts.AsSpan(i, runEnd - i), line.Bounds, settings.WithTolerance(line.Request.Tolerance), results.AsSpan(i, runEnd - i), packets);
+                    RayTracer.TraceMany(starts.AsSpan(i, runEnd - i), line.Bounds, settings.WithTolerance(line.Request.Tolerance), results.AsSpan(i, runEnd - i));
                     for (int k = i; k < runEnd; k++)
                     {
                         outputs[k] = RayJson.FormatResult(parsed[k].IdJson, results[k]);

@@ -45,6 +45,13 @@ public readonly record struct TraceSettings(double Tolerance, int MaxSteps, doub
     public double ImpactFloor { get; init; }
 
     /// <summary>
+    /// Gets the registers <see cref="RayTracer.TraceMany"/> traces rays in: null (the default) for the machine's
+    /// (<see cref="RayTracer.MachineWidth"/>), or a width forced (in software where the machine lacks it), for tests of
+    /// whole renders and benchmarks of every width. Results do not depend on it.
+    /// </summary>
+    public PacketWidth? Packets { get; init; }
+
+    /// <summary>
     /// The tolerance a ray is traced with: <see cref="Tolerance"/>, or where <see cref="ImpactScale"/> is set and the
     /// ray's b is above it, Tolerance x ImpactScale / b, at least <see cref="ImpactFloor"/> (and never above Tolerance).
     /// </summary>

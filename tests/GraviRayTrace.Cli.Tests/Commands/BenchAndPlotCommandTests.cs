@@ -93,7 +93,6 @@ public sealed class BenchAndPlotCommandTests : IDisposable
         string auto = Rays("auto");
         Assert.Equal(auto, Rays("off"));
         Assert.Equal(auto, Rays("256"));
-        Assert.Null(GraviRayTrace.Tracing.RayTracer.ForcedWidth);
 
         CliRun bad = CliRunner.Run("bench", "film", "--control", control, "--packets", "1024");
         Assert.Equal(2, bad.ExitCode);

@@ -6,8 +6,6 @@ using Xunit;
 
 namespace GraviRayTrace.Tests.Rendering;
 
-// One collection with RayBatchTests: both force RayTracer.ForcedWidth, a static, so they must not run at once.
-[Collection("Forced packet width")]
 public class FrameRendererTests
 {
     private static readonly Texture s_disc = TextureGenerators.Disc(64, 16);
@@ -56,29 +54,20 @@ public class FrameRendererTests
     }
 
     [Theory]
-    [InlineData(QualityMode.Low, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two512)]
-    [InlineData(QualityMode.Medium, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four256)]
-    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Two512)]
-    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four256)]
-    [InlineData(QualityMode.High, GraviRayTrace.Tracing.RayTracer.PacketWidth.Eight128)]
-    [InlineData(QualityMode.UltraHigh, GraviRayTrace.Tracing.RayTracer.PacketWidth.Four256)]
-    public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality, GraviRayTrace.Tracing.RayTracer.PacketWidth width)
+    [InlineData(QualityMode.Low, GraviRayTrace.Tracing.PacketWidth.Two512)]
+    [InlineData(QualityMode.Medium, GraviRayTrace.Tracing.PacketWidth.Four256)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.PacketWidth.Two512)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.PacketWidth.Four256)]
+    [InlineData(QualityMode.High, GraviRayTrace.Tracing.PacketWidth.Eight128)]
+    [InlineData(QualityMode.UltraHigh, GraviRayTrace.Tracing.PacketWidth.Four256)]
+    public void RaysTracedInPacketsGiveTheSameImageBitForBit(QualityMode quality, GraviRayTrace.Tracing.PacketWidth width)
     {
         // A frame of the 2015 path with the shadow's edge, the disc and the sky, one ray at a time and in packets
         // (forced to a width, in software where the machine lacks it), and with the report's counts.
         SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription { Effects = Effects.Sky | Effects.Disc | Effects.Redshift }, 5000, 25);
         var settings = new RenderSettings(48, 36, quality, Threads: 2);
-        Frame scalar = new FrameRenderer(scene, settings with { Packets = false }, s_sky, s_disc).Render();
-        Frame packed;
-        GraviRayTrace.Tracing.RayTracer.ForcedWidth = width;
-        try
-        {
-            packed = new FrameRenderer(scene, settings, s_sky, s_disc).Render();
-        }
-        finally
-        {
-            GraviRayTrace.Tracing.RayTracer.ForcedWidth = null;
-        }
+        Frame scalar = new FrameRenderer(scene, settings with { Packets = GraviRayTrace.Tracing.PacketWidth.None }, s_sky, s_disc).Render();
+        Frame packed = new FrameRenderer(scene, settings with { Packets = width }, s_sky, s_disc).Render();
 
         Assert.Equal(scalar.Report.Rays, packed.Report.Rays);
         Assert.Equal(scalar.Report.Undetermined, packed.Report.Undetermined);

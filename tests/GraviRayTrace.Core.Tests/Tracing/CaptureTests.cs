@@ -33,7 +33,7 @@ public class CaptureTests
         var early = new TraceBounds(metric, settings, disc, inner, 30, endWhenCaptured: true);
         List<RayStart> starts = Rays(a, inclination);
         var packed = new RayResult[starts.Count];
-        RayTracer.TracePackets(starts.ToArray(), early, settings, packed, RayTracer.PacketWidth.Four256);
+        RayTracer.TracePackets(starts.ToArray(), early, settings, packed, PacketWidth.Four256);
         int captured = 0, horizons = 0;
         long saved = 0;
         for (int i = 0; i < starts.Count; i++)

@@ -13,12 +13,12 @@ public class PacketTracerTests
 {
     public static TheoryData<string> Classes => new() { "near-critical", "polar", "near-extremal", "equatorial", "far", "camera", "wide" };
 
-    public static TheoryData<RayTracer.PacketWidth> Widths => new() { RayTracer.PacketWidth.Two512, RayTracer.PacketWidth.Four256, RayTracer.PacketWidth.Eight128 };
+    public static TheoryData<PacketWidth> Widths => new() { PacketWidth.Two512, PacketWidth.Four256, PacketWidth.Eight128 };
 
-    public static TheoryData<RayTracer.PacketWidth, string> WidthsAndClasses()
+    public static TheoryData<PacketWidth, string> WidthsAndClasses()
     {
-        var data = new TheoryData<RayTracer.PacketWidth, string>();
-        foreach (RayTracer.PacketWidth width in Widths)
+        var data = new TheoryData<PacketWidth, string>();
+        foreach (PacketWidth width in Widths)
         {
             foreach (string name in Classes)
             {
@@ -160,7 +160,7 @@ public class PacketTracerTests
 
     [Theory]
     [MemberData(nameof(WidthsAndClasses))]
-    public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(RayTracer.PacketWidth width, string name)
+    public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(PacketWidth width, string name)
     {
         (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class(name);
         var scalar = new RayResult[starts.Length];
@@ -198,7 +198,7 @@ public class PacketTracerTests
 
     [Theory]
     [MemberData(nameof(Widths))]
-    public void AStepBudgetAndAnUndeterminedRayEndTheSameWay(RayTracer.PacketWidth width)
+    public void AStepBudgetAndAnUndeterminedRayEndTheSameWay(PacketWidth width)
     {
         (RayStart[] starts, TraceBounds bounds, _) = Class("near-critical");
         TraceSettings settings = TraceSettings.Default with { MaxSteps = 30 };
@@ -217,7 +217,7 @@ public class PacketTracerTests
 
     [Theory]
     [MemberData(nameof(Widths))]
-    public void StartsNoCameraMakesEndAsOneRayAtATimeInAnyLane(RayTracer.PacketWidth width)
+    public void StartsNoCameraMakesEndAsOneRayAtATimeInAnyLane(PacketWidth width)
     {
         // The packet prepares its rays' first steps sixteen at a time. Starts no camera makes, mixed among camera rays
         // (a derivative near 1e300 next to the pole, a NaN momentum, an infinite u), must still end with the scalar
@@ -255,7 +255,7 @@ public class PacketTracerTests
 
     [Theory]
     [MemberData(nameof(Widths))]
-    public void PacketsAllocateNothing(RayTracer.PacketWidth width)
+    public void PacketsAllocateNothing(PacketWidth width)
     {
         (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class("camera");
         var results = new RayResult[starts.Length];

@@ -6,8 +6,6 @@ using Xunit;
 
 namespace GraviRayTrace.Tests.Tracing;
 
-// One collection with FrameRendererTests: both force RayTracer.ForcedWidth, a static, so they must not run at once.
-[Collection("Forced packet width")]
 public class RayBatchTests
 {
     private static List<string> Lines(int n)
@@ -61,17 +59,8 @@ public class RayBatchTests
 
         var scalar = new List<string>();
         var packed = new List<string>();
-        BatchSummary one = RayBatch.Run(lines, TraceSettings.Default, 2, scalar.Add, _ => { }, packets: false);
-        RayTracer.ForcedWidth = RayTracer.PacketWidth.Four256;
-        BatchSummary many;
-        try
-        {
-            many = RayBatch.Run(lines, TraceSettings.Default, 2, packed.Add, _ => { });
-        }
-        finally
-        {
-            RayTracer.ForcedWidth = null;
-        }
+        BatchSummary one = RayBatch.Run(lines, TraceSettings.Default with { Packets = PacketWidth.None }, 2, scalar.Add, _ => { });
+        BatchSummary many = RayBatch.Run(lines, TraceSettings.Default with { Packets = PacketWidth.Four256 }, 2, packed.Add, _ => { });
 
         Assert.Equal(one, many);
         Assert.Equal(7, one.Errors);
