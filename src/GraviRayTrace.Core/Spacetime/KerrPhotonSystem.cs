@@ -97,7 +97,11 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     }
 
     /// <inheritdoc />
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    /// <remarks>
+    /// A call of its own, not inlined: inlined six times into a Cash-Karp step, the shared arithmetic's lane
+    /// operations used up the JIT's inlining budget and became calls (the scalar tracer ran at 0.55 times its speed).
+    /// </remarks>
+    [MethodImpl(MethodImplOptions.NoInlining)]
     public void Evaluate(in KerrState y, ref KerrState dydt)
     {
         Lane1 u = y[U], chi = y[Chi];

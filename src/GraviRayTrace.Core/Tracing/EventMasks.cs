@@ -98,5 +98,6 @@ internal readonly struct EventFlags
     /// <summary>A lane's mask of a flag.</summary>
     /// <param name="value">The flag.</param>
     /// <returns>All bits or none.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lane1 Mask(bool value) => value ? Lane1.Equal(0, 0) : 0;
 }
