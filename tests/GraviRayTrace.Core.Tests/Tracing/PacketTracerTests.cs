@@ -162,15 +162,15 @@ public class PacketTracerTests
     [MemberData(nameof(WidthsAndClasses))]
     public void PacketsTraceEveryRayOfAHardClassToTheScalarBits(PacketWidth width, string name)
     {
-        (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class(name);
+        (RayStart[] starts, TraceBounds[] bounds, TraceSettings settings) = Class(name);
         var scalar = new RayResult[starts.Length];
         var packed = new RayResult[starts.Length];
         for (int i = 0; i < starts.Length; i++)
         {
-            scalar[i] = RayTracer.Trace(starts[i], bounds, settings);
+            scalar[i] = RayTracer.Trace(starts[i], bounds[i], settings);
         }
 
-        RayTracer.TracePackets(starts, bounds, settings, packed, width);
+        TracePackets(starts, bounds, settings, packed, width);
         var outcomes = new HashSet<RayOutcome>();
         for (int i = 0; i < starts.Length; i++)
         {
@@ -181,13 +181,15 @@ public class PacketTracerTests
         // Lanes refill as rays end: a batch that is not a multiple of the width, in another order, gives the same.
         int n = starts.Length - 3;
         var reversed = new RayStart[n];
+        var reversedBounds = new TraceBounds[n];
         for (int i = 0; i < n; i++)
         {
             reversed[i] = starts[n - 1 - i];
+            reversedBounds[i] = bounds[n - 1 - i];
         }
 
         var again = new RayResult[n];
-        RayTracer.TracePackets(reversed, bounds, settings, again, width);
+        TracePackets(reversed, reversedBounds, settings, again, width);
         for (int i = 0; i < n; i++)
         {
             AssertSameBits(scalar[n - 1 - i], again[i], $"{name} ray {n - 1 - i} reordered");
@@ -200,14 +202,14 @@ public class PacketTracerTests
     [MemberData(nameof(Widths))]
     public void AStepBudgetAndAnUndeterminedRayEndTheSameWay(PacketWidth width)
     {
-        (RayStart[] starts, TraceBounds bounds, _) = Class("near-critical");
+        (RayStart[] starts, TraceBounds[] bounds, _) = Class("near-critical");
         TraceSettings settings = TraceSettings.Default with { MaxSteps = 30 };
         var packed = new RayResult[starts.Length];
-        RayTracer.TracePackets(starts, bounds, settings, packed, width);
+        TracePackets(starts, bounds, settings, packed, width);
         int undetermined = 0;
         for (int i = 0; i < starts.Length; i++)
         {
-            RayResult scalar = RayTracer.Trace(starts[i], bounds, settings);
+            RayResult scalar = RayTracer.Trace(starts[i], bounds[i], settings);
             AssertSameBits(scalar, packed[i], $"ray {i}");
             undetermined += scalar.Outcome == RayOutcome.Undetermined ? 1 : 0;
         }
@@ -222,7 +224,8 @@ public class PacketTracerTests
         // The packet prepares its rays' first steps sixteen at a time. Starts no camera makes, mixed among camera rays
         // (a derivative near 1e300 next to the pole, a NaN momentum, an infinite u), must still end with the scalar
         // bits, whatever lane they land in and whatever lane a batch's end leaves unfilled.
-        (RayStart[] camera, TraceBounds bounds, _) = Class("camera");
+        (RayStart[] camera, TraceBounds[] cameraBounds, _) = Class("camera");
+        TraceBounds bounds = cameraBounds[0];
         TraceSettings settings = TraceSettings.Default with { MaxSteps = 30 };
         var starts = new List<RayStart>();
         for (int i = 0; i < 37; i++)
@@ -257,24 +260,97 @@ public class PacketTracerTests
     [MemberData(nameof(Widths))]
     public void PacketsAllocateNothing(PacketWidth width)
     {
-        (RayStart[] starts, TraceBounds bounds, TraceSettings settings) = Class("camera");
+        (RayStart[] starts, TraceBounds[] bounds, TraceSettings settings) = Class("camera");
         var results = new RayResult[starts.Length];
-        RayTracer.TracePackets(starts, bounds, settings, results, width); // JIT and first-use allocations
+        RayTracer.TracePackets(starts, bounds[0], settings, results, width); // JIT and first-use allocations
         long before = GC.GetAllocatedBytesForCurrentThread();
-        RayTracer.TracePackets(starts, bounds, settings, results, width);
+        RayTracer.TracePackets(starts, bounds[0], settings, results, width);
         long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
         Assert.Equal(0, allocated);
     }
 
-    private static (RayStart[] Starts, TraceBounds Bounds, TraceSettings Settings) Class(string name)
+    [Fact]
+    public void TheNearCriticalClassTracesItsRaysWithAndWithoutADisc()
+    {
+        // Each ray keeps its own bounds (a fixture that kept the last request's gave every ray a disc).
+        (_, TraceBounds[] bounds, _) = Class("near-critical");
+        Assert.Contains(bounds, b => b.HasDisc);
+        Assert.Contains(bounds, b => !b.HasDisc);
+    }
+
+    [Fact]
+    public void AStartAndBoundsOfDifferentSpinsAreRefused()
+    {
+        RayRequest ray = new(0.9, 1000, 80, 3, 2);
+        TraceBounds other = new RayRequest(0.5, 1000, 80, 3, 2).Bounds(TraceSettings.Default);
+        Assert.Throws<ArgumentException>(() => RayTracer.Trace(ray.Start(), other, TraceSettings.Default));
+        var results = new RayResult[2];
+        Assert.Throws<ArgumentException>(() => RayTracer.TracePackets(new[] { ray.Start(), ray.Start() }, other, TraceSettings.Default, results, PacketWidth.Four256));
+    }
+
+    [Fact]
+    public void ThePacketsEventMasksFlagWhatOneRayAtATimeFlagsOnRandomStates()
+    {
+        // One predicate (EventMasks) serves both; this holds it to the scalar EventFlags' candidates lane by lane, on
+        // random steps around every threshold, so an event the scalar code flags is never stepped over in a packet.
+        var random = new Random(26);
+        RayStart start = new RayRequest(0.9, 1000, 80, 3, 2).Start();
+        var withDisc = new RayRequest(0.9, 1000, 90, 3, 0, 3, 20).Bounds(TraceSettings.Default);
+        double[] u0 = new double[LaneBits.Count], u1 = new double[LaneBits.Count], chi1 = new double[LaneBits.Count], uH = new double[LaneBits.Count];
+        double[] notEquatorial = new double[LaneBits.Count], poles = new double[LaneBits.Count], edges = new double[LaneBits.Count];
+        double[] thresholds = { 0, 1.0 / 20, 1.0 / 3, 0.5, 0.7, RayTracer.HalfPi };
+        for (int round = 0; round < 2000; round++)
+        {
+            var flags = new EventFlags[LaneBits.Count];
+            for (int l = 0; l < LaneBits.Count; l++)
+            {
+                double Near() => thresholds[random.Next(thresholds.Length)] + (random.Next(3) - 1) * Math.Pow(10, -random.Next(1, 17)) + (random.Next(4) == 0 ? random.NextDouble() - 0.5 : 0);
+                u0[l] = Near();
+                u1[l] = Near();
+                chi1[l] = Near() - (random.Next(3) == 0 ? 1e-3 : 0);
+                bool equatorial = random.Next(2) == 0, through = random.Next(2) == 0;
+                var ray = new RayProgress(start with { Equatorial = equatorial, Constants = through ? new PhotonConstants(0.9, 0, 20) : start.Constants }, withDisc, Math.PI, 1e-9);
+                flags[l] = new EventFlags(u0[l], u1[l], chi1[l], ray, withDisc);
+                uH[l] = ray.UHorizon;
+                notEquatorial[l] = EventFlags.Mask(!ray.Equatorial).Value;
+                poles[l] = EventFlags.Mask(ray.ThroughPoles).Value;
+                edges[l] = EventFlags.Mask(ray.Equatorial && withDisc.HasDisc).Value;
+            }
+
+            var masks = new EventMasks<Lanes256>(Lanes256.Load(ref u0[0]), Lanes256.Load(ref u1[0]), Lanes256.Load(ref chi1[0]), Lanes256.Load(ref uH[0]), Lanes256.Load(ref notEquatorial[0]), Lanes256.Load(ref poles[0]), Lanes256.Load(ref edges[0]), Lanes256.Create(1 / withDisc.DiscOuter), Lanes256.Create(1 / withDisc.DiscInner));
+            uint any = Lanes256.Bits(masks.Any);
+            for (int l = 0; l < LaneBits.Count; l++)
+            {
+                Assert.True(flags[l].Any == ((any >> l & 1) != 0), $"round {round} lane {l}: u0 {u0[l]:R}, u1 {u1[l]:R}, chi1 {chi1[l]:R}: scalar {flags[l].Candidates}, packet {any >> l & 1}");
+            }
+        }
+    }
+
+    /// <summary>The packet path for rays of their own bounds: one packet run per run of rays with the same bounds.</summary>
+    private static void TracePackets(RayStart[] starts, TraceBounds[] bounds, in TraceSettings settings, RayResult[] results, PacketWidth width)
+    {
+        for (int i = 0; i < starts.Length;)
+        {
+            int end = i + 1;
+            while (end < starts.Length && bounds[end].Equals(bounds[i]))
+            {
+                end++;
+            }
+
+            RayTracer.TracePackets(starts.AsSpan(i, end - i), bounds[i], settings, results.AsSpan(i, end - i), width);
+            i = end;
+        }
+    }
+
+    private static (RayStart[] Starts, TraceBounds[] Bounds, TraceSettings Settings) Class(string name)
     {
         var starts = new List<RayStart>();
-        TraceBounds bounds = default;
+        var bounds = new List<TraceBounds>();
         TraceSettings settings = TraceSettings.Default;
         void Add(RayRequest request)
         {
             starts.Add(request.Start());
-            bounds = request.Bounds(settings);
+            bounds.Add(request.Bounds(settings));
         }
 
         switch (name)
@@ -351,7 +427,6 @@ public class PacketTracerTests
                 SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 0, 25);
                 var camera = new Camera(scene, 64, 48);
                 settings = camera.Settings;
-                bounds = camera.Bounds(settings);
                 var tolerances = new HashSet<double>();
                 for (int y = 0; y < 48; y += 3)
                 {
@@ -359,6 +434,7 @@ public class PacketTracerTests
                     {
                         RayStart start = camera.RayThrough(x + 0.5, y + 0.5).Start;
                         starts.Add(start);
+                        bounds.Add(camera.Bounds(settings));
                         tolerances.Add(settings.ToleranceFor(start));
                     }
                 }
@@ -373,12 +449,12 @@ public class PacketTracerTests
                 SceneDescription scene = new DefaultPathSceneGenerator().Frame(new SceneDescription(), 5000, 25);
                 var camera = new Camera(scene, 64, 48);
                 settings = camera.Settings;
-                bounds = camera.Bounds(settings);
                 for (int y = 0; y < 48; y += 3)
                 {
                     for (int x = 0; x < 64; x += 3)
                     {
                         starts.Add(camera.RayThrough(x + 0.5, y + 0.5).Start);
+                        bounds.Add(camera.Bounds(settings));
                     }
                 }
 
@@ -386,7 +462,7 @@ public class PacketTracerTests
             }
         }
 
-        return (starts.ToArray(), bounds, settings);
+        return (starts.ToArray(), bounds.ToArray(), settings);
     }
 
     private static void AssertSameBits(in RayResult a, in RayResult b, string what)
