@@ -65,7 +65,7 @@ public sealed class Camera
         (double s, double c) = DetMath.SinCosPi(_inclination / 180);
         Metric = new KerrMetric(scene.Spin);
         HasDisc = (scene.Effects & Effects.Disc) != 0;
-        DiscInner = scene.EffectiveDiscInner;
+        DiscInner = scene.DiscInner ?? Metric.Isco(prograde: !scene.CounterRotatingDisc);
         _sin = s;
         _zamo = Metric.Zamo(scene.ViewDistance, s, c);
         _sqrtSigma = Math.Sqrt(_zamo.Sigma);
