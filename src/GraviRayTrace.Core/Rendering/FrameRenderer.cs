@@ -333,20 +333,6 @@ public sealed class FrameRenderer
 
             return colour;
         }
-
-        public Rgb Supersample(int x, int y, int n, ref long rays)
-        {
-            Rgb sum = Rgb.Black;
-            for (int j = 0; j < n; j++)
-            {
-                for (int i = 0; i < n; i++)
-                {
-                    sum += Sample(x + ((i + 0.5) / n), y + ((j + 0.5) / n), ref rays);
-                }
-            }
-
-            return sum * (1.0 / (n * n));
-        }
     }
 
     /// <summary>UltraHigh (every pixel, n = 4) or High's edges (marked pixels, n = 2): n x n rays per pixel.</summary>
@@ -362,7 +348,7 @@ public sealed class FrameRenderer
             {
                 if (marked is null || marked[(y * w) + x])
                 {
-                    // The sub-pixel points in Supersample's order, so the sums below add in its order.
+                    // The sub-pixel points row by row, and the sums below add in that order (an image's bits depend on it).
                     for (int j = 0; j < n; j++)
                     {
                         for (int i = 0; i < n; i++)
