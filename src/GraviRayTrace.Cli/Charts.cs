@@ -117,7 +117,7 @@ internal static class Charts
     /// A camera path: distance, inclination, azimuth and field of view against time, and the track seen from above
     /// (x-y) and from the side (x-z), with the horizon and the disc, in one PNG of six panels.
     /// </summary>
-    public static void CameraPath(IReadOnlyList<Commands.PathCommand.PathSample> samples, string title, string path)
+    public static void CameraPath(IReadOnlyList<PathSample> samples, string title, string path)
     {
         double[] t = samples.Select(s => s.Seconds).ToArray();
         SceneDescription last = samples[^1].Scene;

@@ -22,5 +22,5 @@ internal static class Charts
 
     public static void RayFanDiagram(RayFanSettings settings, IReadOnlyList<FanRay> rays, double extent, string path) => throw new UsageException(Message);
 
-    public static void CameraPath(IReadOnlyList<Commands.PathCommand.PathSample> samples, string title, string path) => throw new UsageException(Message);
+    public static void CameraPath(IReadOnlyList<PathSample> samples, string title, string path) => throw new UsageException(Message);
 }

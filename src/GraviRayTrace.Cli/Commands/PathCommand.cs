@@ -4,6 +4,7 @@ using System.CommandLine;
 using System.Globalization;
 using System.IO;
 using System.Linq;
+using GraviRayTrace.Cli.Reports;
 using GraviRayTrace.IO;
 using GraviRayTrace.Jobs;
 using GraviRayTrace.Queue;
@@ -63,12 +64,6 @@ public sealed class PathCommand : Command
 
     /// <summary>Gets --allow-outside.</summary>
     public Option<bool> AllowOutsideOption { get; } = new("--allow-outside") { Description = "Trust the control file to name files outside its own folder." };
-
-    /// <summary>One frame of the path, as the chart draws it.</summary>
-    /// <param name="Frame">The frame.</param>
-    /// <param name="Seconds">Its time.</param>
-    /// <param name="Scene">Its scene.</param>
-    internal readonly record struct PathSample(int Frame, double Seconds, SceneDescription Scene);
 
     private int Execute(ParseResult parse)
     {

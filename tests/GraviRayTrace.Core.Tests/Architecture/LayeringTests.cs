@@ -59,6 +59,25 @@ public partial class LayeringTests
         Assert.Empty(offenders);
     }
 
+    [Fact]
+    public void TheHostsHelpersAndReportsUseNoCommand()
+    {
+        // The Cli's layers: its commands use the helpers (Cli) and the reports (Cli.Reports), never the other way; only
+        // the command tree itself (GravirayCli, with Program) names the commands.
+        string cli = Path.Combine(Repository.Root, "src", "GraviRayTrace.Cli");
+        string[] files = Directory.GetFiles(cli, "*.cs").Concat(Directory.GetFiles(Path.Combine(cli, "Reports"), "*.cs")).ToArray();
+        Assert.Contains(files, f => Path.GetFileName(f) == "Charts.cs");
+        string[] offenders = files
+            .Where(f => Path.GetFileName(f) is not ("GravirayCli.cs" or "Program.cs"))
+            .Where(f => CommandReference().IsMatch(File.ReadAllText(f)))
+            .Select(Path.GetFileName)
+            .ToArray()!;
+        Assert.Empty(offenders);
+    }
+
+    [GeneratedRegex(@"\bCommands\.|\b\w+Command\.\w")]
+    private static partial Regex CommandReference();
+
     [GeneratedRegex(@"\bGraviRayTrace\.(IO|Numerics|Spacetime|Tracing|Scenes|Rendering|Queue|Jobs)\b")]
     private static partial Regex Reference();
 }
