@@ -472,9 +472,9 @@ public static class Parameters
             return new ParameterProblem(CameraAperture, "must give a field of view below 180 degrees (0.02 * distance / aperture < pi/2)", Distance, FieldOfView);
         }
 
-        if ((scene.Effects & Effects.Disc) != 0 && scene.EffectiveDiscInner >= scene.DiscOuter)
+        if ((scene.Effects & Effects.Disc) != 0 && TraceBounds.CheckDisc(scene.EffectiveDiscInner, scene.DiscOuter) is string disc)
         {
-            return new ParameterProblem(DiscInner, FormattableString.Invariant($"the disc's inner radius ({scene.EffectiveDiscInner:R}) must be below its outer radius ({scene.DiscOuter:R})"), DiscOuter, Spin, CounterRotating, EffectList);
+            return new ParameterProblem(DiscInner, disc, DiscOuter, Spin, CounterRotating, EffectList);
         }
 
         if ((long)values.Render.Width * values.Render.Height > RenderSettings.MaxPixels)

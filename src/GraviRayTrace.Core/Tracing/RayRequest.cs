@@ -105,10 +105,9 @@ public readonly record struct RayRequest(
             return ("discOuter", "discOuter must be a radius >= 0");
         }
 
-        if (HasDisc && EffectiveDiscInner > EffectiveDiscOuter)
+        if (HasDisc && TraceBounds.CheckDisc(EffectiveDiscInner, EffectiveDiscOuter) is string discError)
         {
-            return ("discInner", FormattableString.Invariant(
-                $"discInner ({EffectiveDiscInner:R}) must not exceed discOuter ({EffectiveDiscOuter:R})"));
+            return ("discInner", discError);
         }
 
         if (Tolerance is double tol && TraceSettings.CheckTolerance(tol) is string toleranceError)

@@ -22,6 +22,17 @@ public readonly record struct RayStart(PhotonConstants Constants, KerrState Stat
 /// </summary>
 public readonly struct TraceBounds
 {
+    /// <summary>
+    /// The one rule of a disc's edges, for every way a disc is given (a scene, a control file, a <c>trace</c> line): the
+    /// inner radius below the outer (a disc of no width is no disc, and the inner edge's event could not be met).
+    /// </summary>
+    /// <param name="inner">The inner radius.</param>
+    /// <param name="outer">The outer radius (may be infinite).</param>
+    /// <returns>Null when the edges are valid, else what is wrong.</returns>
+    public static string? CheckDisc(double inner, double outer) => inner < outer
+        ? null
+        : FormattableString.Invariant($"the disc's inner radius ({inner:R}) must be below its outer radius ({outer:R})");
+
     /// <summary>Creates the bounds.</summary>
     /// <param name="metric">The metric.</param>
     /// <param name="settings">The settings (for the horizon margin).</param>

@@ -14,6 +14,7 @@ public class RayRequestValidationTests
     [InlineData("{\"id\":1,\"spin\":0.5,\"distance\":1000,\"inclination\":-1,\"alpha\":1,\"beta\":1}", "inclination", null)]
     [InlineData("{\"id\":1,\"spin\":0.5,\"distance\":1.5,\"inclination\":80,\"alpha\":1,\"beta\":1}", "distance", null)]
     [InlineData("{\"id\":1,\"spin\":0.5,\"distance\":1000,\"inclination\":80,\"alpha\":1,\"beta\":1,\"discInner\":30,\"discOuter\":20}", "discInner", null)]
+    [InlineData("{\"id\":1,\"spin\":0.5,\"distance\":1000,\"inclination\":80,\"alpha\":1,\"beta\":1,\"discInner\":20,\"discOuter\":20}", "discInner", "the disc's inner radius (20) must be below its outer radius (20)")]
     [InlineData("{\"id\":1,\"spin\":0.5,\"distance\":1000,\"inclination\":80,\"alpha\":\"x\",\"beta\":1}", "alpha", null)]
     [InlineData("{\"id\":1,\"spin\":0.5,\"distance\":1000,\"inclination\":80,\"alpha\":1,\"beta\":1,\"tolerance\":0.5}", "tolerance", null)]
     [InlineData("{\"id\":1,\"spin\":0.0,\"distance\":4,\"inclination\":90,\"alpha\":9,\"beta\":0}", "beta", null)]
