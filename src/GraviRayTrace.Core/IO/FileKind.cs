@@ -47,7 +47,12 @@ public static class FileKinds
     private const int ErrnoLoopLinux = 40;
     private const int ErrnoLoopMac = 62;
 
-    private static bool s_noShim;
+    // Whether the shim is unusable here: absent, or its FileStatus no longer the layout copied below (a runtime
+    // update may change a private struct with no compile error); then every answer comes from .NET's own APIs.
+    private static bool s_noShim = !ShimAgrees();
+
+    /// <summary>Gets a value indicating whether the kinds, identities and owners come from stat(2) through the shim (false on Windows).</summary>
+    public static bool UsesStat => !OperatingSystem.IsWindows() && !s_noShim;
 
     /// <summary>What a path is.</summary>
     /// <param name="path">The path.</param>
@@ -380,6 +385,42 @@ public static class FileKinds
             public uint NumberOfLinks;
             public uint FileIndexHigh;
             public uint FileIndexLow;
+        }
+    }
+
+    /// <summary>
+    /// Whether the shim answers, and in the layout of <see cref="Native.FileStatus"/>: its mode, size and time of the
+    /// running executable and of its folder are what .NET's public APIs say (File.GetUnixFileMode, FileInfo.Length,
+    /// LastWriteTimeUtc). A shifted layout moves those fields, so it fails here, once a process, before any answer.
+    /// </summary>
+    /// <returns>True when the shim can be used.</returns>
+    private static bool ShimAgrees()
+    {
+        if (OperatingSystem.IsWindows() || Environment.ProcessPath is not string executable)
+        {
+            return false;
+        }
+
+        try
+        {
+            string? folder = Path.GetDirectoryName(executable);
+            return folder is not null && Agrees(executable, ModeRegular, new FileInfo(executable)) && Agrees(folder, ModeDirectory, new DirectoryInfo(folder));
+        }
+        catch (Exception e) when (e is DllNotFoundException or EntryPointNotFoundException or IOException or UnauthorizedAccessException)
+        {
+            return false;
+        }
+
+        static bool Agrees(string path, int type, FileSystemInfo info)
+        {
+            if (Native.Stat(path, out Native.FileStatus status) != 0 || (status.Mode & ModeTypeMask) != type)
+            {
+                return false;
+            }
+
+            long seconds = new DateTimeOffset(info.LastWriteTimeUtc).ToUnixTimeSeconds();
+            bool sizeAgrees = info is not FileInfo file || status.Size == file.Length;
+            return sizeAgrees && (status.Mode & 0xFFF) == (int)File.GetUnixFileMode(path) && status.MTime == seconds;
         }
     }
 

@@ -24,6 +24,26 @@ public sealed class FileKindTests : IDisposable
     }
 
     [Fact]
+    public void TheRuntimesStatShimIsReadInItsOwnLayout()
+    {
+        // FileKinds reads the runtime's private SystemNative_Stat through a copy of its FileStatus struct. If a runtime
+        // changed that layout, device, inode, owner and size would be read from the wrong offsets: compared here with
+        // stat(1)'s own, and the shim must be in use (its self-check at start passed), not silently left for .NET's APIs.
+        Assert.False(OperatingSystem.IsWindows(), "the shim is the Unix path");
+        Assert.True(FileKinds.UsesStat, "the stat shim failed its self-check: its FileStatus layout no longer matches this runtime's");
+        string file = Path.Combine(_folder, "sized.bin");
+        File.WriteAllBytes(file, new byte[12345]);
+        var stat = new ProcessStartInfo("stat", ["-L", "-c", "%d %i %u %g %s", file]) { RedirectStandardOutput = true };
+        using Process process = Process.Start(stat)!;
+        string[] fields = process.StandardOutput.ReadToEnd().Trim().Split(' ');
+        process.WaitForExit();
+        Assert.Equal(0, process.ExitCode);
+        Assert.Equal(new FileId(ulong.Parse(fields[0]), ulong.Parse(fields[1])), FileKinds.IdOf(file));
+        Assert.Equal((uint.Parse(fields[2]), uint.Parse(fields[3])), FileKinds.Owner(file));
+        Assert.Equal("12345", fields[4]);
+    }
+
+    [Fact]
     public void KindsAreToldApart()
     {
         Assert.False(OperatingSystem.IsWindows(), "these kinds are made with Unix tools");
