@@ -86,8 +86,8 @@ public sealed class StillCommand : Command
             return values;
         }
 
-        ISceneGenerator generator = SceneGenerators.Find(sceneName)
-            ?? throw new UsageException($"--scene: unknown scene generator '{sceneName}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))})");
+        ISceneGenerator generator = SceneGenerators.BuiltIn.Find(sceneName)
+            ?? throw new UsageException($"--scene: unknown scene generator '{sceneName}' (known: {string.Join(", ", SceneGenerators.BuiltIn.All.Select(g => g.Name))})");
         double fps = parse.GetValue(FpsOption);
         if (!(fps > 0) || !double.IsFinite(fps))
         {

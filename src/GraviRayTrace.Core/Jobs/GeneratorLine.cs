@@ -36,12 +36,14 @@ public static class GeneratorLine
     /// <param name="controlPath">The control file (for messages).</param>
     /// <param name="folder">Its folder.</param>
     /// <param name="allowOutside">Whether a scene file may lie outside the folder.</param>
+    /// <param name="generators">The generators a name may name (<see cref="SceneGenerators.BuiltIn"/> by default).</param>
     /// <returns>The generator.</returns>
     /// <exception cref="ControlFileException">It names nothing that can be loaded.</exception>
-    public static ISceneGenerator Resolve(ControlLine line, string controlPath, string folder, bool allowOutside)
+    public static ISceneGenerator Resolve(ControlLine line, string controlPath, string folder, bool allowOutside, SceneGenerators? generators = null)
     {
+        generators ??= SceneGenerators.BuiltIn;
         string text = line.Text.Trim();
-        if (SceneGenerators.Find(text) is ISceneGenerator known)
+        if (generators.Find(text) is ISceneGenerator known)
         {
             return known;
         }
@@ -65,21 +67,22 @@ public static class GeneratorLine
 
         if (typeName is not null)
         {
-            return FromAssembly(typeName, assemblyName!, line, controlPath, folder);
+            return FromAssembly(typeName, assemblyName!, line, controlPath, folder, generators);
         }
 
         throw ControlFileException.At(controlPath, line.Line,
-            $"unknown scene generator '{text}' (known: {string.Join(", ", SceneGenerators.All.Select(g => g.Name))}; or 'Keyframes FILE.json'; or 'Namespace.Type, Assembly' for a generator in Assembly.dll beside the control file)");
+            $"unknown scene generator '{text}' (known: {string.Join(", ", generators.All.Select(g => g.Name))}; or 'Keyframes FILE.json'; or 'Namespace.Type, Assembly' for a generator in Assembly.dll beside the control file)");
     }
 
     /// <summary>The file line 1 names, if it names one: the scene file of <c>Keyframes FILE</c>, or the assembly.</summary>
     /// <param name="line">The line (already resolved, so well formed).</param>
     /// <param name="folder">The control file's folder.</param>
-    /// <returns>The full path, or null for a built-in generator.</returns>
-    public static string? InputFile(ControlLine line, string folder)
+    /// <param name="generators">The generators a name may name (<see cref="SceneGenerators.BuiltIn"/> by default).</param>
+    /// <returns>The full path, or null for a generator named by name.</returns>
+    public static string? InputFile(ControlLine line, string folder, SceneGenerators? generators = null)
     {
         string text = line.Text.Trim();
-        if (SceneGenerators.Find(text) is not null)
+        if ((generators ?? SceneGenerators.BuiltIn).Find(text) is not null)
         {
             return null;
         }
@@ -117,7 +120,7 @@ public static class GeneratorLine
     [UnconditionalSuppressMessage("Trimming", "IL2026", Justification = "Generator assemblies are loaded only by the untrimmed JIT builds graviray ships; a trimmed or native build refuses them with an error (PlatformNotSupportedException is caught).")]
     [UnconditionalSuppressMessage("Trimming", "IL2072", Justification = "As above: the type comes from an assembly loaded at run time, never trimmed.")]
     [UnconditionalSuppressMessage("Trimming", "IL2075", Justification = "As above.")]
-    private static ISceneGenerator FromAssembly(string typeName, string assemblyName, ControlLine line, string controlPath, string folder)
+    private static ISceneGenerator FromAssembly(string typeName, string assemblyName, ControlLine line, string controlPath, string folder, SceneGenerators generators)
     {
         if (assemblyName.Length == 0 || assemblyName.IndexOfAny(['/', '\\', ':']) >= 0 || assemblyName.Contains("..", StringComparison.Ordinal) || typeName.Length == 0)
         {
@@ -134,7 +137,7 @@ public static class GeneratorLine
         if (!File.Exists(dll))
         {
             throw ControlFileException.At(controlPath, line.Line,
-                $"scene generator assembly '{assemblyName}' not found: expected {dll} (the generator name is not one of {string.Join(", ", SceneGenerators.All.Select(g => g.Name))})");
+                $"scene generator assembly '{assemblyName}' not found: expected {dll} (the generator name is not one of {string.Join(", ", generators.All.Select(g => g.Name))})");
         }
 
         if (RenderJob.OutsideProblem(folder, Path.GetFullPath(dll), isFolder: false) is string outside)

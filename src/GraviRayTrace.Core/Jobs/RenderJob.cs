@@ -90,6 +90,9 @@ public sealed class RenderJob
     /// <summary>Gets a value indicating whether the job was compiled trusting paths outside the control file's folder.</summary>
     public bool AllowOutside { get; private init; }
 
+    /// <summary>Gets the generators line 1 was resolved among (a reload after control set resolves it among the same).</summary>
+    public SceneGenerators Generators { get; private init; } = SceneGenerators.BuiltIn;
+
     /// <summary>
     /// The fingerprint of a control file as it stands (see <see cref="Fingerprint"/>), computed without compiling it.
     /// </summary>
@@ -165,12 +168,13 @@ public sealed class RenderJob
     /// <summary>Reads and compiles a control file.</summary>
     /// <param name="store">The store.</param>
     /// <param name="allowOutside">Let the file name an output folder and textures outside its own folder.</param>
+    /// <param name="generators">The generators line 1 may name by name (<see cref="SceneGenerators.BuiltIn"/> by default).</param>
     /// <returns>The job.</returns>
     /// <exception cref="ControlFileException">A line is wrong: the message names the file, the line and the key.</exception>
-    public static RenderJob Read(ControlStore store, bool allowOutside = false)
+    public static RenderJob Read(ControlStore store, bool allowOutside = false, SceneGenerators? generators = null)
     {
         ArgumentNullException.ThrowIfNull(store);
-        return Compile(store.Read(), store.Path, allowOutside);
+        return Compile(store.Read(), store.Path, allowOutside, generators);
     }
 
     /// <summary>
@@ -184,10 +188,12 @@ public sealed class RenderJob
     /// default: whoever can write a shared control file could otherwise make every worker write PNGs anywhere it may
     /// write, or publish any image it may read as a texture.
     /// </param>
+    /// <param name="generators">The generators line 1 may name by name (<see cref="SceneGenerators.BuiltIn"/> by default).</param>
     /// <returns>The job.</returns>
     /// <exception cref="ControlFileException">A line is wrong: the message names the file, the line and the key.</exception>
-    public static RenderJob Compile(ControlFile file, string path, bool allowOutside = false)
+    public static RenderJob Compile(ControlFile file, string path, bool allowOutside = false, SceneGenerators? generators = null)
     {
+        generators ??= SceneGenerators.BuiltIn;
         ArgumentNullException.ThrowIfNull(file);
         ArgumentNullException.ThrowIfNull(path);
         string folder = System.IO.Path.GetDirectoryName(System.IO.Path.GetFullPath(path)) ?? ".";
@@ -205,7 +211,7 @@ public sealed class RenderJob
             throw ControlFileException.At(path, fpsLine.Line, $"expected frames per second (a number > 0), not '{fpsLine.Text}'");
         }
 
-        ISceneGenerator generator = GeneratorLine.Resolve(generatorLine, path, folder, allowOutside);
+        ISceneGenerator generator = GeneratorLine.Resolve(generatorLine, path, folder, allowOutside, generators);
         var values = new ParameterValues();
         if (Parameters.Quality.TryApply(values, qualityLine.Text) is string qualityError)
         {
@@ -290,6 +296,7 @@ public sealed class RenderJob
             GeneratorFile = generatorFile,
             Fingerprint = Hash(file, generatorFile),
             AllowOutside = allowOutside,
+            Generators = generators,
             TextureLines = [.. new[] { (Parameters.SkyTexture, values.Scene.SkyTexture), (Parameters.DiscTexture, values.Scene.DiscTexture) }
                 .Where(t => t.Item2 is not null && lines.ContainsKey(t.Item1))
                 .Select(t => (t.Item1.Key, lines[t.Item1].Line, t.Item2!))],
@@ -522,7 +529,7 @@ public sealed class FrameRenderProcessor(RenderJob job, int threads, Func<SceneD
             throw new ControlFileException($"{job.Path}: the film's settings or its scene file changed since this worker started (fingerprint {job.Fingerprint}, now {now}), but not through control set; this worker stopped rather than render with settings that no longer hold. To change a running film: graviray control set {job.Path} key=value; to accept an edit made by hand: graviray control set {job.Path} (it lists the finished frames made with other settings), then start the workers again");
         }
 
-        RenderJob next = RenderJob.Compile(file, job.Path, job.AllowOutside);
+        RenderJob next = RenderJob.Compile(file, job.Path, job.AllowOutside, job.Generators);
         next.ValidateFrames(file.Frames.Keys);
         string before = job.Fingerprint;
         job = next;

@@ -31,46 +31,47 @@ public interface ISceneGenerator
     SceneDescription Frame(SceneDescription baseScene, int frame, double fps);
 }
 
-/// <summary>Finds scene generators by name; a user adds one with <see cref="Register"/>.</summary>
-public static class SceneGenerators
+/// <summary>
+/// The scene generators a control file's first line may name by name: the built-in ones (<see cref="BuiltIn"/>), and
+/// for a caller that has more (a test, an application hosting the library), a set of its own passed to the compile
+/// (<see cref="With"/>). A value, not a registry: nothing process-wide changes. Generators in an assembly beside the
+/// control file are named by type instead (<c>Namespace.Type, Assembly</c>).
+/// </summary>
+public sealed class SceneGenerators
 {
-    private static readonly List<ISceneGenerator> s_generators = [new DefaultPathSceneGenerator(), new FixedSceneGenerator()];
-    private static readonly object s_lock = new();
+    private readonly ISceneGenerator[] _generators;
+
+    private SceneGenerators(ISceneGenerator[] generators)
+    {
+        _generators = generators;
+    }
+
+    /// <summary>Gets the built-in generators: DefaultPath (the 2015 camera path) and Fixed.</summary>
+    public static SceneGenerators BuiltIn { get; } = new([new DefaultPathSceneGenerator(), new FixedSceneGenerator()]);
 
     /// <summary>Gets the keys of the camera's fields (the parameter table's keys of the 2015 camera fields and the field of view).</summary>
     public static IReadOnlyCollection<string> CameraKeys { get; } = ["distance", "inclination", "viewAngle", "cameraTilt", "cameraYaw", "cameraAperture", "fov"];
 
-    /// <summary>Gets the registered generators.</summary>
-    public static IReadOnlyList<ISceneGenerator> All
-    {
-        get
-        {
-            lock (s_lock)
-            {
-                return s_generators.ToArray();
-            }
-        }
-    }
+    /// <summary>Gets the generators of this set.</summary>
+    public IReadOnlyList<ISceneGenerator> All => _generators;
 
-    /// <summary>Adds a generator.</summary>
-    /// <param name="generator">The generator.</param>
-    public static void Register(ISceneGenerator generator)
+    /// <summary>This set and more generators (found after these, so a built-in name keeps its generator).</summary>
+    /// <param name="more">The generators to add.</param>
+    /// <returns>A new set.</returns>
+    public SceneGenerators With(params ISceneGenerator[] more)
     {
-        ArgumentNullException.ThrowIfNull(generator);
-        lock (s_lock)
-        {
-            s_generators.Add(generator);
-        }
+        ArgumentNullException.ThrowIfNull(more);
+        return new SceneGenerators([.. _generators, .. more]);
     }
 
     /// <summary>Finds a generator by its name or an alias (case-insensitive, surrounding spaces ignored).</summary>
     /// <param name="name">The name.</param>
     /// <returns>The generator, or null.</returns>
-    public static ISceneGenerator? Find(string name)
+    public ISceneGenerator? Find(string name)
     {
         ArgumentNullException.ThrowIfNull(name);
         string key = name.Trim();
-        foreach (ISceneGenerator generator in All)
+        foreach (ISceneGenerator generator in _generators)
         {
             if (generator.Name.Equals(key, StringComparison.OrdinalIgnoreCase))
             {

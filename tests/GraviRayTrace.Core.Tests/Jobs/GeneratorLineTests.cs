@@ -76,8 +76,7 @@ public sealed class GeneratorLineTests : IDisposable
     public void AGeneratorThatThrowsIsAnErrorOfLineOneNotACrash()
     {
         string name = "Throwing" + Guid.NewGuid().ToString("N");
-        SceneGenerators.Register(new ThrowingGenerator(name));
-        RenderJob job = Compile(name + "\nout\n32 24\n25\nLow\n0 1\n");
+        RenderJob job = Compile(name + "\nout\n32 24\n25\nLow\n0 1\n", SceneGenerators.BuiltIn.With(new ThrowingGenerator(name)));
         var e = Assert.Throws<ControlFileException>(() => job.ValidateFrames([3]));
         Assert.Contains($":1: the scene generator {name} failed for frame 3: InvalidOperationException: no scene for 3", e.Message, StringComparison.Ordinal);
         var none = Assert.Throws<ControlFileException>(() => job.ValidateFrames([4]));
@@ -90,10 +89,9 @@ public sealed class GeneratorLineTests : IDisposable
         // Valid when the worker checked every frame, failing when the frame is rendered (a file of its own gone, say).
         string name = "Flaky" + Guid.NewGuid().ToString("N");
         var flaky = new FlakyGenerator(name);
-        SceneGenerators.Register(flaky);
         string path = Path.Combine(_folder, "c.control");
         File.WriteAllText(path, name + "\nout\n8 6\n25\nLow\n0 1\n1 1\n");
-        RenderJob job = RenderJob.Read(new ControlStore(path));
+        RenderJob job = RenderJob.Read(new ControlStore(path), generators: SceneGenerators.BuiltIn.With(flaky));
         job.ValidateFrames([0, 1]);
         flaky.Broken = true;
         var processor = new FrameRenderProcessor(job, 1, _ => (null, null), NoFaults.Instance);
@@ -134,8 +132,7 @@ public sealed class GeneratorLineTests : IDisposable
     public void AGeneratorWithNoPathKeysIsAnErrorOfLineOneNotACrash()
     {
         string name = "Keyless" + Guid.NewGuid().ToString("N");
-        SceneGenerators.Register(new KeylessGenerator(name));
-        var e = Assert.Throws<ControlFileException>(() => Compile(name + "\nout\n32 24\n25\nLow\nspin=0.5\n0 1\n"));
+        var e = Assert.Throws<ControlFileException>(() => Compile(name + "\nout\n32 24\n25\nLow\nspin=0.5\n0 1\n", SceneGenerators.BuiltIn.With(new KeylessGenerator(name))));
         Assert.Contains(":1: the scene generator " + name + " gives no PathKeys (null)", e.Message, StringComparison.Ordinal);
     }
 
@@ -157,10 +154,9 @@ public sealed class GeneratorLineTests : IDisposable
     {
         string name = "Hanging" + Guid.NewGuid().ToString("N");
         var hanging = new FlakyGenerator(name);
-        SceneGenerators.Register(hanging);
         string path = Path.Combine(_folder, "h.control");
         File.WriteAllText(path, name + "\nout\n8 6\n25\nLow\n0 1\n");
-        RenderJob job = RenderJob.Read(new ControlStore(path));
+        RenderJob job = RenderJob.Read(new ControlStore(path), generators: SceneGenerators.BuiltIn.With(hanging));
         job.ValidateFrames([0]);
         hanging.Hang = true;
         var processor = new FrameRenderProcessor(job, 1, _ => (null, null), NoFaults.Instance) { TimeLimit = TimeSpan.FromMilliseconds(300) };
@@ -200,10 +196,10 @@ public sealed class GeneratorLineTests : IDisposable
         Assert.Contains(":1: the static constructor of 'GraviRayTrace.Tests.Jobs.StaticThrowsGenerator' threw: a plugin's static constructor failed", e.Message, StringComparison.Ordinal);
     }
 
-    private RenderJob Compile(string text)
+    private RenderJob Compile(string text, SceneGenerators? generators = null)
     {
         string path = Path.Combine(_folder, "c.control");
-        return RenderJob.Compile(ControlFile.Parse(text, path), path);
+        return RenderJob.Compile(ControlFile.Parse(text, path), path, generators: generators);
     }
 
     private sealed class AlwaysHeld : IFrameClaim

@@ -25,7 +25,7 @@ public class GoldenImageTests
         "default-high" => (new SceneDescription(), new RenderSettings(96, 72, QualityMode.High)),
         "sky-only-medium" => (new SceneDescription { Effects = Effects.Sky }, new RenderSettings(96, 72, QualityMode.Medium)),
         "blackbody-doppler-medium" => (new SceneDescription { ViewInclination = 86, Effects = Effects.Disc | Effects.Blackbody | Effects.Redshift | Effects.Beaming }, new RenderSettings(96, 72, QualityMode.Medium)),
-        _ => (SceneGenerators.Find("DefaultPath")!.Frame(new SceneDescription(), 4000, 25), new RenderSettings(96, 72, QualityMode.Low)),
+        _ => (SceneGenerators.BuiltIn.Find("DefaultPath")!.Frame(new SceneDescription(), 4000, 25), new RenderSettings(96, 72, QualityMode.Low)),
     };
 
     [Theory]

@@ -9,7 +9,7 @@ public class SceneTests
     [Fact]
     public void DefaultPathStartsAndEndsWhereThe2015FilmDid()
     {
-        ISceneGenerator path = SceneGenerators.Find("DefaultPath")!;
+        ISceneGenerator path = SceneGenerators.BuiltIn.Find("DefaultPath")!;
         var baseScene = new SceneDescription();
         SceneDescription first = path.Frame(baseScene, 0, 25);
         Assert.Equal(600, first.ViewDistance);
@@ -33,7 +33,7 @@ public class SceneTests
     [Fact]
     public void DefaultPathFollowsItsFormulaMidway()
     {
-        SceneDescription s = SceneGenerators.Find("DefaultPath")!.Frame(new SceneDescription(), 2500, 25);
+        SceneDescription s = SceneGenerators.BuiltIn.Find("DefaultPath")!.Frame(new SceneDescription(), 2500, 25);
         double t = 100, r = 600 - (2.53 * t), phi = 3 * t, calm = Math.Pow((600 - r) / 575, 20);
         Assert.Equal(r, s.ViewDistance, 1e-12);
         Assert.Equal(phi, s.ViewAngle, 1e-12);
@@ -49,11 +49,32 @@ public class SceneTests
     [InlineData(" DefaultPath ")]
     public void GeneratorsAreFoundByTheir2015AndOwnNames(string name)
     {
-        Assert.IsType<DefaultPathSceneGenerator>(SceneGenerators.Find(name));
+        Assert.IsType<DefaultPathSceneGenerator>(SceneGenerators.BuiltIn.Find(name));
     }
 
     [Fact]
-    public void UnknownGeneratorsAreNotFound() => Assert.Null(SceneGenerators.Find("Spiral"));
+    public void UnknownGeneratorsAreNotFound() => Assert.Null(SceneGenerators.BuiltIn.Find("Spiral"));
+
+    [Fact]
+    public void AddedGeneratorsBelongToTheirSetNotToTheProcess()
+    {
+        SceneGenerators mine = SceneGenerators.BuiltIn.With(new NamedGenerator("Spiral"));
+        Assert.IsType<NamedGenerator>(mine.Find(" spiral "));
+        Assert.IsType<DefaultPathSceneGenerator>(mine.Find("DefaultPath"));
+        Assert.Null(SceneGenerators.BuiltIn.Find("Spiral"));
+        Assert.Equal(SceneGenerators.BuiltIn.All.Count + 1, mine.All.Count);
+    }
+
+    private sealed class NamedGenerator(string name) : ISceneGenerator
+    {
+        public string Name => name;
+
+        public System.Collections.Generic.IReadOnlyList<string> Aliases => [];
+
+        public int FrameCount(double fps) => 1;
+
+        public SceneDescription Frame(SceneDescription baseScene, int frame, double fps) => baseScene;
+    }
 
     [Theory]
     [InlineData("sky,disc", Effects.Sky | Effects.Disc)]
