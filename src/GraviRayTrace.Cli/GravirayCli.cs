@@ -4,6 +4,10 @@ using System.CommandLine;
 using System.IO;
 using System.Linq;
 using GraviRayTrace.Cli.Commands;
+using GraviRayTrace.IO;
+using GraviRayTrace.Jobs;
+using GraviRayTrace.Queue;
+using GraviRayTrace.Rendering;
 
 namespace GraviRayTrace.Cli;
 
@@ -22,9 +26,6 @@ public static class GravirayCli
     /// <summary>render: the worker went on to the end, but frames it may render are marked failed (see control status).</summary>
     public const int ExitFramesFailed = 3;
 
-    /// <summary>Gets or sets a value indicating whether output goes to a terminal (live progress) rather than a log.</summary>
-    public static bool Interactive { get; set; }
-
     /// <summary>
     /// The byte stream under standard output, for a command that writes a file there ("-o -"): the stream under
     /// <paramref name="output"/> when it is a stream writer, as Program's is.
@@ -37,21 +38,23 @@ public static class GravirayCli
         : throw new UsageException("--output: standard output here takes text only; name a file");
 
     /// <summary>Builds the root command with every subcommand.</summary>
+    /// <param name="terminal">Where the output goes (default: redirected).</param>
     /// <returns>The root command.</returns>
-    public static RootCommand BuildRoot()
+    public static RootCommand BuildRoot(Terminal? terminal = null)
     {
+        terminal ??= Terminal.Redirected;
         var root = new RootCommand("GraviRayTrace: renders what a rotating (Kerr) black hole with a thin accretion disc looks like.");
         root.Subcommands.Add(new TraceCommand());
-        root.Subcommands.Add(new StillCommand());
+        root.Subcommands.Add(new StillCommand(terminal));
         root.Subcommands.Add(new TextureCommand());
-        root.Subcommands.Add(new RenderCommand());
-        root.Subcommands.Add(new ControlCommand());
-        root.Subcommands.Add(new BenchCommand());
+        root.Subcommands.Add(new RenderCommand(terminal));
+        root.Subcommands.Add(new ControlCommand(terminal));
+        root.Subcommands.Add(new BenchCommand(terminal));
         root.Subcommands.Add(new PlotRaysCommand());
-        root.Subcommands.Add(new VideoCommand());
+        root.Subcommands.Add(new VideoCommand(terminal));
         root.Subcommands.Add(new PreviewCommand());
-        root.Subcommands.Add(new PathCommand());
-        root.Subcommands.Add(new DemoCommand());
+        root.Subcommands.Add(new PathCommand(terminal));
+        root.Subcommands.Add(new DemoCommand(terminal));
         root.Subcommands.Add(new SceneCommand());
         Placeholders(root);
         return root;
@@ -122,12 +125,13 @@ public static class GravirayCli
     /// <param name="args">Arguments.</param>
     /// <param name="output">Standard output.</param>
     /// <param name="error">Standard error.</param>
+    /// <param name="terminal">Where the output goes (default: redirected, plain lines).</param>
     /// <returns>The exit code.</returns>
-    public static int Run(IReadOnlyList<string> args, TextWriter output, TextWriter error)
+    public static int Run(IReadOnlyList<string> args, TextWriter output, TextWriter error, Terminal? terminal = null)
     {
         ArgumentNullException.ThrowIfNull(output);
         ArgumentNullException.ThrowIfNull(error);
-        RootCommand root = BuildRoot();
+        RootCommand root = BuildRoot(terminal);
         ParseResult parse = root.Parse(args);
         if (parse.Errors.Count > 0)
         {
@@ -145,38 +149,29 @@ public static class GravirayCli
         {
             return parse.Invoke(configuration);
         }
-        catch (UsageException e)
+        catch (Exception e) when (ExitCodeOf(e) is int code)
         {
             error.WriteLine("error: " + e.Message);
-            return ExitBadInput;
-        }
-        catch (GraviRayTrace.Queue.ControlFileException e)
-        {
-            error.WriteLine("error: " + e.Message);
-            return ExitBadInput;
-        }
-        catch (GraviRayTrace.IO.FileProblemException e)
-        {
-            // A path that is not a regular file (a folder, a link, a device) where one is read or written.
-            error.WriteLine("error: " + e.Message);
-            return ExitBadInput;
-        }
-        catch (GraviRayTrace.Queue.ControlLockTimeoutException e)
-        {
-            error.WriteLine("error: " + e.Message);
-            return ExitFailure;
-        }
-        catch (IOException e)
-        {
-            error.WriteLine("error: " + e.Message);
-            return ExitFailure;
-        }
-        catch (UnauthorizedAccessException e)
-        {
-            error.WriteLine("error: " + e.Message);
-            return ExitFailure;
+            return code;
         }
     }
+
+    /// <summary>
+    /// The one map from what a command throws to the process's exit code; the message is printed as it stands (each
+    /// names its option, file and line). Anything else is a bug and ends the process with the runtime's report.
+    /// </summary>
+    /// <param name="e">The exception.</param>
+    /// <returns>The exit code, or null for an exception that is not a command's outcome.</returns>
+    public static int? ExitCodeOf(Exception e) => e switch
+    {
+        // Bad input, found before anything on disk changed: options, control files, scene files, textures, paths that
+        // are not regular files, output folders that cannot be used.
+        UsageException or ControlFileException or TextureException or FileProblemException or OutputFolderException => ExitBadInput,
+
+        // The machine: a lock held too long, a read or write that failed, a permission refused.
+        ControlLockTimeoutException or IOException or UnauthorizedAccessException => ExitFailure,
+        _ => null,
+    };
 }
 
 /// <summary>Bad input found by a command: reported with exit code 2.</summary>

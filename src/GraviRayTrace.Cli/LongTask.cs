@@ -15,13 +15,14 @@ internal static class LongTask
 {
     /// <summary>Runs work that reports its progress as a fraction from 0 to 1 (from any thread).</summary>
     /// <typeparam name="T">The work's result.</typeparam>
+    /// <param name="terminal">Where the output goes: a live bar on a terminal, else plain lines.</param>
     /// <param name="log">Where plain lines go when not on a terminal (standard error for a command whose output is a file).</param>
     /// <param name="description">What is being done.</param>
     /// <param name="work">The work, given the progress callback.</param>
     /// <returns>The work's result.</returns>
-    public static T Run<T>(TextWriter log, string description, Func<Action<double>, T> work)
+    public static T Run<T>(Terminal terminal, TextWriter log, string description, Func<Action<double>, T> work)
     {
-        if (GravirayCli.Interactive)
+        if (terminal.Interactive)
         {
             T result = default!;
             AnsiConsole.Progress()

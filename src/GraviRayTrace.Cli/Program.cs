@@ -15,7 +15,7 @@ public static class Program
     {
         // Console.Out flushes on every line; a batch prints one line per ray, so buffer and flush at the end.
         using var output = new StreamWriter(Console.OpenStandardOutput(), new UTF8Encoding(false), 1 << 16) { AutoFlush = false };
-        GravirayCli.Interactive = !Console.IsOutputRedirected && !Console.IsErrorRedirected;
+        var terminal = new Terminal(!Console.IsOutputRedirected && !Console.IsErrorRedirected);
 
         // Code graviray loads (a scene generator's assembly) may end the process with Environment.Exit, even with 0,
         // in the middle of a command: the command did not finish, so the process must not report success.
@@ -30,7 +30,7 @@ public static class Program
         };
         try
         {
-            int code = GravirayCli.Run(args, output, Console.Error);
+            int code = GravirayCli.Run(args, output, Console.Error, terminal);
             Volatile.Write(ref finished, true);
             return code;
         }

@@ -13,10 +13,14 @@ namespace GraviRayTrace.Cli.Commands;
 /// <summary><c>graviray bench accuracy</c>: what accuracy costs, as tables, a CSV and charts.</summary>
 public sealed class BenchCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>Creates the command.</summary>
-    public BenchCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public BenchCommand(Terminal? terminal = null)
         : base("bench", "Measure what accuracy costs.")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         var accuracy = new Command("accuracy", "Sweep the tolerance (1e-3 to 1e-12) over fixed rays and the quality modes over a default-scene frame; time, steps and error against a far tighter reference computed in the same run; each effect's cost.");
         accuracy.Options.Add(OutputOption);
         accuracy.Options.Add(QuickOption);
@@ -80,23 +84,16 @@ public sealed class BenchCommand : Command
 
         Jobs.RenderJob job;
         Jobs.FilmFiles? films = null;
-        try
+        if (parse.GetValue(FilmControlOption) is FileInfo control)
         {
-            if (parse.GetValue(FilmControlOption) is FileInfo control)
-            {
-                var store = new Queue.ControlStore(control.FullName);
-                Queue.ControlFile file = store.Read();
-                job = Jobs.RenderJob.Compile(file, store.Path);
-                films = Jobs.FilmFiles.Of(job, file);
-            }
-            else
-            {
-                job = Jobs.RenderJob.Compile(Queue.ControlFile.Parse("DefaultPath\nfilm-bench\n1600 1200\n25\nHigh\n", "film-bench.control"), Path.GetFullPath("film-bench.control"));
-            }
+            var store = new Queue.ControlStore(control.FullName);
+            Queue.ControlFile file = store.Read();
+            job = Jobs.RenderJob.Compile(file, store.Path);
+            films = Jobs.FilmFiles.Of(job, file);
         }
-        catch (Queue.ControlFileException e)
+        else
         {
-            throw new UsageException(e.Message, e);
+            job = Jobs.RenderJob.Compile(Queue.ControlFile.Parse("DefaultPath\nfilm-bench\n1600 1200\n25\nHigh\n", "film-bench.control"), Path.GetFullPath("film-bench.control"));
         }
 
         FileInfo? report = parse.GetValue(FilmOutputOption);
@@ -111,27 +108,20 @@ public sealed class BenchCommand : Command
         PacketWidth? packets = PacketChoice.Parse(parse.GetValue(FilmPacketsOption)!);
         string packetsUsed = PacketChoice.Describe(packets);
         output.WriteLine($"packets: {packetsUsed}");
-        try
-        {
-            rows = LongTask.Run(parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
+        rows = LongTask.Run(_terminal, parse.InvocationConfiguration.Error, "bench film", progress => FilmBench.Run(job, frames, threads, tolerance, packets, Textures.For, row =>
+            {
+                string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
+                if (_terminal.Interactive)
                 {
-                    string line = string.Create(CultureInfo.InvariantCulture, $"frame {row.Frame} (r = {row.Distance:0.#}): {row.Seconds:F2} s, {row.Rays} rays");
-                    if (GravirayCli.Interactive)
-                    {
-                        Spectre.Console.AnsiConsole.WriteLine(line);
-                    }
-                    else
-                    {
-                        output.WriteLine(line);
-                    }
+                    Spectre.Console.AnsiConsole.WriteLine(line);
+                }
+                else
+                {
+                    output.WriteLine(line);
+                }
 
-                    progress((double)Array.IndexOf(frames, row.Frame) / frames.Length + (1.0 / frames.Length));
-                }));
-        }
-        catch (TextureException e)
-        {
-            throw new UsageException(e.Message, e);
-        }
+                progress((double)Array.IndexOf(frames, row.Frame) / frames.Length + (1.0 / frames.Length));
+            }));
 
         string markdown = FilmBench.ToMarkdown(job, rows, threads, tolerance, packetsUsed);
         output.WriteLine();
@@ -165,24 +155,17 @@ public sealed class BenchCommand : Command
         }
 
         Texture sky, disc;
-        try
-        {
-            sky = Texture.Load(DefaultTextures.Sky);
-            disc = Texture.Load(DefaultTextures.Disc);
-        }
-        catch (TextureException e)
-        {
-            throw new UsageException(e.Message, e);
-        }
+        sky = Texture.Load(DefaultTextures.Sky);
+        disc = Texture.Load(DefaultTextures.Disc);
 
         // Each step's line is printed as it is done (above the bar on a terminal); the bar shows the steps and an ETA.
-        AccuracyReport report = LongTask.Run(parse.InvocationConfiguration.Error, "bench accuracy", fraction => AccuracyBench.Run(
+        AccuracyReport report = LongTask.Run(_terminal, parse.InvocationConfiguration.Error, "bench accuracy", fraction => AccuracyBench.Run(
             new AccuracyBenchOptions(parse.GetValue(QuickOption), runs),
             sky,
             disc,
             line =>
             {
-                if (GravirayCli.Interactive)
+                if (_terminal.Interactive)
                 {
                     Spectre.Console.AnsiConsole.WriteLine(line);
                 }
@@ -192,7 +175,7 @@ public sealed class BenchCommand : Command
                     output.Flush();
                 }
             },
-            GravirayCli.Interactive ? fraction : null));
+            _terminal.Interactive ? fraction : null));
         string markdown = AccuracyReportWriter.ToMarkdown(report);
         AtomicFile.WriteAllText(Path.Combine(folder.FullName, "accuracy.md"), markdown);
         AtomicFile.WriteAllText(Path.Combine(folder.FullName, "accuracy.csv"), AccuracyReportWriter.ToCsv(report));

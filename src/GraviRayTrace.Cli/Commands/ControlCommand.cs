@@ -15,12 +15,16 @@ namespace GraviRayTrace.Cli.Commands;
 /// <summary><c>graviray control init|status|reset</c>: make, inspect and repair control files.</summary>
 public sealed class ControlCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>Creates the command.</summary>
-    public ControlCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public ControlCommand(Terminal? terminal = null)
         : base("control", "Make, inspect and repair control files of the frame queue.")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         Subcommands.Add(Init());
-        Subcommands.Add(Status());
+        Subcommands.Add(Status(_terminal));
         Subcommands.Add(Reset());
         Subcommands.Add(Set());
     }
@@ -64,16 +68,9 @@ public sealed class ControlCommand : Command
             {
                 ControlFile next = file.WithSettings(changes, store.Path);
                 RenderJob job;
-                try
-                {
-                    // The whole scene of every frame is checked before anything is written.
-                    job = RenderJob.Compile(next, store.Path, allowOutside: true);
-                    job.ValidateFrames(next.Frames.Keys);
-                }
-                catch (ControlFileException e)
-                {
-                    throw new UsageException(e.Message, e);
-                }
+                // The whole scene of every frame is checked before anything is written.
+                job = RenderJob.Compile(next, store.Path, allowOutside: true);
+                job.ValidateFrames(next.Frames.Keys);
 
                 next = next.WithSettings([new(RenderJob.FingerprintKey, job.Fingerprint)], store.Path);
                 var stale = next.Frames.Where(f => f.Value.Status == FrameStatus.Finished && f.Value.Version != job.Fingerprint).Select(f => f.Key).ToList();
@@ -113,146 +110,170 @@ public sealed class ControlCommand : Command
         var command = new Command("init", "Write a new control file (never overwrites one).") { control, generator, output, width, height, fps, quality, frames, set, allowOutside };
         command.SetAction(parse =>
         {
-            FileInfo file = parse.GetValue(control)!;
-            string name = parse.GetValue(generator)!;
-            ISceneGenerator scene;
-            try
-            {
-                scene = GeneratorLine.Resolve(new ControlLine(1, name), file.FullName, file.DirectoryName ?? ".", parse.GetValue(allowOutside));
-            }
-            catch (ControlFileException e)
-            {
-                throw new UsageException("--generator: " + e.Message, e);
-            }
-
-            double rate = parse.GetValue(fps);
-            if (!(rate > 0 && rate <= 1000))
-            {
-                throw new UsageException("--fps: must be a number of frames per second above 0 and at most 1000");
-            }
-
-            SortedSet<int> list;
-            string? text = parse.GetValue(frames);
-            if (text is null)
-            {
-                int count = scene.FrameCount(rate);
-                list = count <= FrameList.MaxFrames
-                    ? [.. Enumerable.Range(0, count)]
-                    : throw new UsageException($"--frames: the {scene.Name} path has no end (or more than {FrameList.MaxFrames} frames); say which frames, for example --frames 0-249");
-            }
-            else if (!FrameList.TryParse(text, out list, out string? error))
-            {
-                throw new UsageException("--frames: " + error);
-            }
-
-            // Every --set is read for its form, then the whole scene is validated once: the order of --set never matters.
-            var settings = new List<KeyValuePair<string, string>>();
-            var values = new ParameterValues();
-            var given = new Dictionary<Parameter, string>();
-            foreach (string pair in parse.GetValue(set) ?? [])
-            {
-                int equals = pair.IndexOf('=', StringComparison.Ordinal);
-                if (equals <= 0)
-                {
-                    throw new UsageException($"--set: expected key=value, not '{pair}'");
-                }
-
-                string key = pair[..equals].Trim(), value = pair[(equals + 1)..].Trim();
-                if (!ControlFile.IsLineText(pair))
-                {
-                    throw new UsageException($"--set {key}: a value cannot hold a line break or control character");
-                }
-
-                Parameter parameter = Parameters.ByKey(key) is { } p && (p.Use & ParameterUse.ControlFile) != 0
-                    ? p
-                    : throw new UsageException("--set: " + RenderJob.UnknownKey(key));
-                if (!given.TryAdd(parameter, pair))
-                {
-                    throw new UsageException($"--set {key}: given twice");
-                }
-
-                if (parameter.TryApply(values, value) is string error)
-                {
-                    throw new UsageException($"--set {key}: {error}");
-                }
-
-                settings.Add(new(key, value));
-            }
-
-            if (Parameters.Quality.TryApply(values, parse.GetValue(quality)!) is string qualityError)
-            {
-                throw new UsageException("--quality: " + qualityError);
-            }
-
-            values.Render = values.Render with { Width = parse.GetValue(width), Height = parse.GetValue(height) };
-            if (Parameters.Validate(values) is { } problem)
-            {
-                Parameter? named = problem.Related.Prepend(problem.Parameter).FirstOrDefault(given.ContainsKey);
-                string where = named is not null ? "--set " + named.Key
-                    : problem.Parameter == Parameters.Width || problem.Parameter == Parameters.Height ? "--width/--height"
-                    : problem.Parameter.Key;
-                throw new UsageException($"{where}: {problem.Message}");
-            }
-
-            string folderName = parse.GetValue(output)!;
-            if (!ControlFile.IsLineText(folderName) || folderName.Trim().Length == 0)
-            {
-                throw new UsageException("--output: a folder name without line breaks or control characters");
-            }
-
-            if (!parse.GetValue(allowOutside))
-            {
-                string controlFolder = file.DirectoryName ?? ".";
-                if (RenderJob.OutsideProblem(controlFolder, Path.GetFullPath(Path.Combine(controlFolder, folderName)), isFolder: true) is string outputProblem)
-                {
-                    throw new UsageException("--output: the output folder " + outputProblem);
-                }
-
-                foreach ((string key, string value) in settings.Where(kv => kv.Key == Parameters.SkyTexture.Key || kv.Key == Parameters.DiscTexture.Key))
-                {
-                    if (RenderJob.OutsideProblem(controlFolder, Path.GetFullPath(Path.Combine(controlFolder, value)), isFolder: false) is string textureProblem)
-                    {
-                        throw new UsageException($"--set {key}: {textureProblem}");
-                    }
-                }
-            }
-
-            string[] header = [name, folderName, string.Create(CultureInfo.InvariantCulture, $"{parse.GetValue(width)} {parse.GetValue(height)}"), rate.ToString("R", CultureInfo.InvariantCulture), values.Render.Quality.ToString()];
-
-            // The settings' fingerprint goes in as a setting of its own: a worker that finds the settings no longer
-            // match it knows they were edited by hand, not through control set.
-            string fingerprint = RenderJob.FingerprintOf(ControlFile.Create(header, settings, list), file.FullName);
-            ControlFile content = ControlFile.Create(header, settings.Append(new(RenderJob.FingerprintKey, fingerprint)), list);
-            try
-            {
-                // The file must read back as written and every frame must be one the workers can render.
-                RenderJob job = RenderJob.Compile(ControlFile.Parse(content.Format(), file.FullName), file.FullName, parse.GetValue(allowOutside));
-                job.ValidateFrames(list);
-                job.CheckInputs();
-            }
-            catch (ControlFileException e)
-            {
-                throw new UsageException(e.Message, e);
-            }
-
-            if (file.Exists)
-            {
-                throw new UsageException($"{file.FullName} exists already; remove it or choose another name");
-            }
-
-            OutputFiles.Check("CONTROL_FILE", file);
-
-            new ControlStore(file.FullName).Create(content);
-            parse.InvocationConfiguration.Output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{file.FullName}: {Words.Plural(list.Count, "frame")} of {scene.Name} at {rate} fps, {parse.GetValue(width)}x{parse.GetValue(height)} {values.Render.Quality}"));
-            return GravirayCli.ExitOk;
+            var request = new InitRequest(
+                parse.GetValue(control)!,
+                parse.GetValue(generator)!,
+                parse.GetValue(output)!,
+                parse.GetValue(width),
+                parse.GetValue(height),
+                parse.GetValue(fps),
+                parse.GetValue(quality)!,
+                parse.GetValue(frames),
+                parse.GetValue(set) ?? [],
+                parse.GetValue(allowOutside));
+            return InitFilm(request, parse.InvocationConfiguration.Output);
         });
         return command;
+    }
+
+    /// <summary>What <c>control init</c> was asked for, as its options gave it.</summary>
+    private sealed record InitRequest(FileInfo File, string Generator, string Output, int Width, int Height, double Fps, string Quality, string? Frames, string[] Settings, bool AllowOutside);
+
+    /// <summary>
+    /// <c>control init</c>'s stages: the options' own form, the frames of the path, then the file as it will be written,
+    /// compiled by <see cref="RenderJob.Compile"/> like any control file (so init refuses exactly what a worker would),
+    /// and written only if all of it holds.
+    /// </summary>
+    private static int InitFilm(InitRequest request, TextWriter output)
+    {
+        List<KeyValuePair<string, string>> settings = InitSettings(request);
+        ISceneGenerator scene = InitGenerator(request);
+        SortedSet<int> list = InitFrames(request, scene);
+        string[] header = [request.Generator, request.Output, string.Create(CultureInfo.InvariantCulture, $"{request.Width} {request.Height}"), request.Fps.ToString("R", CultureInfo.InvariantCulture), InitQuality(request)];
+
+        // The settings' fingerprint goes in as a setting of its own: a worker that finds the settings no longer
+        // match it knows they were edited by hand, not through control set.
+        string fingerprint = RenderJob.FingerprintOf(ControlFile.Create(header, settings, list), request.File.FullName);
+        ControlFile content = ControlFile.Create(header, settings.Append(new(RenderJob.FingerprintKey, fingerprint)), list);
+        RenderJob job = InitCompile(request, content);
+        job.ValidateFrames(list);
+        job.CheckInputs();
+
+        if (request.File.Exists)
+        {
+            throw new UsageException($"{request.File.FullName} exists already; remove it or choose another name");
+        }
+
+        OutputFiles.Check("CONTROL_FILE", request.File);
+        new ControlStore(request.File.FullName).Create(content);
+        output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{request.File.FullName}: {Words.Plural(list.Count, "frame")} of {scene.Name} at {request.Fps} fps, {request.Width}x{request.Height} {job.Render.Quality}"));
+        return GravirayCli.ExitOk;
+    }
+
+    /// <summary>The --set options as setting lines: each key=value, on one line, given once (what they mean is the compile's).</summary>
+    private static List<KeyValuePair<string, string>> InitSettings(InitRequest request)
+    {
+        var settings = new List<KeyValuePair<string, string>>();
+        var given = new HashSet<string>(StringComparer.Ordinal);
+        foreach (string pair in request.Settings)
+        {
+            int equals = pair.IndexOf('=', StringComparison.Ordinal);
+            if (equals <= 0)
+            {
+                throw new UsageException($"--set: expected key=value, not '{pair}'");
+            }
+
+            string key = pair[..equals].Trim(), value = pair[(equals + 1)..].Trim();
+            if (!ControlFile.IsLineText(pair))
+            {
+                throw new UsageException($"--set {key}: a value cannot hold a line break or control character");
+            }
+
+            if (!given.Add(key))
+            {
+                throw new UsageException($"--set {key}: given twice");
+            }
+
+            settings.Add(new(key, value));
+        }
+
+        if (!ControlFile.IsLineText(request.Output) || request.Output.Trim().Length == 0)
+        {
+            throw new UsageException("--output: a folder name without line breaks or control characters");
+        }
+
+        if (!(request.Fps > 0 && request.Fps <= 1000))
+        {
+            throw new UsageException("--fps: must be a number of frames per second above 0 and at most 1000");
+        }
+
+        return settings;
+    }
+
+    /// <summary>The quality as line 5 writes it (its canonical name, however the option spelled it).</summary>
+    private static string InitQuality(InitRequest request)
+    {
+        var values = new ParameterValues();
+        return Parameters.Quality.TryApply(values, request.Quality) is string error
+            ? throw new UsageException("--quality: " + error)
+            : values.Render.Quality.ToString();
+    }
+
+    /// <summary>Line 1, resolved once here for the path's length (the compile resolves it again, among the same).</summary>
+    private static ISceneGenerator InitGenerator(InitRequest request)
+    {
+        try
+        {
+            return GeneratorLine.Resolve(new ControlLine(1, request.Generator), request.File.FullName, request.File.DirectoryName ?? ".", request.AllowOutside);
+        }
+        catch (ControlFileException e)
+        {
+            throw new UsageException("--generator: " + (e.Detail ?? e.Message), e);
+        }
+    }
+
+    /// <summary>The frames: --frames, else the whole path (which must end).</summary>
+    private static SortedSet<int> InitFrames(InitRequest request, ISceneGenerator scene)
+    {
+        if (request.Frames is null)
+        {
+            int count = scene.FrameCount(request.Fps);
+            return count <= FrameList.MaxFrames
+                ? [.. Enumerable.Range(0, count)]
+                : throw new UsageException($"--frames: the {scene.Name} path has no end (or more than {FrameList.MaxFrames} frames); say which frames, for example --frames 0-249");
+        }
+
+        return FrameList.TryParse(request.Frames, out SortedSet<int> list, out string? error) ? list : throw new UsageException("--frames: " + error);
+    }
+
+    /// <summary>
+    /// The file as it will be written, read back and compiled: an error is the compile's, named by the option that gave
+    /// its line (the header's options, or the --set of a setting), since the file does not exist yet.
+    /// </summary>
+    private static RenderJob InitCompile(InitRequest request, ControlFile content)
+    {
+        ControlFile written = ControlFile.Parse(content.Format(), request.File.FullName);
+        try
+        {
+            return RenderJob.Compile(written, request.File.FullName, request.AllowOutside);
+        }
+        catch (ControlFileException e) when (e.Line > 0 && e.Detail is string detail)
+        {
+            string option = e.Line switch
+            {
+                1 => "--generator",
+                2 => "--output",
+                3 => "--width/--height",
+                4 => "--fps",
+                5 => "--quality",
+                _ => written.Settings.FirstOrDefault(s => s.Line == e.Line) is { Key: not null } setting ? "--set " + setting.Key : "--set",
+            };
+
+            // The compile names the key at fault in front ("discInner: ..."); the option names it already.
+            int colon = detail.IndexOf(": ", StringComparison.Ordinal);
+            if (colon > 0 && Parameters.ByKey(detail[..colon]) is not null)
+            {
+                detail = detail[(colon + 2)..];
+            }
+
+            throw new UsageException($"{option}: {detail}", e);
+        }
     }
 
     /// <summary>How many reads in a row <c>control status --watch</c> tries before it reports the file as bad.</summary>
     private const int WatchReadAttempts = 3;
 
-    private static Command Status()
+    private static Command Status(Terminal terminal)
     {
         Argument<FileInfo> control = ControlArgument();
         var json = new Option<bool>("--json") { Description = "One JSON object (counts, processing and failed frames, ETA) instead of text: for scripts and dashboards." };
@@ -284,10 +305,6 @@ public sealed class ControlCommand : Command
                     System.Threading.Thread.Sleep(TimeSpan.FromSeconds(retry));
                     continue;
                 }
-                catch (ControlFileException e)
-                {
-                    throw new UsageException(e.Message, e);
-                }
 
                 string? problem = null;
                 IReadOnlyList<BrokenFrame> broken = [];
@@ -314,7 +331,7 @@ public sealed class ControlCommand : Command
                 }
 
                 StatusReport report = StatusReport.Of(store, file, DateTimeOffset.UtcNow, problem, broken) with { Outdated = outdated, EditedByHand = edited };
-                if (every is not null && GravirayCli.Interactive && !parse.GetValue(json))
+                if (every is not null && terminal.Interactive && !parse.GetValue(json))
                 {
                     output.Write("\u001b[H\u001b[2J"); // redraw in place on a terminal
                 }
@@ -660,13 +677,6 @@ public sealed class ControlCommand : Command
 
     private static ControlFile Read(ControlStore store)
     {
-        try
-        {
-            return store.Read();
-        }
-        catch (ControlFileException e)
-        {
-            throw new UsageException(e.Message, e);
-        }
+        return store.Read();
     }
 }

@@ -15,10 +15,14 @@ namespace GraviRayTrace.Cli.Commands;
 /// </summary>
 public sealed class DemoCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>Creates the command.</summary>
-    public DemoCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public DemoCommand(Terminal? terminal = null)
         : base("demo", "Render the demo clip (controls/demo.control) from a fresh copy in a folder of its own, then its preview, contact sheet and (with ffmpeg) MP4.")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         Options.Add(OutputOption);
         Options.Add(TemplateOption);
         Options.Add(ThreadsOption);
@@ -86,13 +90,13 @@ public sealed class DemoCommand : Command
 
         // --wait: a demo killed earlier left frames processing; this one finishes them once their leases lapse, so
         // it always ends with the whole clip.
-        int code = GravirayCli.Run(["render", control, "--threads", threads, "--wait"], output, error);
+        int code = GravirayCli.Run(["render", control, "--threads", threads, "--wait"], output, error, _terminal);
         if (code != GravirayCli.ExitOk)
         {
             return code;
         }
 
-        code = GravirayCli.Run(["preview", control], output, error);
+        code = GravirayCli.Run(["preview", control], output, error, _terminal);
         if (code != GravirayCli.ExitOk)
         {
             return code;
@@ -104,7 +108,7 @@ public sealed class DemoCommand : Command
             return GravirayCli.ExitOk;
         }
 
-        return GravirayCli.Run(["video", control], output, error);
+        return GravirayCli.Run(["video", control], output, error, _terminal);
     }
 
     private static bool OnPath(string program) =>

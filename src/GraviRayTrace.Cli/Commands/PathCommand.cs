@@ -22,10 +22,14 @@ namespace GraviRayTrace.Cli.Commands;
 /// </summary>
 public sealed class PathCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>Creates the command.</summary>
-    public PathCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public PathCommand(Terminal? terminal = null)
         : base("path", "Chart a camera path and render a contact sheet of Low-quality frames along it, before rendering the film.")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         Arguments.Add(InputArgument);
         Options.Add(ChartOption);
         Options.Add(SheetOption);
@@ -106,7 +110,7 @@ public sealed class PathCommand : Command
         var shown = new List<int>();
         try
         {
-            LongTask.Run(output, string.Create(CultureInfo.InvariantCulture, $"{count} Low frames"), progress =>
+            LongTask.Run(_terminal, output, string.Create(CultureInfo.InvariantCulture, $"{count} Low frames"), progress =>
             {
                 for (int i = 0; i < count; i++)
                 {
@@ -118,7 +122,7 @@ public sealed class PathCommand : Command
                     images.Add(FrameImage.ToImage(image));
                     shown.Add(frame);
                     progress((i + 1.0) / count);
-                    if (!GravirayCli.Interactive)
+                    if (!_terminal.Interactive)
                     {
                         output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"frame {frame} ({i + 1} of {count}): r = {scene.ViewDistance:0.##}, {image.Report.Elapsed.TotalSeconds:F1} s"));
                     }
@@ -129,10 +133,6 @@ public sealed class PathCommand : Command
 
             using Image<Rgb24> contact = PreviewCommand.Sheet(images, columns);
             AtomicFile.Write(sheet.FullName, s => contact.SaveAsPng(s));
-        }
-        catch (TextureException e)
-        {
-            throw new UsageException(e.Message, e);
         }
         finally
         {
@@ -148,40 +148,33 @@ public sealed class PathCommand : Command
 
     private static (Func<int, (SceneDescription, RenderSettings)> FrameOf, int First, int Last, double Fps, string Title, FilmFiles Files) Open(FileInfo input, double fps, bool allowOutside)
     {
-        try
+        if (input.Extension.Equals(".json", StringComparison.OrdinalIgnoreCase))
         {
-            if (input.Extension.Equals(".json", StringComparison.OrdinalIgnoreCase))
+            var generator = new KeyframeSceneGenerator(SceneFile.Load(input.FullName));
+            var render = new RenderSettings(RenderSettings.DefaultWidth, RenderSettings.DefaultHeight, QualityMode.Low);
+            var baseScene = new SceneDescription();
+            int count = generator.FrameCount(fps);
+            (SceneDescription, RenderSettings) FrameOf(int frame)
             {
-                var generator = new KeyframeSceneGenerator(SceneFile.Load(input.FullName));
-                var render = new RenderSettings(RenderSettings.DefaultWidth, RenderSettings.DefaultHeight, QualityMode.Low);
-                var baseScene = new SceneDescription();
-                int count = generator.FrameCount(fps);
-                (SceneDescription, RenderSettings) FrameOf(int frame)
-                {
-                    SceneDescription scene = generator.Frame(baseScene, frame, fps);
-                    return Parameters.Validate(scene) is { } problem
-                        ? throw new UsageException(string.Create(CultureInfo.InvariantCulture, $"{input.FullName}: frame {frame}: {problem.Parameter.Key}: {problem.Message}"))
-                        : (scene, render);
-                }
-
-                return (FrameOf, 0, count - 1, fps, $"{input.Name}: {generator.File.Description ?? "keyframes"}", FilmFiles.OfInputs((input.FullName, "the scene file charted")));
+                SceneDescription scene = generator.Frame(baseScene, frame, fps);
+                return Parameters.Validate(scene) is { } problem
+                    ? throw new UsageException(string.Create(CultureInfo.InvariantCulture, $"{input.FullName}: frame {frame}: {problem.Parameter.Key}: {problem.Message}"))
+                    : (scene, render);
             }
 
-            var store = new ControlStore(input.FullName);
-            ControlFile file = store.Read();
-            RenderJob job = RenderJob.Compile(file, store.Path, allowOutside);
-            job.CheckInputs();
-            if (file.Frames.Count == 0)
-            {
-                throw new UsageException($"{store.Path}: lists no frames");
-            }
+            return (FrameOf, 0, count - 1, fps, $"{input.Name}: {generator.File.Description ?? "keyframes"}", FilmFiles.OfInputs((input.FullName, "the scene file charted")));
+        }
 
-            job.ValidateFrames([file.Frames.Keys.Min(), file.Frames.Keys.Max()]);
-            return (frame => job.Frame(frame), file.Frames.Keys.Min(), file.Frames.Keys.Max(), job.Fps, $"{input.Name}: {job.Generator.Name}", FilmFiles.Of(job, file));
-        }
-        catch (ControlFileException e)
+        var store = new ControlStore(input.FullName);
+        ControlFile file = store.Read();
+        RenderJob job = RenderJob.Compile(file, store.Path, allowOutside);
+        job.CheckInputs();
+        if (file.Frames.Count == 0)
         {
-            throw new UsageException(e.Message, e);
+            throw new UsageException($"{store.Path}: lists no frames");
         }
+
+        job.ValidateFrames([file.Frames.Keys.Min(), file.Frames.Keys.Max()]);
+        return (frame => job.Frame(frame), file.Frames.Keys.Min(), file.Frames.Keys.Max(), job.Fps, $"{input.Name}: {job.Generator.Name}", FilmFiles.Of(job, file));
     }
 }

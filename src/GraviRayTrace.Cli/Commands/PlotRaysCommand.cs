@@ -28,13 +28,13 @@ public sealed class PlotRaysCommand : Command
     }
 
     /// <summary>Gets --spin.</summary>
-    public Option<double> SpinOption { get; } = new(Parameters.Spin.Flag) { Description = Parameters.Spin.Help, DefaultValueFactory = _ => SceneDescription.DefaultSpin };
+    public Option<double> SpinOption { get; } = ParameterOptions.Number(Parameters.Spin, SceneDescription.DefaultSpin);
 
     /// <summary>Gets --distance.</summary>
-    public Option<double> DistanceOption { get; } = new(Parameters.Distance.Flag, [.. Parameters.Distance.Aliases]) { Description = Parameters.Distance.Help, DefaultValueFactory = _ => s_defaults.ViewDistance };
+    public Option<double> DistanceOption { get; } = ParameterOptions.Number(Parameters.Distance, s_defaults.ViewDistance, "Here where the fan starts.");
 
     /// <summary>Gets --inclination.</summary>
-    public Option<double> InclinationOption { get; } = new(Parameters.Inclination.Flag, [.. Parameters.Inclination.Aliases]) { Description = Parameters.Inclination.Help, DefaultValueFactory = _ => s_defaults.ViewInclination };
+    public Option<double> InclinationOption { get; } = ParameterOptions.Number(Parameters.Inclination, s_defaults.ViewInclination);
 
     /// <summary>Gets --rays.</summary>
     public Option<int> RaysOption { get; } = new("--rays") { Description = "Rays in the fan.", DefaultValueFactory = _ => 31 };
@@ -43,10 +43,10 @@ public sealed class PlotRaysCommand : Command
     public Option<double> BetaMaxOption { get; } = new("--beta-max") { Description = "The fan spans image-plane beta from -B to B (M), alpha = 0.", DefaultValueFactory = _ => 12.0 };
 
     /// <summary>Gets --disc-inner.</summary>
-    public Option<double?> DiscInnerOption { get; } = new("--disc-inner") { Description = "Disc inner radius (default: prograde ISCO)." };
+    public Option<double?> DiscInnerOption { get; } = ParameterOptions.OptionalNumber(Parameters.DiscInner, "the prograde ISCO");
 
     /// <summary>Gets --disc-outer.</summary>
-    public Option<double> DiscOuterOption { get; } = new(Parameters.DiscOuter.Flag) { Description = Parameters.DiscOuter.Help, DefaultValueFactory = _ => s_defaults.DiscOuter };
+    public Option<double> DiscOuterOption { get; } = ParameterOptions.Number(Parameters.DiscOuter, s_defaults.DiscOuter);
 
     /// <summary>Gets --no-disc.</summary>
     public Option<bool> NoDiscOption { get; } = new("--no-disc") { Description = "No disc: every ray escapes or falls in." };

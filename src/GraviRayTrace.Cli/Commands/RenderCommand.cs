@@ -22,13 +22,17 @@ namespace GraviRayTrace.Cli.Commands;
 /// </summary>
 public sealed class RenderCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>Exit code of a worker stopped by Ctrl+C or SIGTERM (its frame handed back).</summary>
     public const int ExitCancelled = 130;
 
     /// <summary>Creates the command.</summary>
-    public RenderCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public RenderCommand(Terminal? terminal = null)
         : base("render", "Render the frames of a control file as one of many workers (claims frames, renews their leases, writes PNGs).")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         Arguments.Add(ControlArgument);
         foreach (Option option in new Option[] { WorkerOption, LeaseOption, WaitOption, ExitWhenIdleOption, MaxFailuresOption, FramesOption, FrameIndexEnvOption, FrameNumberEnvOption, FrameTimeLimitOption, ThreadsOption, LockTimeoutOption, OwnerLockOption, AllowOutsideOption })
         {
@@ -80,10 +84,81 @@ public sealed class RenderCommand : Command
     /// <summary>Gets --lock-timeout.</summary>
     public Option<double> LockTimeoutOption { get; } = new("--lock-timeout") { Description = "Seconds to keep trying for the control file's lock before giving up.", DefaultValueFactory = _ => 60.0 };
 
+    /// <summary>What the options ask of this worker, every one checked before anything on disk is read.</summary>
+    private sealed record WorkerRequest(
+        FileInfo Control,
+        string Worker,
+        double Lease,
+        double LockTimeout,
+        int Threads,
+        SortedSet<int>? Frames,
+        int? Index,
+        bool Wait,
+        int MaxFailures,
+        double FrameTimeLimit,
+        bool AllowOutside,
+        bool OwnerLock);
+
+    /// <summary>The worker's stages: its options, the control file, the job and its inputs, the frames it may take, the run.</summary>
     private int Execute(ParseResult parse)
     {
+        WorkerRequest request = ReadOptions(parse);
         TextWriter output = parse.InvocationConfiguration.Output;
-        FileInfo control = parse.GetValue(ControlArgument)!;
+        TextWriter warnings = parse.InvocationConfiguration.Error;
+        IFaultHook faults = EnvironmentFaultHook.FromEnvironment();
+        var store = new ControlStore(request.Control.FullName)
+        {
+            LockTimeout = TimeSpan.FromSeconds(request.LockTimeout),
+            Faults = faults,
+            AlwaysOwnerFile = request.OwnerLock,
+            Holder = request.Worker,
+            Warning = message => warnings.WriteLine("warning: " + message),
+        };
+
+        using var cancel = new CancellationTokenSource();
+        using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);
+        using PosixSignalRegistration terminate = PosixSignalRegistration.Create(PosixSignal.SIGTERM, Stop);
+        void Stop(PosixSignalContext context)
+        {
+            context.Cancel = true; // hand the frame back before exiting, not die mid-write
+            cancel.Cancel();
+        }
+
+        try
+        {
+            RenderJob job = PrepareJob(store, request, warnings);
+            (ControlFile file, WorkerOptions options) = PlanFrames(store, job, request, parse.GetValue(FrameIndexEnvOption));
+
+            // Temporary files of workers killed mid-write, by holder and age (never a live worker's).
+            foreach (string stale in AtomicFile.RemoveStale(store.Folder).Concat(AtomicFile.RemoveStale(job.OutputFolder)))
+            {
+                output.WriteLine($"removed a killed worker's temporary file {stale}");
+            }
+
+            var processor = new FrameRenderProcessor(job, request.Threads, Textures.For, faults)
+            {
+                TimeLimit = request.FrameTimeLimit > 0 ? TimeSpan.FromSeconds(request.FrameTimeLimit) : AutomaticTimeLimit(file),
+            };
+            FrameWorker runner = Run(store, options, processor, output, cancel.Token);
+
+            // Stopped by a signal while it waited for other workers' frames: not done, and a scheduler must not read 0.
+            if (cancel.IsCancellationRequested)
+            {
+                return ExitCancelled;
+            }
+
+            // The film is not whole while frames are marked failed: say so to a scheduler too.
+            return runner.FailedCount > 0 ? GravirayCli.ExitFramesFailed : GravirayCli.ExitOk;
+        }
+        catch (OperationCanceledException)
+        {
+            return ExitCancelled;
+        }
+    }
+
+    /// <summary>The options, each checked for its own form (exit 2 naming it, nothing read or written yet).</summary>
+    private WorkerRequest ReadOptions(ParseResult parse)
+    {
         string worker = parse.GetValue(WorkerOption) ?? WorkerOptions.DefaultName();
         double lease = parse.GetValue(LeaseOption);
         if (WorkerOptions.CheckLease(lease) is string leaseError)
@@ -109,16 +184,7 @@ public sealed class RenderCommand : Command
         }
 
         (SortedSet<int>? frames, int? index) = Frames(parse);
-        IFaultHook faults = EnvironmentFaultHook.FromEnvironment();
-        TextWriter warnings = parse.InvocationConfiguration.Error;
-        var store = new ControlStore(control.FullName)
-        {
-            LockTimeout = TimeSpan.FromSeconds(lockTimeout),
-            Faults = faults,
-            AlwaysOwnerFile = parse.GetValue(OwnerLockOption),
-            Holder = worker,
-            Warning = message => warnings.WriteLine("warning: " + message),
-        };
+
         // By default a worker sees the film finished: it stays while others' frames are processing and takes over any
         // whose lease lapses (a crashed worker's). A scheduler's worker with its own frames renders them and exits.
         bool exitWhenIdle = parse.GetValue(ExitWhenIdleOption);
@@ -134,131 +200,103 @@ public sealed class RenderCommand : Command
             throw new UsageException("--max-failures: must be from 1 to 100");
         }
 
-
-        using var cancel = new CancellationTokenSource();
-        using PosixSignalRegistration interrupt = PosixSignalRegistration.Create(PosixSignal.SIGINT, Stop);
-        using PosixSignalRegistration terminate = PosixSignalRegistration.Create(PosixSignal.SIGTERM, Stop);
-        void Stop(PosixSignalContext context)
+        double limitSeconds = parse.GetValue(FrameTimeLimitOption);
+        if (!(limitSeconds >= 0 && limitSeconds <= 7 * 86400))
         {
-            context.Cancel = true; // hand the frame back before exiting, not die mid-write
-            cancel.Cancel();
+            throw new UsageException("--frame-time-limit: must be from 0 (automatic) to 604800 seconds");
         }
 
-        try
+        return new WorkerRequest(parse.GetValue(ControlArgument)!, worker, lease, lockTimeout, threads, frames, index, wait, maxFailures, limitSeconds, parse.GetValue(AllowOutsideOption), parse.GetValue(OwnerLockOption));
+    }
+
+    /// <summary>
+    /// The control file compiled once, and everything a frame will need checked before any claim: hand edits against
+    /// finished frames, memory, textures, the output folder, the clock.
+    /// </summary>
+    private static RenderJob PrepareJob(ControlStore store, WorkerRequest request, TextWriter warnings)
+    {
+        // Workers replace the control file: a link or a device there is refused before anything else happens.
+        if (FileKinds.OutputProblem(store.Path) is string notReplaceable)
         {
-            // Workers replace the control file: a link or a device there is refused before anything else happens.
-            if (FileKinds.OutputProblem(store.Path) is string notReplaceable)
-            {
-                throw new UsageException($"{store.Path} {notReplaceable}");
-            }
-
-            // The control file is compiled once; every frame this worker may render is checked before it claims any.
-            ControlFile atStart = store.Read();
-            RenderJob job = RenderJob.Compile(atStart, store.Path, parse.GetValue(AllowOutsideOption));
-
-            // Settings edited by hand since control init or control set wrote them are taken as they stand while no
-            // finished frame was made with others; otherwise the film would be a mix, and the worker says what to do.
-            if (RenderJob.DeclaredFingerprint(atStart) is string declared && declared != job.Fingerprint
-                && atStart.Frames.Values.Count(f => f.Status == FrameStatus.Finished && f.Version is string v && v != job.Fingerprint) is int made and > 0)
-            {
-                throw new UsageException($"{store.Path}: its settings or scene file were edited by hand since control set wrote them (fingerprint {declared}, now {job.Fingerprint}), and {Words.Plural(made, "finished frame")} {(made == 1 ? "was" : "were")} made with other settings: run graviray control set {store.Path} to accept the edit (and control reset --outdated to render those frames again), then start the workers");
-            }
-            if (job.Render.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
-            {
-                throw new UsageException($"{store.Path}:{job.SizeLine}: {memory}");
-            }
-
-            job.CheckInputs();
-            job.CheckOutputFolder();
-            if (ClockSkew.Warning(ClockSkew.Measure(store.Folder)) is string skew)
-            {
-                warnings.WriteLine("warning: " + skew);
-            }
-
-            ControlFile file = store.Read();
-            if (index is int n)
-            {
-                // The scheduler's index counts the file's frames in order, so frames 4400-4450:10 are indexes 0 to 5.
-                int[] listed = [.. file.Frames.Keys.Order()];
-                frames = n < listed.Length
-                    ? [listed[n]]
-                    : throw new UsageException(string.Create(CultureInfo.InvariantCulture, $"--frame-index-env: index {n} ({parse.GetValue(FrameIndexEnvOption)}) is past the last of the {listed.Length} frames {store.Path} lists (indexes 0 to {listed.Length - 1})"));
-            }
-
-            var options = new WorkerOptions(worker, TimeSpan.FromSeconds(lease), wait, frames, MaxFailures: maxFailures);
-            if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)
-            {
-                throw new UsageException($"--frames: not in {store.Path}: {string.Join(", ", missing.Take(20))}{(missing.Length > 20 ? $" and {missing.Length - 20} more" : string.Empty)}");
-            }
-
-            job.ValidateFrames(file.Frames.Keys.Where(f => frames is null || frames.Contains(f)));
-
-            // Textures are loaded before a claim: a bad texture stops this worker with nothing changed on disk.
-            Textures.For(job.BaseScene);
-
-            // Temporary files of workers killed mid-write, by holder and age (never a live worker's).
-            foreach (string stale in AtomicFile.RemoveStale(store.Folder).Concat(AtomicFile.RemoveStale(job.OutputFolder)))
-            {
-                output.WriteLine($"removed a killed worker's temporary file {stale}");
-            }
-            double limitSeconds = parse.GetValue(FrameTimeLimitOption);
-            if (!(limitSeconds >= 0 && limitSeconds <= 7 * 86400))
-            {
-                throw new UsageException("--frame-time-limit: must be from 0 (automatic) to 604800 seconds");
-            }
-
-            var processor = new FrameRenderProcessor(job, threads, Textures.For, faults)
-            {
-                TimeLimit = limitSeconds > 0 ? TimeSpan.FromSeconds(limitSeconds) : AutomaticTimeLimit(file),
-            };
-            FrameWorker? runner = null;
-            if (GravirayCli.Interactive)
-            {
-                IReadOnlyList<int> done = [];
-                AnsiConsole.Progress()
-                    .AutoClear(false)
-                    .Columns(new TaskDescriptionColumn(), new ProgressBarColumn(), new PercentageColumn(), new RemainingTimeColumn(), new SpinnerColumn())
-                    .Start(context =>
-                    {
-                        var log = new ProgressLog(context.AddTask("frames"));
-                        runner = new FrameWorker(store, options, log);
-                        done = runner.Run(processor, cancel.Token);
-                    });
-                AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{worker}: rendered {Words.Plural(done.Count, "frame")}"));
-            }
-            else
-            {
-                var log = new LineLog(output, worker);
-                runner = new FrameWorker(store, options, log);
-                IReadOnlyList<int> done = runner.Run(processor, cancel.Token);
-                log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {Words.Plural(done.Count, "frame")}"));
-            }
-
-            // Stopped by a signal while it waited for other workers' frames: not done, and a scheduler must not read 0.
-            if (cancel.IsCancellationRequested)
-            {
-                return ExitCancelled;
-            }
-
-            // The film is not whole while frames are marked failed: say so to a scheduler too.
-            return runner is { FailedCount: > 0 } ? GravirayCli.ExitFramesFailed : GravirayCli.ExitOk;
+            throw new UsageException($"{store.Path} {notReplaceable}");
         }
-        catch (OperationCanceledException)
+
+        ControlFile atStart = store.Read();
+        RenderJob job = RenderJob.Compile(atStart, store.Path, request.AllowOutside);
+
+        // Settings edited by hand since control init or control set wrote them are taken as they stand while no
+        // finished frame was made with others; otherwise the film would be a mix, and the worker says what to do.
+        if (RenderJob.DeclaredFingerprint(atStart) is string declared && declared != job.Fingerprint
+            && atStart.Frames.Values.Count(f => f.Status == FrameStatus.Finished && f.Version is string v && v != job.Fingerprint) is int made and > 0)
         {
-            return ExitCancelled;
+            throw new UsageException($"{store.Path}: its settings or scene file were edited by hand since control set wrote them (fingerprint {declared}, now {job.Fingerprint}), and {Words.Plural(made, "finished frame")} {(made == 1 ? "was" : "were")} made with other settings: run graviray control set {store.Path} to accept the edit (and control reset --outdated to render those frames again), then start the workers");
         }
-        catch (ControlFileException e)
+
+        if (job.Render.MemoryProblem(GC.GetGCMemoryInfo().TotalAvailableMemoryBytes) is string memory)
         {
-            throw new UsageException(e.Message, e);
+            throw new UsageException($"{store.Path}:{job.SizeLine}: {memory}");
         }
-        catch (TextureException e)
+
+        job.CheckInputs();
+        job.CheckOutputFolder();
+        if (ClockSkew.Warning(ClockSkew.Measure(store.Folder)) is string skew)
         {
-            throw new UsageException(e.Message, e);
+            warnings.WriteLine("warning: " + skew);
         }
-        catch (OutputFolderException e)
+
+        return job;
+    }
+
+    /// <summary>The frames this worker may take (a scheduler's index resolved against the file), each checked renderable, and the textures loaded.</summary>
+    private static (ControlFile File, WorkerOptions Options) PlanFrames(ControlStore store, RenderJob job, WorkerRequest request, string? indexVariable)
+    {
+        ControlFile file = store.Read();
+        SortedSet<int>? frames = request.Frames;
+        if (request.Index is int n)
         {
-            throw new UsageException(e.Message, e);
+            // The scheduler's index counts the file's frames in order, so frames 4400-4450:10 are indexes 0 to 5.
+            int[] listed = [.. file.Frames.Keys.Order()];
+            frames = n < listed.Length
+                ? [listed[n]]
+                : throw new UsageException(string.Create(CultureInfo.InvariantCulture, $"--frame-index-env: index {n} ({indexVariable}) is past the last of the {listed.Length} frames {store.Path} lists (indexes 0 to {listed.Length - 1})"));
         }
+
+        if (frames is not null && frames.Where(f => !file.Frames.ContainsKey(f)).ToArray() is { Length: > 0 } missing)
+        {
+            throw new UsageException($"--frames: not in {store.Path}: {string.Join(", ", missing.Take(20))}{(missing.Length > 20 ? $" and {missing.Length - 20} more" : string.Empty)}");
+        }
+
+        job.ValidateFrames(file.Frames.Keys.Where(f => frames is null || frames.Contains(f)));
+
+        // Textures are loaded before a claim: a bad texture stops this worker with nothing changed on disk.
+        Textures.For(job.BaseScene);
+        return (file, new WorkerOptions(request.Worker, TimeSpan.FromSeconds(request.Lease), request.Wait, frames, MaxFailures: request.MaxFailures));
+    }
+
+    /// <summary>The claim loop, with a live bar on a terminal or a log line a frame.</summary>
+    private FrameWorker Run(ControlStore store, WorkerOptions options, FrameRenderProcessor processor, TextWriter output, CancellationToken cancel)
+    {
+        if (!_terminal.Interactive)
+        {
+            var log = new LineLog(output, options.Name);
+            var runner = new FrameWorker(store, options, log);
+            IReadOnlyList<int> done = runner.Run(processor, cancel);
+            log.Info(string.Create(CultureInfo.InvariantCulture, $"rendered {Words.Plural(done.Count, "frame")}"));
+            return runner;
+        }
+
+        FrameWorker? live = null;
+        IReadOnlyList<int> rendered = [];
+        AnsiConsole.Progress()
+            .AutoClear(false)
+            .Columns(new TaskDescriptionColumn(), new ProgressBarColumn(), new PercentageColumn(), new RemainingTimeColumn(), new SpinnerColumn())
+            .Start(context =>
+            {
+                live = new FrameWorker(store, options, new ProgressLog(context.AddTask("frames")));
+                rendered = live.Run(processor, cancel);
+            });
+        AnsiConsole.WriteLine(string.Create(CultureInfo.InvariantCulture, $"{options.Name}: rendered {Words.Plural(rendered.Count, "frame")}"));
+        return live!;
     }
 
     /// <summary>20 times the median time of the film's finished frames, at least 2 minutes; an hour before there are three.</summary>

@@ -16,10 +16,14 @@ namespace GraviRayTrace.Cli.Commands;
 /// </summary>
 public sealed class StillCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>Creates the command.</summary>
-    public StillCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public StillCommand(Terminal? terminal = null)
         : base("still", "Render one frame of a scene to PNG (with no options: the default scene).")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         Options.Add(OutputOption);
         foreach (Option option in SceneOptions.All)
         {
@@ -251,7 +255,7 @@ public sealed class StillCommand : Command
         (Texture? sky, Texture? disc) = LoadTextures(scene);
         var renderer = new FrameRenderer(scene, settings, sky, disc);
         // The bar or lines go to standard error when the PNG goes to standard output.
-        Frame frame = LongTask.Run(toStandardOutput ? parse.InvocationConfiguration.Error : output, string.Create(CultureInfo.InvariantCulture, $"{settings.Width}x{settings.Height} {settings.Quality}"), progress => renderer.Render(progress, System.Threading.CancellationToken.None));
+        Frame frame = LongTask.Run(_terminal, toStandardOutput ? parse.InvocationConfiguration.Error : output, string.Create(CultureInfo.InvariantCulture, $"{settings.Width}x{settings.Height} {settings.Quality}"), progress => renderer.Render(progress, System.Threading.CancellationToken.None));
         string written;
         if (toStandardOutput)
         {
@@ -280,14 +284,7 @@ public sealed class StillCommand : Command
 
     private static (Texture? Sky, Texture? Disc) LoadTextures(SceneDescription scene)
     {
-        try
-        {
-            return Textures.For(scene);
-        }
-        catch (TextureException e)
-        {
-            throw new UsageException(e.Message, e);
-        }
+        return Textures.For(scene);
     }
 }
 

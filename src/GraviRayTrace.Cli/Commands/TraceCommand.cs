@@ -39,26 +39,17 @@ public sealed class TraceCommand : Command
         SetAction(Execute);
     }
 
+    // The scene's numbers come from the parameter table (flag, aliases, unit, range, help), with trace's own defaults;
+    // the ray's own (alpha, beta) are trace's alone.
+
     /// <summary>Gets --spin.</summary>
-    public Option<double> SpinOption { get; } = new("--spin")
-    {
-        Description = Parameters.Spin.Help + " [M; " + Parameters.Spin.Range + "]",
-        DefaultValueFactory = _ => SceneDescription.DefaultSpin,
-    };
+    public Option<double> SpinOption { get; } = ParameterOptions.Number(Parameters.Spin, SceneDescription.DefaultSpin);
 
     /// <summary>Gets --distance.</summary>
-    public Option<double> DistanceOption { get; } = new(Parameters.Distance.Flag, [.. Parameters.Distance.Aliases])
-    {
-        Description = "Boyer-Lindquist radius r0 of the observer, in M; must lie outside the horizon.",
-        DefaultValueFactory = _ => 1000.0,
-    };
+    public Option<double> DistanceOption { get; } = ParameterOptions.Number(Parameters.Distance, 1000, "Here the observer's r0, where the ray starts.");
 
     /// <summary>Gets --inclination.</summary>
-    public Option<double> InclinationOption { get; } = new(Parameters.Inclination.Flag, [.. Parameters.Inclination.Aliases])
-    {
-        Description = "Polar angle theta0 of the observer from the spin axis, in degrees, 0 to 180 (90 is edge-on).",
-        DefaultValueFactory = _ => 80.0,
-    };
+    public Option<double> InclinationOption { get; } = ParameterOptions.Number(Parameters.Inclination, 80, "Here the observer's theta0.");
 
     /// <summary>Gets --alpha.</summary>
     public Option<double?> AlphaOption { get; } = new("--alpha")
@@ -73,30 +64,20 @@ public sealed class TraceCommand : Command
     };
 
     /// <summary>Gets --disc-inner.</summary>
-    public Option<double?> DiscInnerOption { get; } = new("--disc-inner")
-    {
-        Description = "Inner radius of the thin equatorial disc, in M (default: the prograde ISCO of |a|). Alone, it makes a disc with no outer edge.",
-    };
+    public Option<double?> DiscInnerOption { get; } = ParameterOptions.OptionalNumber(Parameters.DiscInner, "the prograde ISCO of |a| when there is a disc", "Alone, it makes a disc with no outer edge.");
 
     /// <summary>Gets --disc-outer.</summary>
-    public Option<double?> DiscOuterOption { get; } = new("--disc-outer")
-    {
-        Description = "Outer radius of the thin equatorial disc, in M. Without --disc-inner or --disc-outer there is no disc.",
-    };
+    public Option<double?> DiscOuterOption { get; } = ParameterOptions.OptionalNumber(Parameters.DiscOuter, "no disc", "Without --disc-inner or --disc-outer there is no disc.");
 
     /// <summary>Gets --tolerance.</summary>
-    public Option<double> ToleranceOption { get; } = new("--tolerance")
-    {
-        Description = "Absolute and relative tolerance of the Cash-Karp step control, 1e-14 to 1e-2. A batch line's own tolerance wins.",
-        DefaultValueFactory = _ => TraceSettings.DefaultTolerance,
-    };
+    public Option<double> ToleranceOption { get; } = ParameterOptions.Number(
+        Parameters.Tolerance,
+        TraceSettings.DefaultTolerance,
+        help: "Absolute and relative tolerance of the Cash-Karp step control. A batch line's own tolerance wins.",
+        range: FormattableString.Invariant($"{TraceSettings.MinTolerance:R} to {TraceSettings.MaxTolerance:R}"));
 
     /// <summary>Gets --max-steps.</summary>
-    public Option<int> MaxStepsOption { get; } = new("--max-steps")
-    {
-        Description = "Step budget per ray; a ray that needs more ends as 'undetermined'.",
-        DefaultValueFactory = _ => TraceSettings.DefaultMaxSteps,
-    };
+    public Option<int> MaxStepsOption { get; } = ParameterOptions.Whole(Parameters.MaxSteps, TraceSettings.DefaultMaxSteps, "Step budget per ray; a ray that needs more ends as 'undetermined'.");
 
     /// <summary>Gets --input.</summary>
     public Option<FileInfo?> InputOption { get; } = new("--input")

@@ -20,13 +20,17 @@ namespace GraviRayTrace.Cli.Commands;
 /// </summary>
 public sealed class VideoCommand : Command
 {
+    private readonly Terminal _terminal;
+
     /// <summary>What to install when ffmpeg is missing.</summary>
     public const string InstallHint = "install ffmpeg (Debian/Ubuntu: apt-get install ffmpeg; Windows: winget install Gyan.FFmpeg, or ffmpeg.exe from ffmpeg.org on PATH; macOS: brew install ffmpeg) or give --ffmpeg PATH";
 
     /// <summary>Creates the command.</summary>
-    public VideoCommand()
+    /// <param name="terminal">Where the command's output goes (a terminal: live progress).</param>
+    public VideoCommand(Terminal? terminal = null)
         : base("video", "Assemble a control file's finished frames into an H.264 MP4 (yuv420p) through ffmpeg, at its frame rate.")
     {
+        _terminal = terminal ?? Terminal.Redirected;
         Arguments.Add(ControlArgument);
         Options.Add(OutputOption);
         Options.Add(AllowGapsOption);
@@ -64,17 +68,10 @@ public sealed class VideoCommand : Command
     /// <returns>The job, its files and its frames.</returns>
     internal static (RenderJob Job, FilmFiles Files, FilmFrames Frames) Film(FileInfo control, bool allowOutside)
     {
-        try
-        {
-            var store = new ControlStore(control.FullName);
-            ControlFile file = store.Read();
-            RenderJob job = RenderJob.Compile(file, store.Path, allowOutside);
-            return (job, FilmFiles.Of(job, file), FilmFrames.Of(job, file));
-        }
-        catch (ControlFileException e)
-        {
-            throw new UsageException(e.Message, e);
-        }
+        var store = new ControlStore(control.FullName);
+        ControlFile file = store.Read();
+        RenderJob job = RenderJob.Compile(file, store.Path, allowOutside);
+        return (job, FilmFiles.Of(job, file), FilmFrames.Of(job, file));
     }
 
     /// <summary>
@@ -132,7 +129,7 @@ public sealed class VideoCommand : Command
         double fps = fpsGiven ?? job.Fps;
         string ffmpeg = parse.GetValue(FfmpegOption)!;
         TextWriter output = parse.InvocationConfiguration.Output;
-        var encoder = new Encoder(ffmpeg, fps, crf, job.Render.Width, job.Render.Height, allowGaps, EnvironmentFaultHook.FromEnvironment());
+        var encoder = new Encoder(_terminal, ffmpeg, fps, crf, job.Render.Width, job.Render.Height, allowGaps, EnvironmentFaultHook.FromEnvironment());
         AtomicFile.WriteVia(target.FullName, temp => encoder.Encode(frames.Present, temp, output));
 
         var left = new System.Collections.Generic.List<string>();
@@ -156,7 +153,7 @@ public sealed class VideoCommand : Command
     /// PNG ffmpeg could not decode would otherwise be dropped without a word and move every later frame earlier.
     /// Then checks what ffmpeg wrote (its frame count, from the MP4's own index) before the caller renames it.
     /// </summary>
-    private sealed class Encoder(string ffmpeg, double fps, int crf, int width, int height, bool allowGaps, IFaultHook faults)
+    private sealed class Encoder(Terminal terminal, string ffmpeg, double fps, int crf, int width, int height, bool allowGaps, IFaultHook faults)
     {
         /// <summary>Gets the frames ffmpeg was given.</summary>
         public int Encoded { get; private set; }
@@ -171,7 +168,7 @@ public sealed class VideoCommand : Command
             bool fed = false;
             try
             {
-                Encoded = LongTask.Run(output, $"encoding {Words.Plural(frames.Count, "frame")}", progress => Feed(process, frames, progress));
+                Encoded = LongTask.Run(terminal, output, $"encoding {Words.Plural(frames.Count, "frame")}", progress => Feed(process, frames, progress));
                 fed = true;
                 process.WaitForExit();
             }

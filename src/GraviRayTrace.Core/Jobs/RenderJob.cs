@@ -225,7 +225,7 @@ public sealed class RenderJob
         IReadOnlyCollection<string> pathKeys;
         try
         {
-            pathKeys = generator.PathKeys ?? throw new ControlFileException($"{path}:{generatorLine.Line}: the scene generator {generator.Name} gives no PathKeys (null); it must list the keys its path sets, or none");
+            pathKeys = generator.PathKeys ?? throw ControlFileException.At(path, generatorLine.Line, $"the scene generator {generator.Name} gives no PathKeys (null); it must list the keys its path sets, or none");
         }
         catch (Exception e) when (e is not ControlFileException and not OutOfMemoryException)
         {

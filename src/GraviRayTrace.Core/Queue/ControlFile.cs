@@ -110,12 +110,25 @@ public sealed class ControlFileException : Exception
     {
     }
 
+    private ControlFileException(string message, int line, string detail)
+        : base(message)
+    {
+        Line = line;
+        Detail = detail;
+    }
+
+    /// <summary>Gets the 1-based line at fault (0: the file as a whole, or not known).</summary>
+    public int Line { get; }
+
+    /// <summary>Gets what is wrong on <see cref="Line"/>, without the file and line in front (for a caller that names the option instead).</summary>
+    public string? Detail { get; }
+
     /// <summary>Creates the exception for a line.</summary>
     /// <param name="path">The file.</param>
     /// <param name="line">1-based line number.</param>
     /// <param name="message">What was expected.</param>
     /// <returns>The exception.</returns>
-    public static ControlFileException At(string path, int line, string message) => new($"{path}:{line}: {message}");
+    public static ControlFileException At(string path, int line, string message) => new($"{path}:{line}: {message}", line, message);
 }
 
 /// <summary>A line of a control file that the queue carries but does not interpret.</summary>
