@@ -34,14 +34,63 @@ public sealed class ParameterOptions
         Defaults = defaults ?? new ParameterValues();
         foreach (Parameter p in parameters)
         {
-            string description = string.Create(CultureInfo.InvariantCulture,
-                $"{p.Help} [{(p.Unit.Length > 0 ? p.Unit + "; " : string.Empty)}{p.Range}; default: {p.Format(Defaults)}]");
+            string description = Describe(p, p.Format(Defaults), null, null, null);
             Option option = p.IsSwitch
                 ? new Option<bool>(p.Flag, [.. p.Aliases]) { Description = description }
                 : new Option<string?>(p.Flag, [.. p.Aliases]) { Description = description, HelpName = p.ValueName };
             _options.Add((p, option));
         }
     }
+
+    /// <summary>
+    /// The option of one parameter for a command that reads the number itself (<c>trace</c>, <c>plot-rays</c>): the
+    /// table's flag, aliases, unit, range and help, with the command's own default and, where it differs there, what
+    /// the number means in that command.
+    /// </summary>
+    /// <param name="parameter">The parameter.</param>
+    /// <param name="defaultValue">The command's default.</param>
+    /// <param name="context">A sentence on what it means in this command (appended to the table's help), or null.</param>
+    /// <param name="help">The command's own sentence instead of the table's (where the table's speaks of pictures), or null.</param>
+    /// <param name="range">The range instead of the table's (where the command takes fewer forms: a number, not auto), or null.</param>
+    /// <returns>A new option.</returns>
+    public static Option<double> Number(Parameter parameter, double defaultValue, string? context = null, string? help = null, string? range = null) =>
+        new(parameter.Flag, [.. parameter.Aliases])
+        {
+            Description = Describe(parameter, null, context, help, range),
+            DefaultValueFactory = _ => defaultValue,
+            HelpName = parameter.ValueName,
+        };
+
+    /// <summary><see cref="Number"/> for a parameter the command may leave out (its default in words).</summary>
+    /// <param name="parameter">The parameter.</param>
+    /// <param name="defaultText">What leaving it out means.</param>
+    /// <param name="context">A sentence on what it means in this command, or null.</param>
+    /// <returns>A new option.</returns>
+    public static Option<double?> OptionalNumber(Parameter parameter, string defaultText, string? context = null) =>
+        new(parameter.Flag, [.. parameter.Aliases])
+        {
+            Description = Describe(parameter, defaultText, context, null, null),
+            HelpName = parameter.ValueName,
+        };
+
+    /// <summary><see cref="Number"/> for a whole number.</summary>
+    /// <param name="parameter">The parameter.</param>
+    /// <param name="defaultValue">The command's default.</param>
+    /// <param name="help">The command's own sentence instead of the table's, or null.</param>
+    /// <returns>A new option.</returns>
+    public static Option<int> Whole(Parameter parameter, int defaultValue, string? help = null) =>
+        new(parameter.Flag, [.. parameter.Aliases])
+        {
+            Description = Describe(parameter, null, null, help, null),
+            DefaultValueFactory = _ => defaultValue,
+            HelpName = parameter.ValueName,
+        };
+
+    // The help, the unit and range, and the default where System.CommandLine does not show one (an option without a
+    // default value of its own: null here when it has one).
+    private static string Describe(Parameter p, string? defaultText, string? context, string? help, string? range) =>
+        string.Create(CultureInfo.InvariantCulture,
+            $"{help ?? p.Help}{(context is null ? string.Empty : " " + context)} [{(p.Unit.Length > 0 ? p.Unit + "; " : string.Empty)}{range ?? p.Range}{(defaultText is null ? string.Empty : "; default: " + defaultText)}]");
 
     /// <summary>Gets the defaults the options start from.</summary>
     public ParameterValues Defaults { get; }
