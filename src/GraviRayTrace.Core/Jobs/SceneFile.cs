@@ -43,12 +43,8 @@ public sealed class SceneFile
     /// <summary>The most a scene file may hold (1 MiB): thousands of keyframes.</summary>
     public const int MaxBytes = 1 << 20;
 
-    private static readonly Parameter[] s_keys =
-    [
-        Parameters.Distance, Parameters.Inclination, Parameters.ViewAngle, Parameters.CameraTilt, Parameters.CameraYaw,
-        Parameters.CameraAperture, Parameters.FieldOfView, Parameters.Framing, Parameters.Spin, Parameters.DiscInner,
-        Parameters.DiscOuter, Parameters.CounterRotating, Parameters.EffectList, Parameters.DiscTemperature, Parameters.Tolerance,
-    ];
+    // The parameter table's scene-file keys (ParameterUse.SceneFile), in its order.
+    private static readonly Parameter[] s_keys = [.. Parameters.All.Where(p => (p.Use & ParameterUse.SceneFile) != 0)];
 
     private readonly List<Channel> _channels;
 

@@ -24,6 +24,9 @@ public enum ParameterUse
 
     /// <summary>Set for each frame by a camera path: a control file's generator decides it, not a setting.</summary>
     Path = 4,
+
+    /// <summary>As a key of a scene file's keyframes (<c>Keyframes FILE.json</c>): what a frame may change.</summary>
+    SceneFile = 8,
 }
 
 /// <summary>The scene and render settings that parameters are read into; starts at the defaults.</summary>
@@ -222,37 +225,37 @@ public static class Parameters
 
     /// <summary>Gets the camera's radius.</summary>
     public static Parameter<double> Distance { get; } = Number(
-        "distance", "--distance", "M", "outside the horizon, at most 1e12", "The camera's Boyer-Lindquist radius r (2015: ViewDistance).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
+        "distance", "--distance", "M", "outside the horizon, at most 1e12", "The camera's Boyer-Lindquist radius r (2015: ViewDistance).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path,
         v => v.Scene.ViewDistance, (v, x) => v.Scene = v.Scene with { ViewDistance = x }, x => x > 0 ? null : "must be a finite radius > 0", "--view-distance");
 
     /// <summary>Gets the camera's polar angle.</summary>
     public static Parameter<double> Inclination { get; } = Number(
-        "inclination", "--inclination", "degrees", "0 to 180", "The camera's polar angle from the spin axis; 90 is edge-on (2015: ViewInclination).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
+        "inclination", "--inclination", "degrees", "0 to 180", "The camera's polar angle from the spin axis; 90 is edge-on (2015: ViewInclination).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path,
         v => v.Scene.ViewInclination, (v, x) => v.Scene = v.Scene with { ViewInclination = x }, RayRequest.CheckInclination, "--view-inclination");
 
     /// <summary>Gets the camera's azimuth.</summary>
     public static Parameter<double> ViewAngle { get; } = Number(
-        "viewAngle", "--view-angle", "degrees", "-1e6 to 1e6", "The camera's azimuth (2015: ViewAngle).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
+        "viewAngle", "--view-angle", "degrees", "-1e6 to 1e6", "The camera's azimuth (2015: ViewAngle).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path,
         v => v.Scene.ViewAngle, (v, x) => v.Scene = v.Scene with { ViewAngle = x }, CheckAngle);
 
     /// <summary>Gets the camera's roll.</summary>
     public static Parameter<double> CameraTilt { get; } = Number(
-        "cameraTilt", "--camera-tilt", "degrees", "-1e6 to 1e6", "Roll of the camera about its line of sight (2015: CameraTilt).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
+        "cameraTilt", "--camera-tilt", "degrees", "-1e6 to 1e6", "Roll of the camera about its line of sight (2015: CameraTilt).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path,
         v => v.Scene.CameraTilt, (v, x) => v.Scene = v.Scene with { CameraTilt = x }, CheckAngle);
 
     /// <summary>Gets the camera's sideways look.</summary>
     public static Parameter<double> CameraYaw { get; } = Number(
-        "cameraYaw", "--camera-yaw", "image widths", "-10 to 10", "Look sideways, in fractions of the image width (2015: CameraYaw).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
+        "cameraYaw", "--camera-yaw", "image widths", "-10 to 10", "Look sideways, in fractions of the image width (2015: CameraYaw).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path,
         v => v.Scene.CameraYaw, (v, x) => v.Scene = v.Scene with { CameraYaw = x }, x => Math.Abs(x) <= 10 ? null : "must be a number of image widths in [-10, 10]");
 
     /// <summary>Gets the 2015 inverse zoom.</summary>
     public static Parameter<double> CameraAperture { get; } = Number(
-        "cameraAperture", "--camera-aperture", "", "> 0, field below 180 degrees", "Inverse zoom of the 2015 framing: horizontal half-angle 0.02 * distance / aperture radians. Used when --fov is 0.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path,
+        "cameraAperture", "--camera-aperture", "", "> 0, field below 180 degrees", "Inverse zoom of the 2015 framing: horizontal half-angle 0.02 * distance / aperture radians. Used when --fov is 0.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path,
         v => v.Scene.CameraAperture, (v, x) => v.Scene = v.Scene with { CameraAperture = x }, x => x > 0 ? null : "must be > 0");
 
     /// <summary>Gets the field of view.</summary>
     public static Parameter<double?> FieldOfView { get; } = new(
-        "fov", "--fov", "degrees", "0 (use the aperture), or above 0 and below 180", "Horizontal field of view; 0 uses the 2015 framing of --camera-aperture.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.Path, "DEGREES",
+        "fov", "--fov", "degrees", "0 (use the aperture), or above 0 and below 180", "Horizontal field of view; 0 uses the 2015 framing of --camera-aperture.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile | ParameterUse.Path, "DEGREES",
         v => v.Scene.FieldOfView, (v, x) => v.Scene = v.Scene with { FieldOfView = x },
         t => ParseNumber(t) is (double x, null) ? (x == 0 ? null : x, null) : (null, NumberError(t)),
         x => FormatNumber(x ?? 0),
@@ -260,7 +263,7 @@ public static class Parameters
 
     /// <summary>Gets the aperture framing: the angle (ours) or its tangent (2015).</summary>
     public static Parameter<ApertureFraming> Framing { get; } = new(
-        "framing", "--framing", "", "angle or 2015", "How --camera-aperture frames: 'angle' puts 0.02 * distance / aperture radians at the image edge; '2015' makes that the tangent of the angle, as the 2015 program did (a 3-6 % narrower field along its path).", ParameterUse.Still | ParameterUse.ControlFile, "FRAMING",
+        "framing", "--framing", "", "angle or 2015", "How --camera-aperture frames: 'angle' puts 0.02 * distance / aperture radians at the image edge; '2015' makes that the tangent of the angle, as the 2015 program did (a 3-6 % narrower field along its path).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile, "FRAMING",
         v => v.Scene.Framing2015 ? ApertureFraming.Tangent2015 : ApertureFraming.Angle, (v, x) => v.Scene = v.Scene with { Framing2015 = x == ApertureFraming.Tangent2015 },
         t => t.Equals("2015", StringComparison.Ordinal) ? (ApertureFraming.Tangent2015, null) : t.Equals("angle", StringComparison.OrdinalIgnoreCase) ? (ApertureFraming.Angle, null) : (ApertureFraming.Angle, $"expected angle or 2015, not '{t}'"),
         x => x == ApertureFraming.Tangent2015 ? "2015" : "angle",
@@ -281,12 +284,12 @@ public static class Parameters
 
     /// <summary>Gets the spin.</summary>
     public static Parameter<double> Spin { get; } = Number(
-        "spin", "--spin", "M", "-1 < a < 1", "Spin a of the hole; negative: it turns toward -phi.", ParameterUse.Still | ParameterUse.ControlFile,
+        "spin", "--spin", "M", "-1 < a < 1", "Spin a of the hole; negative: it turns toward -phi.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile,
         v => v.Scene.Spin, (v, x) => v.Scene = v.Scene with { Spin = x }, Kerr.ValidateSpin);
 
     /// <summary>Gets the disc's inner radius.</summary>
     public static Parameter<double?> DiscInner { get; } = new(
-        "discInner", "--disc-inner", "M", ">= 0, below the outer radius", "Disc inner radius (default: the ISCO of the disc's sense of rotation).", ParameterUse.Still | ParameterUse.ControlFile, "RADIUS",
+        "discInner", "--disc-inner", "M", ">= 0, below the outer radius", "Disc inner radius (default: the ISCO of the disc's sense of rotation).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile, "RADIUS",
         v => v.Scene.DiscInner, (v, x) => v.Scene = v.Scene with { DiscInner = x },
         t => ParseNumber(t) is (double x, null) ? (x, null) : (null, NumberError(t)),
         x => x is double r ? FormatNumber(r) : "ISCO",
@@ -294,12 +297,12 @@ public static class Parameters
 
     /// <summary>Gets the disc's outer radius.</summary>
     public static Parameter<double> DiscOuter { get; } = Number(
-        "discOuter", "--disc-outer", "M", ">= 0, at most 1e12", "Disc outer radius.", ParameterUse.Still | ParameterUse.ControlFile,
+        "discOuter", "--disc-outer", "M", ">= 0, at most 1e12", "Disc outer radius.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile,
         v => v.Scene.DiscOuter, (v, x) => v.Scene = v.Scene with { DiscOuter = x }, x => x >= 0 && x <= RayRequest.MaxDistance ? null : "must be a finite radius from 0 to 1e12");
 
     /// <summary>Gets the disc's sense of rotation.</summary>
     public static Parameter<bool> CounterRotating { get; } = new(
-        "counterRotating", "--counter-rotating", "", "true or false", "The disc orbits against the hole's rotation (its default inner edge is then the retrograde ISCO).", ParameterUse.Still | ParameterUse.ControlFile, "BOOL",
+        "counterRotating", "--counter-rotating", "", "true or false", "The disc orbits against the hole's rotation (its default inner edge is then the retrograde ISCO).", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile, "BOOL",
         v => v.Scene.CounterRotatingDisc, (v, x) => v.Scene = v.Scene with { CounterRotatingDisc = x },
         t => bool.TryParse(t, out bool b) ? (b, null) : (false, $"expected true or false, not '{t}'"),
         x => x ? "true" : "false",
@@ -307,7 +310,7 @@ public static class Parameters
 
     /// <summary>Gets the effects.</summary>
     public static Parameter<Effects> EffectList { get; } = new(
-        "effects", "--effects", "", string.Join(", ", EffectNames.Names) + " or none", "Comma-separated effects; effects that are off cost nothing.", ParameterUse.Still | ParameterUse.ControlFile, "LIST",
+        "effects", "--effects", "", string.Join(", ", EffectNames.Names) + " or none", "Comma-separated effects; effects that are off cost nothing.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile, "LIST",
         v => v.Scene.Effects, (v, x) => v.Scene = v.Scene with { Effects = x },
         t => EffectNames.TryParse(t, out Effects e, out string? error) ? (e, null) : (Effects.None, error),
         EffectNames.Format,
@@ -315,7 +318,7 @@ public static class Parameters
 
     /// <summary>Gets the blackbody disc's temperature.</summary>
     public static Parameter<double> DiscTemperature { get; } = Number(
-        "discTemperature", "--disc-temperature", "K", "500 to 1e6", "Blackbody style: temperature of the disc's hottest ring.", ParameterUse.Still | ParameterUse.ControlFile,
+        "discTemperature", "--disc-temperature", "K", "500 to 1e6", "Blackbody style: temperature of the disc's hottest ring.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile,
         v => v.Scene.DiscTemperature, (v, x) => v.Scene = v.Scene with { DiscTemperature = x }, x => x >= 500 && x <= 1e6 ? null : "must be in [500, 1e6] kelvin");
 
     /// <summary>Gets the sky texture.</summary>
@@ -330,7 +333,7 @@ public static class Parameters
 
     /// <summary>Gets the integrator tolerance.</summary>
     public static Parameter<double?> Tolerance { get; } = new(
-        "tolerance", "--tolerance", "", FormattableString.Invariant($"auto, or {TraceSettings.MinTolerance:R} to {TraceSettings.MaxTolerance:R}"), "Absolute and relative tolerance of the Cash-Karp step control; auto (the default) takes it from the frame's pixel size, so that no ray lands more than a tenth of a pixel from where it should.", ParameterUse.Still | ParameterUse.ControlFile, "NUMBER",
+        "tolerance", "--tolerance", "", FormattableString.Invariant($"auto, or {TraceSettings.MinTolerance:R} to {TraceSettings.MaxTolerance:R}"), "Absolute and relative tolerance of the Cash-Karp step control; auto (the default) takes it from the frame's pixel size, so that no ray lands more than a tenth of a pixel from where it should.", ParameterUse.Still | ParameterUse.ControlFile | ParameterUse.SceneFile, "NUMBER",
         v => v.Scene.Tolerance, (v, x) => v.Scene = v.Scene with { Tolerance = x },
         t => t.Equals("auto", StringComparison.OrdinalIgnoreCase) ? (null, null) : ParseNumber(t) is (double x, null) ? (x, null) : (null, NumberError(t)),
         x => x is double t ? FormatNumber(t) : "auto",

@@ -19,6 +19,17 @@ public sealed class SceneSchemaTests
     }
 
     [Fact]
+    public void TheKeyListsAreTheParameterTables()
+    {
+        // The scene-file keys are the table's ParameterUse.SceneFile entries; the camera keys a generator's path sets
+        // by default (Scenes cannot read the table, which lies above it) are its ParameterUse.Path entries.
+        Assert.Equal(
+            GraviRayTrace.Rendering.Parameters.All.Where(p => (p.Use & GraviRayTrace.Rendering.ParameterUse.Path) != 0).Select(p => p.Key).Order(),
+            GraviRayTrace.Scenes.SceneGenerators.CameraKeys.Order());
+        Assert.Equal(["distance", "inclination", "viewAngle", "cameraTilt", "cameraYaw", "cameraAperture", "fov", "framing", "spin", "discInner", "discOuter", "counterRotating", "effects", "discTemperature", "tolerance"], SceneFile.Keys.Select(p => p.Key));
+    }
+
+    [Fact]
     public void EveryKeyAKeyframeMayGiveIsInTheSchemaAndNoOther()
     {
         using var schema = JsonDocument.Parse(SceneSchema.Text());
