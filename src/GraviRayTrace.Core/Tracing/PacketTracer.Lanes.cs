@@ -120,10 +120,7 @@ internal partial struct PacketTracer<TLanes>
 
         new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(lane.Trial, ref f);
         lane.Evaluations++;
-        int x = coordinate.Coordinate, p = coordinate.Momentum;
-        double delta = -(lane.Trial[x] - target) / lane.Trial[p];
-        t = lane.HTaken + delta;
-        if (!RayTracer.EulerFinish(y0, f0, lane.Trial, f, p, lane.HTaken, delta, tolerance, out KerrState located))
+        if (!RayTracer.AimedEventAt(y0, f0, lane.Trial, f, coordinate, target, lane.HTaken, tolerance, out t, out KerrState located))
         {
             return false;
         }

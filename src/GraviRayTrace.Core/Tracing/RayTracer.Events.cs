@@ -141,16 +141,37 @@ public static partial class RayTracer
         // its own last step in the proposal.
         KerrState derivative = default;
         integrator.EvaluateAt(trial, ref derivative);
-        int x = coordinate.Coordinate, p = coordinate.Momentum;
-        double delta = -(trial[x] - target) / trial[p];
-        t = hTaken + delta;
-        if (EulerFinish(integrator.State, integrator.Derivative, trial, derivative, p, hTaken, delta, tolerance, out KerrState located))
+        if (AimedEventAt(integrator.State, integrator.Derivative, trial, derivative, coordinate, target, hTaken, tolerance, out t, out KerrState located))
         {
             integrator.Propose(located);
             return true;
         }
 
         return false;
+    }
+
+    /// <summary>
+    /// <see cref="AimedEvent"/>'s arithmetic on the numbers themselves (the scalar tracer's integrator or a packet lane):
+    /// Newton's correction δ = -(g - target) / g' at the trial's end, taken as one Euler step where
+    /// <see cref="EulerFinish"/> finds it close enough.
+    /// </summary>
+    /// <param name="y0">The committed state.</param>
+    /// <param name="f0">f there.</param>
+    /// <param name="trial">The trial's end.</param>
+    /// <param name="fTrial">f there.</param>
+    /// <param name="coordinate">The event's coordinate and momentum.</param>
+    /// <param name="target">The coordinate's value at the event.</param>
+    /// <param name="hTaken">The trial step.</param>
+    /// <param name="tolerance">The ray's tolerance.</param>
+    /// <param name="t">The event's step length.</param>
+    /// <param name="located">The event's state, when it returns true.</param>
+    /// <returns>Whether the Euler step is close enough.</returns>
+    internal static bool AimedEventAt(in KerrState y0, in KerrState f0, in KerrState trial, in KerrState fTrial, EventCoordinate coordinate, double target, double hTaken, double tolerance, out double t, out KerrState located)
+    {
+        int x = coordinate.Coordinate, p = coordinate.Momentum;
+        double delta = -(trial[x] - target) / trial[p];
+        t = hTaken + delta;
+        return EulerFinish(y0, f0, trial, fTrial, p, hTaken, delta, tolerance, out located);
     }
 
     /// <summary>
