@@ -267,35 +267,37 @@ public ref struct CashKarpIntegrator<TSystem, TState>
     /// <returns>The error norm of the step (NaN-safe: a non-finite estimate is returned as infinity).</returns>
     public double StepExact(double h)
     {
-        int n = TSystem.Dimension;
+        // The stages' inputs for the components the system reads (a constant of the specialised code); the rest of the
+        // scratch state is never read.
+        int n = TSystem.Dimension, inputs = Math.Min(TSystem.Inputs, n);
         Span<double> y = Of(ref _y), k1 = Of(ref _dydt), tmp = Of(ref _tmp);
         Span<double> k2 = Of(ref _k2), k3 = Of(ref _k3), k4 = Of(ref _k4), k5 = Of(ref _k5), k6 = Of(ref _k6);
 
-        for (int i = 0; i < n; i++)
+        for (int i = 0; i < inputs; i++)
         {
             tmp[i] = CashKarpStages.Stage2<Lane1>(y[i], h, k1[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k2);
-        for (int i = 0; i < n; i++)
+        for (int i = 0; i < inputs; i++)
         {
             tmp[i] = CashKarpStages.Stage3<Lane1>(y[i], h, k1[i], k2[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k3);
-        for (int i = 0; i < n; i++)
+        for (int i = 0; i < inputs; i++)
         {
             tmp[i] = CashKarpStages.Stage4<Lane1>(y[i], h, k1[i], k2[i], k3[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k4);
-        for (int i = 0; i < n; i++)
+        for (int i = 0; i < inputs; i++)
         {
             tmp[i] = CashKarpStages.Stage5<Lane1>(y[i], h, k1[i], k2[i], k3[i], k4[i]).Value;
         }
 
         _system.Evaluate(in _tmp, ref _k5);
-        for (int i = 0; i < n; i++)
+        for (int i = 0; i < inputs; i++)
         {
             tmp[i] = CashKarpStages.Stage6<Lane1>(y[i], h, k1[i], k2[i], k3[i], k4[i], k5[i]).Value;
         }

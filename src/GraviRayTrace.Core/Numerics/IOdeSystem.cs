@@ -17,6 +17,12 @@ public interface IOdeSystem<TState>
     /// <summary>Gets the number of state components (the size of <typeparamref name="TState"/> in doubles).</summary>
     static abstract int Dimension { get; }
 
+    /// <summary>
+    /// Gets how many leading components <see cref="Evaluate"/> reads (the rest, an angle integrated alongside, are
+    /// outputs only): a step forms its stages' inputs for these alone. By default (int.MaxValue) all of them.
+    /// </summary>
+    static virtual int Inputs => int.MaxValue;
+
     /// <summary>Writes f(y) into <paramref name="dydt"/>. Must not allocate.</summary>
     /// <param name="y">The state.</param>
     /// <param name="dydt">The derivative.</param>

@@ -144,8 +144,6 @@ internal readonly struct Lane1 : ILanes<Lane1>
 
     public static bool IsHardwareAccelerated => true;
 
-    private static double True => BitConverter.Int64BitsToDouble(-1);
-
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static implicit operator Lane1(double v) => new(v);
 
@@ -165,13 +163,13 @@ internal readonly struct Lane1 : ILanes<Lane1>
     public static Lane1 operator -(Lane1 a) => new(-a._v);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 operator &(Lane1 a, Lane1 b) => new(BitConverter.Int64BitsToDouble(BitConverter.DoubleToInt64Bits(a._v) & BitConverter.DoubleToInt64Bits(b._v)));
+    public static Lane1 operator &(Lane1 a, Lane1 b) => Of(V(a) & V(b));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 operator |(Lane1 a, Lane1 b) => new(BitConverter.Int64BitsToDouble(BitConverter.DoubleToInt64Bits(a._v) | BitConverter.DoubleToInt64Bits(b._v)));
+    public static Lane1 operator |(Lane1 a, Lane1 b) => Of(V(a) | V(b));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 operator ~(Lane1 a) => new(BitConverter.Int64BitsToDouble(~BitConverter.DoubleToInt64Bits(a._v)));
+    public static Lane1 operator ~(Lane1 a) => Of(~V(a));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lane1 Create(double x) => new(x);
@@ -186,16 +184,16 @@ internal readonly struct Lane1 : ILanes<Lane1>
     public static Lane1 Select(Lane1 mask, Lane1 whenTrue, Lane1 whenFalse) => IsSet(mask) ? whenTrue : whenFalse;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 Equal(Lane1 a, Lane1 b) => Mask(a._v == b._v);
+    public static Lane1 Equal(Lane1 a, Lane1 b) => Of(Vector128.Equals(V(a), V(b)));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 Less(Lane1 a, Lane1 b) => Mask(a._v < b._v);
+    public static Lane1 Less(Lane1 a, Lane1 b) => Of(Vector128.LessThan(V(a), V(b)));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 LessOrEqual(Lane1 a, Lane1 b) => Mask(a._v <= b._v);
+    public static Lane1 LessOrEqual(Lane1 a, Lane1 b) => Of(Vector128.LessThanOrEqual(V(a), V(b)));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 Greater(Lane1 a, Lane1 b) => Mask(a._v > b._v);
+    public static Lane1 Greater(Lane1 a, Lane1 b) => Of(Vector128.GreaterThan(V(a), V(b)));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lane1 Abs(Lane1 x) => new(Math.Abs(x._v));
@@ -213,13 +211,13 @@ internal readonly struct Lane1 : ILanes<Lane1>
     public static Lane1 Floor(Lane1 x) => new(Math.Floor(x._v));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 IsNaN(Lane1 x) => Mask(double.IsNaN(x._v));
+    public static Lane1 IsNaN(Lane1 x) => Of(Vector128.IsNaN(V(x)));
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static bool All(Lane1 mask) => IsSet(mask);
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static uint Bits(Lane1 mask) => IsSet(mask) ? 1u : 0u;
+    public static uint Bits(Lane1 mask) => V(mask).ExtractMostSignificantBits() & 1;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lane1 Sqrt(Lane1 x) => new(Math.Sqrt(x._v));
@@ -232,10 +230,13 @@ internal readonly struct Lane1 : ILanes<Lane1>
 
     /// <summary>Whether a mask is set (any bit: a mask has all or none).</summary>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static bool IsSet(Lane1 mask) => BitConverter.DoubleToInt64Bits(mask._v) != 0;
+    public static bool IsSet(Lane1 mask) => (V(mask).ExtractMostSignificantBits() & 1) != 0;
 
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static Lane1 Mask(bool value) => new(value ? True : 0.0);
+    private static Vector128<double> V(Lane1 x) => Vector128.CreateScalarUnsafe(x._v);
+
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static Lane1 Of(Vector128<double> v) => new(v.ToScalar());
 }
 
 /// <summary>Sixteen lanes in two AVX-512 registers.</summary>

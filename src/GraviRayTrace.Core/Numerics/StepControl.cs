@@ -94,11 +94,16 @@ public readonly record struct StepControl
     /// <summary><see cref="Growth(double, double)"/> per lane: the one formula of every width.</summary>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     internal static T Growth<T>(T err, T safetyTimesRoot)
-        where T : struct, ILanes<T> =>
-        T.Select(
-            T.LessOrEqual(err, T.Create(FullGrowthError)),
-            T.Create(MaxGrowth),
-            T.Select(T.LessOrEqual(T.Create(NoGrowthError), err), T.Create(1), T.Min(T.Create(MaxGrowth), T.Max(T.Create(1), safetyTimesRoot))));
+        where T : struct, ILanes<T>
+    {
+        T full = T.LessOrEqual(err, T.Create(FullGrowthError));
+        if (T.All(full))
+        {
+            return T.Create(MaxGrowth); // every lane's error far below the tolerance: no clamp to take
+        }
+
+        return T.Select(full, T.Create(MaxGrowth), T.Select(T.LessOrEqual(T.Create(NoGrowthError), err), T.Create(1), T.Min(T.Create(MaxGrowth), T.Max(T.Create(1), safetyTimesRoot))));
+    }
 
     /// <summary>
     /// The factor an accepted step grows by, per lane, as <see cref="CashKarpIntegrator{TSystem, TState}.TryAdvance"/>
@@ -118,6 +123,13 @@ public readonly record struct StepControl
         where T : struct, ILanes<T>
     {
         T needed = T.Greater(err, T.Create(FullGrowthError)) & T.Less(err, T.Create(NoGrowthError));
+        if (T.All(~predictive))
+        {
+            // No lane has the predictive control (every ray that comes close): the plain factor alone.
+            root = T.Create(0);
+            return Growth(err, T.All(~needed) ? T.Create(0) : T.Create(Safety) * DetMath.InverseFifthRootFixed(T.Select(needed, err, T.Create(1))));
+        }
+
         T inRange = predictive & T.LessOrEqual(T.Create(DetMath.FixedRootLeast), err) & T.LessOrEqual(err, T.Create(DetMath.FixedRootMost));
         T rooted = needed | inRange;
 

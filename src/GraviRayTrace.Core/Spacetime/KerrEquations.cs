@@ -148,10 +148,14 @@ internal static class KerrEquations
         where T : struct, ILanes<T>
         where TC : IPhotonCoefficients<T>, allows ref struct
     {
-        // The sine inlined where the JIT's inlining budget holds it with the rest (one lane, or two registers a lane
-        // operation); with four, the evaluation's own lane operations became calls (half the speed), so those call it.
+        // The sine inlined where the JIT's inlining budget holds it with the rest (two registers a lane operation);
+        // with four, the evaluation's own lane operations became calls (half the speed), so those call it.
         T sin, cos;
-        if (typeof(T) == typeof(Lanes512) || typeof(T) == typeof(Lane1))
+        if (typeof(T) == typeof(Lane1))
+        {
+            ScalarSinCos(chi, out sin, out cos);
+        }
+        else if (typeof(T) == typeof(Lanes512))
         {
             DetMath.SinCosInline(chi, out sin, out cos);
         }
@@ -258,14 +262,23 @@ internal static class KerrEquations
         T k = g / norm2;
         T uNew = u + (k * dU);
         T puNew = pu - ((T.Create(2) * k) * pu);
-        u = T.Select(radial, uNew, u);
-        pu = T.Select(radial, puNew, pu);
+        if (T.All(radial))
+        {
+            // Every lane's step is finite (nearly always): no blend.
+            u = uNew;
+            pu = puNew;
+        }
+        else
+        {
+            u = T.Select(radial, uNew, u);
+            pu = T.Select(radial, puNew, pu);
+        }
 
         // The sine called in a packet (the projection's own lane work fills the inlining budget), inlined on one lane.
         T sin, cos;
         if (typeof(T) == typeof(Lane1))
         {
-            DetMath.SinCosInline(chi, out sin, out cos);
+            ScalarSinCos(chi, out sin, out cos);
         }
         else
         {
@@ -282,9 +295,30 @@ internal static class KerrEquations
         T kPolar = gPolar / normPolar2;
         T chiNew = chi + (kPolar * dTheta);
         T pChiNew = pChi - ((T.Create(2) * kPolar) * pChi);
-        chi = T.Select(polar, chiNew, chi);
-        pChi = T.Select(polar, pChiNew, pChi);
+        if (T.All(polar))
+        {
+            chi = chiNew;
+            pChi = pChiNew;
+        }
+        else
+        {
+            chi = T.Select(polar, chiNew, chi);
+            pChi = T.Select(polar, pChiNew, pChi);
+        }
         projection = T.Max(T.Abs(g), T.Abs(gPolar));
+    }
+
+    /// <summary>
+    /// One lane's sine and cosine: the scalar function itself, called directly (the packet form's IL, though dead for one
+    /// lane, counted against the JIT's inlining budget of a Cash-Karp step and left the lane operations as calls).
+    /// </summary>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    private static void ScalarSinCos<T>(in T x, out T sin, out T cos)
+        where T : struct, ILanes<T>
+    {
+        (double s, double c) = DetMath.SinCos(Unsafe.BitCast<T, Lane1>(x).Value);
+        sin = Unsafe.BitCast<Lane1, T>(s);
+        cos = Unsafe.BitCast<Lane1, T>(c);
     }
 
     /// <summary>The mask of finite lanes (not NaN, not infinite).</summary>

@@ -1,4 +1,5 @@
 using System;
+using System.Diagnostics.CodeAnalysis;
 using System.Runtime.CompilerServices;
 using GraviRayTrace.Numerics;
 
@@ -84,6 +85,9 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     /// <inheritdoc />
     public static int Dimension => StateSize;
 
+    /// <summary>Gets the components the equations read: u, p_u, χ and p_χ; φ is an output only (as the packets take it).</summary>
+    public static int Inputs => Phi;
+
     /// <summary>Throws unless a photon and a metric have one spin (the same bits: a² and Δ then agree exactly).</summary>
     /// <param name="constants">The photon's constants.</param>
     /// <param name="metric">The metric.</param>
@@ -92,14 +96,19 @@ public readonly struct KerrPhotonSystem : IOdeSystem<KerrState>
     {
         if (BitConverter.DoubleToInt64Bits(constants.Spin) != BitConverter.DoubleToInt64Bits(metric.Spin))
         {
-            throw new ArgumentException($"the ray's spin {constants.Spin:R} is not the metric's {metric.Spin:R}", nameof(metric));
+            ThrowSpin(constants.Spin, metric.Spin);
         }
     }
+
+    [DoesNotReturn]
+    [MethodImpl(MethodImplOptions.NoInlining)]
+    private static void ThrowSpin(double ray, double metric) =>
+        throw new ArgumentException($"the ray's spin {ray:R} is not the metric's {metric:R}", nameof(metric));
 
     /// <inheritdoc />
     /// <remarks>
     /// A call of its own, not inlined: inlined six times into a Cash-Karp step, the shared arithmetic's lane
-    /// operations used up the JIT's inlining budget and became calls (the scalar tracer ran at 0.55 times its speed).
+    /// operations used up the JIT's inlining budget and became calls (the scalar tracer ran at half its speed).
     /// </remarks>
     [MethodImpl(MethodImplOptions.NoInlining)]
     public void Evaluate(in KerrState y, ref KerrState dydt)

@@ -13,7 +13,7 @@ namespace GraviRayTrace.Spacetime;
 /// With u = 1/r the radial potential becomes the quartic U(u) = u^4 R(1/u)
 /// = 1 + (a^2 - eta - lambda^2) u^2 + 2 [eta + (lambda - a)^2] u^3 - a^2 eta u^4.
 /// </summary>
-public readonly struct PhotonConstants
+public readonly struct PhotonConstants : IPhotonCoefficients<Lane1>
 {
     /// <summary>Creates photon constants.</summary>
     /// <param name="spin">a.</param>
@@ -84,7 +84,7 @@ public readonly struct PhotonConstants
     /// <summary>U(u) = u^4 R(1/u).</summary>
     /// <param name="u">1/r.</param>
     /// <returns>The radial potential in u.</returns>
-    public double RadialPotential(double u) => KerrEquations.RadialPotential<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), u).Value;
+    public double RadialPotential(double u) => KerrEquations.RadialPotential<Lane1, PhotonConstants>(this, u).Value;
 
     /// <summary>
     /// Whether U(u) &gt; 0 on the whole of [<paramref name="uLo"/>, <paramref name="uHi"/>], proven: the quartic's
@@ -146,7 +146,7 @@ public readonly struct PhotonConstants
     /// <summary>dU/du.</summary>
     /// <param name="u">1/r.</param>
     /// <returns>U'(u).</returns>
-    public double RadialPotentialDerivative(double u) => KerrEquations.RadialPotentialDerivative<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), u).Value;
+    public double RadialPotentialDerivative(double u) => KerrEquations.RadialPotentialDerivative<Lane1, PhotonConstants>(this, u).Value;
 
     /// <summary>
     /// Theta(theta) = eta + a^2 cos^2 - lambda^2 cos^2 / sin^2 (Gralla and Lupsasca 2020, eq. 9), from the
@@ -156,7 +156,7 @@ public readonly struct PhotonConstants
     /// <param name="inverseSin2">1 / sin^2 theta.</param>
     /// <returns>The polar potential.</returns>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public double PolarPotential(double cos, double inverseSin2) => KerrEquations.PolarPotential<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), cos, inverseSin2).Value;
+    public double PolarPotential(double cos, double inverseSin2) => KerrEquations.PolarPotential<Lane1, PhotonConstants>(this, cos, inverseSin2).Value;
 
     /// <summary>
     /// Theta'(theta)/2 = -a^2 sin cos + lambda^2 cos / sin^3: the polar force of the second-order equations. For
@@ -172,7 +172,7 @@ public readonly struct PhotonConstants
     /// cycles a register on this Xeon, against 4 for a product), and one less changes the result by about an ulp.
     /// </remarks>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public double PolarForce(double sin, double cos, double inverseSin, double inverseSin2) => KerrEquations.PolarForce<Lane1, PhotonCoefficients>(new PhotonCoefficients(this), sin, cos, inverseSin, inverseSin2).Value;
+    public double PolarForce(double sin, double cos, double inverseSin, double inverseSin2) => KerrEquations.PolarForce<Lane1, PhotonConstants>(this, sin, cos, inverseSin, inverseSin2).Value;
 
     /// <summary>
     /// The Mino-time period of the polar motion, exact: with z = cos^2 theta the polar equation is
@@ -229,4 +229,29 @@ public readonly struct PhotonConstants
 
         return Math.PI / (2 * x);
     }
+
+    // The coefficients read as one lane, for the potentials above (the ODE system keeps its own, derived once).
+    Lane1 IPhotonCoefficients<Lane1>.A => Spin;
+
+    Lane1 IPhotonCoefficients<Lane1>.A2 => A2;
+
+    Lane1 IPhotonCoefficients<Lane1>.Lambda => Lambda;
+
+    Lane1 IPhotonCoefficients<Lane1>.ALambda => Spin * Lambda;
+
+    Lane1 IPhotonCoefficients<Lane1>.Lambda2 => Lambda2;
+
+    Lane1 IPhotonCoefficients<Lane1>.Eta => Eta;
+
+    Lane1 IPhotonCoefficients<Lane1>.U2 => U2;
+
+    Lane1 IPhotonCoefficients<Lane1>.U3 => U3;
+
+    Lane1 IPhotonCoefficients<Lane1>.U4 => U4;
+
+    Lane1 IPhotonCoefficients<Lane1>.C1 => U2;
+
+    Lane1 IPhotonCoefficients<Lane1>.C2 => 1.5 * U3;
+
+    Lane1 IPhotonCoefficients<Lane1>.C3 => 2 * U4;
 }

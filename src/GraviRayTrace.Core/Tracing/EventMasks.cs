@@ -77,23 +77,46 @@ internal readonly struct EventMasks<T>
 internal readonly struct EventFlags
 {
     public readonly double UOuter, UInner, UHorizon;
-    private readonly uint _candidates;
+    private readonly double _u0, _u1, _chi1;
+    private readonly Lane1 _notEquatorial, _throughPoles, _discEdges;
 
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public EventFlags(double u0, double u1, double chi1, in RayProgress ray, in TraceBounds bounds)
     {
         UHorizon = ray.UHorizon;
-        UOuter = 1 / bounds.DiscOuter;
-        UInner = 1 / bounds.DiscInner;
-        var masks = new EventMasks<Lane1>(u0, u1, chi1, UHorizon, Mask(!ray.Equatorial), Mask(ray.ThroughPoles), Mask(ray.Equatorial && bounds.HasDisc), UOuter, UInner);
-        _candidates = Lane1.Bits(masks.Escape) | (Lane1.Bits(masks.Horizon) << 1) | (Lane1.Bits(masks.Equator) << 2) | (Lane1.Bits(masks.Pole) << 3)
-            | (Lane1.Bits(masks.OuterEdge) << 4) | (Lane1.Bits(masks.InnerEdge) << 5);
+        UOuter = bounds.UOuter;
+        UInner = bounds.UInner;
+        _u0 = u0;
+        _u1 = u1;
+        _chi1 = chi1;
+        _notEquatorial = Mask(!ray.Equatorial);
+        _throughPoles = Mask(ray.ThroughPoles);
+        _discEdges = Mask(ray.Equatorial && bounds.HasDisc);
     }
 
     /// <summary>Gets a value indicating whether the step meets any event.</summary>
-    public bool Any => _candidates != 0;
+    public bool Any
+    {
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        get => Lane1.IsSet(Masks.Any);
+    }
 
     /// <summary>Gets the flagged candidates as bits, bit i for <see cref="RayTracer.Candidate"/>'s index i.</summary>
-    public uint Candidates => _candidates;
+    public uint Candidates
+    {
+        get
+        {
+            EventMasks<Lane1> m = Masks;
+            return Lane1.Bits(m.Escape) | (Lane1.Bits(m.Horizon) << 1) | (Lane1.Bits(m.Equator) << 2) | (Lane1.Bits(m.Pole) << 3)
+                | (Lane1.Bits(m.OuterEdge) << 4) | (Lane1.Bits(m.InnerEdge) << 5);
+        }
+    }
+
+    private EventMasks<Lane1> Masks
+    {
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        get => new(_u0, _u1, _chi1, UHorizon, _notEquatorial, _throughPoles, _discEdges, UOuter, UInner);
+    }
 
     /// <summary>A lane's mask of a flag.</summary>
     /// <param name="value">The flag.</param>

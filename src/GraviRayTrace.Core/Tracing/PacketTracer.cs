@@ -108,7 +108,7 @@ internal partial struct PacketTracer<TLanes>
         // Each lane's tolerance is its own (_tolerance, as its ray's scalar StepControl has it); the step limits are
         // TraceSettings' for every ray.
         // EventFlags' disc-edge thresholds, the same divisions once a run.
-        double uOuter = 1 / bounds.DiscOuter, uInner = 1 / bounds.DiscInner;
+        double uOuter = bounds.UOuter, uInner = bounds.UInner;
         int active = 0;
         for (int l = 0; l < Lanes; l++)
         {

@@ -53,6 +53,8 @@ public readonly struct TraceBounds
         HasDisc = hasDisc;
         DiscInner = discInner;
         DiscOuter = discOuter;
+        UInner = 1 / discInner;
+        UOuter = 1 / discOuter;
 
         // Inside the disc's inner edge a ray that only falls cannot meet the disc. Without a disc any radius inside the
         // observer would do (the proof is the potential's alone); 4 M is at or outside every circular photon orbit of Kerr.
@@ -103,6 +105,12 @@ public readonly struct TraceBounds
 
     /// <summary>Gets the disc's outer radius.</summary>
     public double DiscOuter { get; }
+
+    /// <summary>Gets 1 / <see cref="DiscInner"/>: the inner edge's u, the disc-edge event's target (divided once a frame).</summary>
+    public double UInner { get; }
+
+    /// <summary>Gets 1 / <see cref="DiscOuter"/>: the outer edge's u.</summary>
+    public double UOuter { get; }
 
     /// <summary>Whether a radius lies on the disc.</summary>
     /// <param name="r">The radius.</param>
