@@ -97,11 +97,6 @@ public readonly record struct StepControl
         where T : struct, ILanes<T>
     {
         T full = T.LessOrEqual(err, T.Create(FullGrowthError));
-        if (T.All(full))
-        {
-            return T.Create(MaxGrowth); // every lane's error far below the tolerance: no clamp to take
-        }
-
         return T.Select(full, T.Create(MaxGrowth), T.Select(T.LessOrEqual(T.Create(NoGrowthError), err), T.Create(1), T.Min(T.Create(MaxGrowth), T.Max(T.Create(1), safetyTimesRoot))));
     }
 
@@ -123,13 +118,6 @@ public readonly record struct StepControl
         where T : struct, ILanes<T>
     {
         T needed = T.Greater(err, T.Create(FullGrowthError)) & T.Less(err, T.Create(NoGrowthError));
-        if (T.All(~predictive))
-        {
-            // No lane has the predictive control (every ray that comes close): the plain factor alone.
-            root = T.Create(0);
-            return Growth(err, T.All(~needed) ? T.Create(0) : T.Create(Safety) * DetMath.InverseFifthRootFixed(T.Select(needed, err, T.Create(1))));
-        }
-
         T inRange = predictive & T.LessOrEqual(T.Create(DetMath.FixedRootLeast), err) & T.LessOrEqual(err, T.Create(DetMath.FixedRootMost));
         T rooted = needed | inRange;
 

@@ -262,17 +262,8 @@ internal static class KerrEquations
         T k = g / norm2;
         T uNew = u + (k * dU);
         T puNew = pu - ((T.Create(2) * k) * pu);
-        if (T.All(radial))
-        {
-            // Every lane's step is finite (nearly always): no blend.
-            u = uNew;
-            pu = puNew;
-        }
-        else
-        {
-            u = T.Select(radial, uNew, u);
-            pu = T.Select(radial, puNew, pu);
-        }
+        u = T.Select(radial, uNew, u);
+        pu = T.Select(radial, puNew, pu);
 
         // The sine called in a packet (the projection's own lane work fills the inlining budget), inlined on one lane.
         T sin, cos;
@@ -295,16 +286,8 @@ internal static class KerrEquations
         T kPolar = gPolar / normPolar2;
         T chiNew = chi + (kPolar * dTheta);
         T pChiNew = pChi - ((T.Create(2) * kPolar) * pChi);
-        if (T.All(polar))
-        {
-            chi = chiNew;
-            pChi = pChiNew;
-        }
-        else
-        {
-            chi = T.Select(polar, chiNew, chi);
-            pChi = T.Select(polar, pChiNew, pChi);
-        }
+        chi = T.Select(polar, chiNew, chi);
+        pChi = T.Select(polar, pChiNew, pChi);
         projection = T.Max(T.Abs(g), T.Abs(gPolar));
     }
 
