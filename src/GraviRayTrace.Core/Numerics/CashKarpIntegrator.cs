@@ -233,14 +233,16 @@ public ref struct CashKarpIntegrator<TSystem, TState>
             if (err <= 1.0)
             {
                 hTaken = hTry;
-                Lane1 predictive = Predictive ? Lane1.Equal(0, 0) : 0;
-                double growth = StepControl.AcceptedGrowth<Lane1>(err, hTry, _hAccepted, _rootAccepted, predictive, out Lane1 root).Value;
-                if (Predictive)
+                if (!Predictive)
                 {
-                    _hAccepted = hTry;
-                    _rootAccepted = root.Value;
+                    // The plain factor: AcceptedGrowth's for a lane without the predictive control, with no masks.
+                    h = hTry * StepControl.Growth(err);
+                    return true;
                 }
 
+                double growth = StepControl.AcceptedGrowth<Lane1>(err, hTry, _hAccepted, _rootAccepted, Lane1.Equal(0, 0), out Lane1 root).Value;
+                _hAccepted = hTry;
+                _rootAccepted = root.Value;
                 h = hTry * growth;
                 return true;
             }

@@ -365,6 +365,8 @@ public static partial class DetMath
     }
 
     /// <summary>x = n pi/2 + (y0 + y1) with |y0 + y1| &lt;= pi/4 (e_rem_pio2.c, medium case).</summary>
+    /// <remarks>Inlined into the sine: the right-hand side takes it on most evaluations, and a call there cost one ray at a time a few per cent.</remarks>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
     private static int Reduce(double x, out double y0, out double y1)
     {
         double fn = Math.Round(x * InvPio2, MidpointRounding.ToEven);
