@@ -35,6 +35,7 @@ public sealed class BenchCommand : Command
         film.Options.Add(FilmThreadsOption);
         film.Options.Add(FilmOutputOption);
         film.Options.Add(FilmPacketsOption);
+        film.Options.Add(FilmAsWorkerOption);
         film.SetAction(ExecuteFilm);
         Subcommands.Add(film);
     }
@@ -53,6 +54,9 @@ public sealed class BenchCommand : Command
 
     /// <summary>Gets bench film's --packets.</summary>
     public Option<string> FilmPacketsOption { get; } = PacketChoice.Create();
+
+    /// <summary>Gets bench film's --as-worker.</summary>
+    public Option<bool> FilmAsWorkerOption { get; } = new("--as-worker") { Description = "Render the frames as a farm does instead: one graviray render process on a control file of their own (beside --control's, removed afterwards), timed from its start to its exit, PNGs and control-file updates included." };
 
     /// <summary>Gets bench film's --output.</summary>
     public Option<FileInfo?> FilmOutputOption { get; } = new("--output", "-o") { Description = "Also write the report (Markdown) to this file.", HelpName = "FILE.md" };
@@ -84,12 +88,14 @@ public sealed class BenchCommand : Command
 
         Jobs.RenderJob job;
         Jobs.FilmFiles? films = null;
+        Queue.ControlFile? controlFile = null;
         if (parse.GetValue(FilmControlOption) is FileInfo control)
         {
             var store = new Queue.ControlStore(control.FullName);
             Queue.ControlFile file = store.Read();
             job = Jobs.RenderJob.Compile(file, store.Path);
             films = Jobs.FilmFiles.Of(job, file);
+            controlFile = file;
         }
         else
         {
@@ -102,8 +108,29 @@ public sealed class BenchCommand : Command
             OutputFiles.Check("--output", report, films);
         }
 
-        int[] frames = FilmBench.Sample(Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames), count);
+        int filmFrames = Math.Min(job.Generator.FrameCount(job.Fps), Queue.FrameList.MaxFrames);
+        int[] frames = FilmBench.Sample(filmFrames, count);
         output.WriteLine($"machine: {FilmBench.Machine()}");
+        if (parse.GetValue(FilmAsWorkerOption))
+        {
+            if (tolerance is not null || parse.GetValue(FilmPacketsOption) != "auto")
+            {
+                throw new UsageException("--as-worker: a worker renders the film's own settings in this machine's registers; leave out --tolerance and --packets");
+            }
+
+            WorkerRun run = WorkerBench.Run(job, controlFile, frames, threads);
+            string workerReport = WorkerBench.ToMarkdown(run, filmFrames);
+            output.Write(workerReport);
+            if (report is not null)
+            {
+                AtomicFile.WriteAllText(report.FullName, workerReport);
+            }
+
+            return run.ExitCode == GravirayCli.ExitOk && run.Frames.Count == frames.Length
+                ? GravirayCli.ExitOk
+                : throw new IOException($"the worker process ended with exit code {run.ExitCode} after {run.Frames.Count} of {frames.Length} frames");
+        }
+
         IReadOnlyList<FilmBenchRow> rows;
         PacketWidth? packets = PacketChoice.Parse(parse.GetValue(FilmPacketsOption)!);
         string packetsUsed = PacketChoice.Describe(packets);

@@ -78,6 +78,23 @@ public sealed class BenchAndPlotCommandTests : IDisposable
     }
 
     [Fact]
+    public void TheFilmBenchAsAWorkerTimesARenderProcessAndLeavesNothingBehind()
+    {
+        string control = Path.Combine(_folder, "tiny.control");
+        File.WriteAllText(control, "DefaultPath\nframes\n32 24\n25\nHigh\nspin=0.5\n0 1\n");
+        CliRun run = CliRunner.Run("bench", "film", "--control", control, "--count", "2", "--threads", "1", "--as-worker");
+        Assert.True(run.ExitCode == 0, run.Error + run.Output);
+        Assert.Contains("one `graviray render` process, 2 frames in", run.Output, StringComparison.Ordinal);
+        Assert.Matches(@"\| 0 \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \|", run.Output);
+        Assert.Matches(@"\| 5681 \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \|", run.Output);
+        Assert.Equal(["tiny.control"], Directory.GetFileSystemEntries(_folder).Select(Path.GetFileName));
+
+        CliRun mixed = CliRunner.Run("bench", "film", "--control", control, "--as-worker", "--packets", "off");
+        Assert.Equal(2, mixed.ExitCode);
+        Assert.Contains("--as-worker", mixed.Error, StringComparison.Ordinal);
+    }
+
+    [Fact]
     public void TheFilmBenchTracesTheSameRaysInEveryPacketWidth()
     {
         string control = Path.Combine(_folder, "tiny.control");
