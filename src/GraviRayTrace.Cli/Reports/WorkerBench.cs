@@ -137,7 +137,8 @@ internal static partial class WorkerBench
         var start = new ProcessStartInfo(host) { RedirectStandardOutput = true, RedirectStandardError = true, UseShellExecute = false };
         if (!self)
         {
-            start.ArgumentList.Add(typeof(WorkerBench).Assembly.Location);
+            // The framework-dependent build's assembly beside it (a single-file build runs itself, above).
+            start.ArgumentList.Add(Path.Combine(AppContext.BaseDirectory, "graviray.dll"));
         }
 
         foreach (string argument in new[] { "render", control, "--threads", threads.ToString(CultureInfo.InvariantCulture), "--worker", "bench" })
