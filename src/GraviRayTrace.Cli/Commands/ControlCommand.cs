@@ -136,7 +136,7 @@ public sealed class ControlCommand : Command
     /// </summary>
     private static int InitFilm(InitRequest request, TextWriter output)
     {
-        List<KeyValuePair<string, string>> settings = InitSettings(request);
+        List<KeyValuePair<string, string>> settings = InitOptions(request);
         ISceneGenerator scene = InitGenerator(request);
         SortedSet<int> list = InitFrames(request, scene);
         string[] header = [request.Generator, request.Output, string.Create(CultureInfo.InvariantCulture, $"{request.Width} {request.Height}"), request.Fps.ToString("R", CultureInfo.InvariantCulture), InitQuality(request)];
@@ -160,8 +160,11 @@ public sealed class ControlCommand : Command
         return GravirayCli.ExitOk;
     }
 
-    /// <summary>The --set options as setting lines: each key=value, on one line, given once (what they mean is the compile's).</summary>
-    private static List<KeyValuePair<string, string>> InitSettings(InitRequest request)
+    /// <summary>
+    /// The options' own form: --output and --fps, and the --set options as setting lines (each key=value, on one line,
+    /// given once; what they mean is the compile's).
+    /// </summary>
+    private static List<KeyValuePair<string, string>> InitOptions(InitRequest request)
     {
         var settings = new List<KeyValuePair<string, string>>();
         var given = new HashSet<string>(StringComparer.Ordinal);

@@ -240,7 +240,7 @@ public ref struct CashKarpIntegrator<TSystem, TState>
                     return true;
                 }
 
-                double growth = StepControl.AcceptedGrowth<Lane1>(err, hTry, _hAccepted, _rootAccepted, Lane1.Equal(0, 0), out Lane1 root).Value;
+                double growth = StepControl.AcceptedGrowth<Lane1>(err, hTry, _hAccepted, _rootAccepted, Lane1.Mask(true), out Lane1 root).Value;
                 _hAccepted = hTry;
                 _rootAccepted = root.Value;
                 h = hTry * growth;

@@ -48,10 +48,7 @@ public static partial class DetMath
     {
         if (typeof(TLanes) == typeof(Lane1))
         {
-            // One lane is the scalar function itself: its branches cost one lane nothing, the selections do.
-            (double s, double c) = SinCos(Unsafe.BitCast<TLanes, Lane1>(x).Value);
-            sin = Unsafe.BitCast<Lane1, TLanes>(s);
-            cos = Unsafe.BitCast<Lane1, TLanes>(c);
+            SinCosOneLane(x, out sin, out cos);
             return;
         }
 
@@ -75,6 +72,24 @@ public static partial class DetMath
         TLanes nan = TLanes.Create(double.NaN);
         sin = TLanes.Select(reducible, TLanes.Select(tiny, x, sinReduced), nan);
         cos = TLanes.Select(reducible, TLanes.Select(tiny, TLanes.Create(1), cosReduced), nan);
+    }
+
+    /// <summary>
+    /// One lane's sine and cosine: the scalar function itself (its branches cost one lane nothing, the selections do).
+    /// A caller at one lane calls this directly where inlining matters: the packet form's IL, though dead for one lane,
+    /// counts against the JIT's inlining budget of its caller.
+    /// </summary>
+    /// <typeparam name="TLanes">The lanes: <see cref="Lane1"/>.</typeparam>
+    /// <param name="x">Radians.</param>
+    /// <param name="sin">The sine.</param>
+    /// <param name="cos">The cosine.</param>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    internal static void SinCosOneLane<TLanes>(in TLanes x, out TLanes sin, out TLanes cos)
+        where TLanes : struct, ILanes<TLanes>
+    {
+        (double s, double c) = SinCos(Unsafe.BitCast<TLanes, Lane1>(x).Value);
+        sin = Unsafe.BitCast<Lane1, TLanes>(s);
+        cos = Unsafe.BitCast<Lane1, TLanes>(c);
     }
 
     /// <summary><see cref="SinCosReduced{TLanes}(in TLanes, out TLanes, out TLanes)"/> as a call of its own.</summary>

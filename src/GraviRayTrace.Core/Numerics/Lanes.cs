@@ -228,7 +228,13 @@ internal readonly struct Lane1 : ILanes<Lane1>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static Lane1 Pow2(Lane1 k) => new(BitConverter.Int64BitsToDouble(((long)k._v + 1023) << 52));
 
-    /// <summary>Whether a mask is set (any bit: a mask has all or none).</summary>
+    /// <summary>The mask of a flag: all bits set for true, none for false.</summary>
+    /// <param name="value">The flag.</param>
+    /// <returns>The mask.</returns>
+    [MethodImpl(MethodImplOptions.AggressiveInlining)]
+    public static Lane1 Mask(bool value) => value ? Equal(0, 0) : 0;
+
+    /// <summary>Whether a mask is set (its sign bit: a mask has all bits or none).</summary>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public static bool IsSet(Lane1 mask) => (V(mask).ExtractMostSignificantBits() & 1) != 0;
 

@@ -171,7 +171,7 @@ public readonly record struct StepControl
     /// <param name="rootPrevious">That of the step before, 0 for none.</param>
     /// <returns>The factor.</returns>
     public static double PredictiveGrowth(double growth, double h, double hPrevious, double root, double rootPrevious) =>
-        PredictiveGrowth<Lane1>(growth, h, hPrevious, root, rootPrevious, Lane1.Equal(0, 0)).Value;
+        PredictiveGrowth<Lane1>(growth, h, hPrevious, root, rootPrevious, Lane1.Mask(true)).Value;
 
     /// <summary><see cref="PredictiveGrowth(double, double, double, double, double)"/> in the lanes of <paramref name="enabled"/>.</summary>
     [MethodImpl(MethodImplOptions.AggressiveInlining)]

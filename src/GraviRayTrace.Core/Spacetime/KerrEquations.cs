@@ -64,21 +64,16 @@ internal readonly struct PhotonCoefficients : IPhotonCoefficients<Lane1>
     private readonly double _c2;
     private readonly double _c3;
 
-    /// <summary>Derives the coefficients of a ray.</summary>
+    /// <summary>Reads a ray's coefficients once, as <see cref="PhotonConstants"/> derives them, for the many evaluations of its ray.</summary>
     /// <param name="c">Its constants.</param>
     public PhotonCoefficients(in PhotonConstants c)
+        : this(Read<PhotonConstants>(c))
     {
-        _a = c.Spin;
-        _a2 = c.A2;
-        _lambda = c.Lambda;
-        _aLambda = c.Spin * c.Lambda;
-        _lambda2 = c.Lambda2;
-        _eta = c.Eta;
-        _u2 = c.U2;
-        _u3 = c.U3;
-        _u4 = c.U4;
-        _c2 = 1.5 * c.U3;
-        _c3 = 2 * c.U4;
+    }
+
+    private PhotonCoefficients((double A, double A2, double Lambda, double ALambda, double Lambda2, double Eta, double U2, double U3, double U4, double C2, double C3) k)
+    {
+        (_a, _a2, _lambda, _aLambda, _lambda2, _eta, _u2, _u3, _u4, _c2, _c3) = k;
     }
 
     public Lane1 A => _a;
@@ -104,6 +99,10 @@ internal readonly struct PhotonCoefficients : IPhotonCoefficients<Lane1>
     public Lane1 C2 => _c2;
 
     public Lane1 C3 => _c3;
+
+    private static (double, double, double, double, double, double, double, double, double, double, double) Read<TC>(in TC c)
+        where TC : IPhotonCoefficients<Lane1> =>
+        (c.A.Value, c.A2.Value, c.Lambda.Value, c.ALambda.Value, c.Lambda2.Value, c.Eta.Value, c.U2.Value, c.U3.Value, c.U4.Value, c.C2.Value, c.C3.Value);
 }
 
 /// <summary>
@@ -153,7 +152,7 @@ internal static class KerrEquations
         T sin, cos;
         if (typeof(T) == typeof(Lane1))
         {
-            ScalarSinCos(chi, out sin, out cos);
+            DetMath.SinCosOneLane(chi, out sin, out cos);
         }
         else if (typeof(T) == typeof(Lanes512))
         {
@@ -269,7 +268,7 @@ internal static class KerrEquations
         T sin, cos;
         if (typeof(T) == typeof(Lane1))
         {
-            ScalarSinCos(chi, out sin, out cos);
+            DetMath.SinCosOneLane(chi, out sin, out cos);
         }
         else
         {
@@ -289,19 +288,6 @@ internal static class KerrEquations
         chi = T.Select(polar, chiNew, chi);
         pChi = T.Select(polar, pChiNew, pChi);
         projection = T.Max(T.Abs(g), T.Abs(gPolar));
-    }
-
-    /// <summary>
-    /// One lane's sine and cosine: the scalar function itself, called directly (the packet form's IL, though dead for one
-    /// lane, counted against the JIT's inlining budget of a Cash-Karp step and left the lane operations as calls).
-    /// </summary>
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    private static void ScalarSinCos<T>(in T x, out T sin, out T cos)
-        where T : struct, ILanes<T>
-    {
-        (double s, double c) = DetMath.SinCos(Unsafe.BitCast<T, Lane1>(x).Value);
-        sin = Unsafe.BitCast<Lane1, T>(s);
-        cos = Unsafe.BitCast<Lane1, T>(c);
     }
 
     /// <summary>The mask of finite lanes (not NaN, not infinite).</summary>

@@ -230,7 +230,8 @@ public readonly struct PhotonConstants : IPhotonCoefficients<Lane1>
         return Math.PI / (2 * x);
     }
 
-    // The coefficients read as one lane, for the potentials above (the ODE system keeps its own, derived once).
+    // The coefficients read as one lane, derived here only: the potentials above read them, and PhotonCoefficients keeps
+    // a copy for the ODE system's many evaluations.
     Lane1 IPhotonCoefficients<Lane1>.A => Spin;
 
     Lane1 IPhotonCoefficients<Lane1>.A2 => A2;

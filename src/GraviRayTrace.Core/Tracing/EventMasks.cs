@@ -89,9 +89,9 @@ internal readonly struct EventFlags
         _u0 = u0;
         _u1 = u1;
         _chi1 = chi1;
-        _notEquatorial = Mask(!ray.Equatorial);
-        _throughPoles = Mask(ray.ThroughPoles);
-        _discEdges = Mask(ray.Equatorial && bounds.HasDisc);
+        _notEquatorial = Lane1.Mask(!ray.Equatorial);
+        _throughPoles = Lane1.Mask(ray.ThroughPoles);
+        _discEdges = Lane1.Mask(ray.Equatorial && bounds.HasDisc);
     }
 
     /// <summary>Gets a value indicating whether the step meets any event.</summary>
@@ -117,10 +117,4 @@ internal readonly struct EventFlags
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
         get => new(_u0, _u1, _chi1, UHorizon, _notEquatorial, _throughPoles, _discEdges, UOuter, UInner);
     }
-
-    /// <summary>A lane's mask of a flag.</summary>
-    /// <param name="value">The flag.</param>
-    /// <returns>All bits or none.</returns>
-    [MethodImpl(MethodImplOptions.AggressiveInlining)]
-    public static Lane1 Mask(bool value) => value ? Lane1.Equal(0, 0) : 0;
 }

@@ -111,12 +111,7 @@ internal partial struct PacketTracer<TLanes>
     private bool AimedEvent(int l, EventCoordinate coordinate, double target, in TraceBounds bounds, double tolerance, out double t)
     {
         ref LaneRay lane = ref _lanes[l];
-        KerrState y0 = default, f0 = default, f = default;
-        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-        {
-            y0[i] = _y[i][l];
-            f0[i] = _dydt[i][l];
-        }
+        KerrState y0 = Get(_y, l), f0 = Get(_dydt, l), f = default;
 
         new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(lane.Trial, ref f);
         lane.Evaluations++;
@@ -125,11 +120,7 @@ internal partial struct PacketTracer<TLanes>
             return false;
         }
 
-        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-        {
-            _yNew[i][l] = located[i];
-        }
-
+        Set(ref _yNew, l, located);
         return true;
     }
 
@@ -148,22 +139,13 @@ internal partial struct PacketTracer<TLanes>
         if (lane.Search.Newton)
         {
             // Locate's Euler finish, on the lane's numbers as the scalar loop has them.
-            KerrState y0 = default, f0 = default, y = default, f = default;
-            for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-            {
-                y0[i] = _y[i][l];
-                f0[i] = _dydt[i][l];
-                y[i] = _yNew[i][l];
-            }
+            KerrState y0 = Get(_y, l), f0 = Get(_dydt, l), y = Get(_yNew, l), f = default;
 
             new KerrPhotonSystem(lane.Constants, bounds.Metric).Evaluate(y, ref f);
             lane.Evaluations++;
             if (RayTracer.EulerFinish(y0, f0, y, f, lane.P, tStep, t - tStep, tolerance, out KerrState located))
             {
-                for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-                {
-                    _yNew[i][l] = located[i];
-                }
+                Set(ref _yNew, l, located);
 
                 RayTracer.Consider(t, true, lane.Locating, ref lane.Kind, ref lane.TEvent, ref lane.InProposal);
                 NextCandidate(l, bounds, tolerance);
@@ -246,13 +228,31 @@ internal partial struct PacketTracer<TLanes>
         constants.PolarMomentumBound[l] = c.PolarMomentumBound;
     }
 
-    private void Put(int l, in KerrState y, in KerrState dydt)
+    /// <summary>Lane <paramref name="l"/>'s state, out of the packet's components.</summary>
+    private static KerrState Get(in LaneState lanes, int l)
+    {
+        KerrState state = default;
+        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
+        {
+            state[i] = lanes[i][l];
+        }
+
+        return state;
+    }
+
+    /// <summary>Writes a state into lane <paramref name="l"/> of the packet's components.</summary>
+    private static void Set(ref LaneState lanes, int l, in KerrState state)
     {
         for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
         {
-            _y[i][l] = y[i];
-            _dydt[i][l] = dydt[i];
+            lanes[i][l] = state[i];
         }
+    }
+
+    private void Put(int l, in KerrState y, in KerrState dydt)
+    {
+        Set(ref _y, l, y);
+        Set(ref _dydt, l, dydt);
     }
 
     /// <summary>A scalar integrator where lane <paramref name="l"/> stands.</summary>
@@ -262,13 +262,7 @@ internal partial struct PacketTracer<TLanes>
         var system = new KerrPhotonSystem(lane.Constants, bounds.Metric);
         var control = new StepControl(lane.Progress.Tolerance, lane.Progress.Tolerance, TraceSettings.MinStep, TraceSettings.MaxStep);
         var integrator = new CashKarpIntegrator<KerrPhotonSystem, KerrState>(system, control);
-        KerrState y = default, dydt = default, proposed = default;
-        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-        {
-            y[i] = _y[i][l];
-            dydt[i] = _dydt[i][l];
-            proposed[i] = _yNew[i][l];
-        }
+        KerrState y = Get(_y, l), dydt = Get(_dydt, l), proposed = Get(_yNew, l);
 
         integrator.Restore(y, dydt, proposed, lane.Evaluations, lane.Accepted, lane.Rejected, lane.MaxProjection, (_hAccepted[l], _rootAccepted[l]));
         integrator.Predictive = _predictive[l] != 0;
@@ -279,11 +273,7 @@ internal partial struct PacketTracer<TLanes>
     private void HandleEvent(int l, ReadOnlySpan<RayStart> starts, in TraceBounds bounds, in TraceSettings settings, Span<RayResult> results, ref int active)
     {
         ref LaneRay lane = ref _lanes[l];
-        KerrState y = default;
-        for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-        {
-            y[i] = _y[i][l];
-        }
+        KerrState y = Get(_y, l);
 
         // OnEvent's commonest cases on the lane's own state and counts, with no integrator resumed: an event that
         // ends the ray, and an equator crossing off the disc (then f there, as Refresh evaluates it).

@@ -225,10 +225,7 @@ internal partial struct PacketTracer<TLanes>
 
             // FirstEvent, its Locate steps taken in the packet with the other lanes' steps.
             lane.Flags = flags;
-            for (int i = 0; i < KerrPhotonSystem.StateSize; i++)
-            {
-                lane.Trial[i] = _yNew[i][l];
-            }
+            lane.Trial = Get(_yNew, l);
 
             lane.Candidates = flags.Candidates;
             lane.Aimed = hTry == _aim[l] ? lane.AimedAt : EventKind.None;

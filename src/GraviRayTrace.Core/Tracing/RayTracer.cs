@@ -243,7 +243,7 @@ public static partial class RayTracer
     }
 
     /// <summary>Whether a trial step jumped past a polar turning point (<see cref="EventMasks{T}.SkippedTurn"/>, on one lane).</summary>
-    internal static bool SkippedTurn(double chi1, in RayProgress ray) => Lane1.IsSet(EventMasks<Lane1>.SkippedTurn(chi1, EventFlags.Mask(ray.ThroughPoles)));
+    internal static bool SkippedTurn(double chi1, in RayProgress ray) => Lane1.IsSet(EventMasks<Lane1>.SkippedTurn(chi1, Lane1.Mask(ray.ThroughPoles)));
 
     /// <summary>The event stage: what a committed event does. Returns the result when the ray ends there.</summary>
     internal static RayResult? OnEvent<TObserver>(ref CashKarpIntegrator<KerrPhotonSystem, KerrState> integrator, ref RayProgress ray, ref TObserver observer, in TraceBounds bounds, EventKind kind)

@@ -312,9 +312,9 @@ public class PacketTracerTests
                 var ray = new RayProgress(start with { Equatorial = equatorial, Constants = through ? new PhotonConstants(0.9, 0, 20) : start.Constants }, withDisc, Math.PI, 1e-9);
                 flags[l] = new EventFlags(u0[l], u1[l], chi1[l], ray, withDisc);
                 uH[l] = ray.UHorizon;
-                notEquatorial[l] = EventFlags.Mask(!ray.Equatorial).Value;
-                poles[l] = EventFlags.Mask(ray.ThroughPoles).Value;
-                edges[l] = EventFlags.Mask(ray.Equatorial && withDisc.HasDisc).Value;
+                notEquatorial[l] = Lane1.Mask(!ray.Equatorial).Value;
+                poles[l] = Lane1.Mask(ray.ThroughPoles).Value;
+                edges[l] = Lane1.Mask(ray.Equatorial && withDisc.HasDisc).Value;
             }
 
             var masks = new EventMasks<Lanes256>(Lanes256.Load(ref u0[0]), Lanes256.Load(ref u1[0]), Lanes256.Load(ref chi1[0]), Lanes256.Load(ref uH[0]), Lanes256.Load(ref notEquatorial[0]), Lanes256.Load(ref poles[0]), Lanes256.Load(ref edges[0]), Lanes256.Create(1 / withDisc.DiscOuter), Lanes256.Create(1 / withDisc.DiscInner));
